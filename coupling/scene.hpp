@@ -1,0 +1,117 @@
+#pragma once
+// The scene: everything a deck describes, as plain data. io/ fills it from Lua;
+// coupling::build turns it into a Model. Each item keeps the deck line that made it so
+// later checks can name it (InputError::line).
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "coupling/range.hpp"
+#include "coupling/value.hpp"
+#include "geometry/domain.hpp"
+#include "nmm/elasticity.hpp"
+
+namespace nmmkit::coupling {
+
+using Plane = nmm::Plane;
+
+struct Material {
+  std::string name;
+  double E = 0, nu = 0, rho = 0;  // Pa, -, kg/m³
+  // Strength (needed only where links exist): Pa, Pa, degrees.
+  std::optional<double> tensile, cohesion, friction;
+  double jhb_C = 0, ref_rate = 1.0;  // rate effect σ = σ₀(1 + C ln(ε̇/ε̇₀)), ε̇₀ in 1/s
+  std::optional<double> weibull_m;
+  int seed = 1;
+  int line = 0;
+};
+
+struct JointMaterial {
+  std::string name;
+  double kn = 0, ks = 0;  // Pa/m
+  double friction = 0, cohesion = 0, tensile = 0;  // degrees, Pa, Pa
+  int line = 0;
+};
+
+struct MaterialAssign { Range range; std::string material; int line = 0; };
+struct Group { std::string name; Range range; int line = 0; };
+struct ZoneMethod { std::string method; Range range; double particle_size = 0; int line = 0; };
+
+struct Refine { Range range; double size = 0; int line = 0; };
+struct CoverSpec {
+  double size = 0;  // m; 0 = not given
+  std::vector<Refine> refine;
+  int line = 0;
+};
+
+struct Fix { Range range; bool x = false, y = false; int line = 0; };
+struct PrescribedDisplacement {
+  Range range;
+  std::optional<Value> x, y;  // m, may depend on (t, x, y)
+  int line = 0;
+};
+struct Traction { Range range; Value tx, ty; int line = 0; };          // Pa
+struct BoundaryStress { Range range; Value sxx, syy, sxy; int line = 0; };  // Pa, t = σ·n
+struct Pressure { Range range; Value p; int line = 0; };  // Pa, > 0 pushes on the surface
+struct Viscous { Range range; int line = 0; };
+struct BodyForce { Range range; Value bx, by; int line = 0; };  // N/m³
+struct InitialStress { Range range; double sxx = 0, syy = 0, sxy = 0; int line = 0; };  // Pa
+
+struct History {
+  std::string name, quantity;
+  std::optional<Vec2> point;  // for point quantities
+  std::string target;         // for wall quantities
+  int line = 0;
+};
+
+struct VtkOutput {
+  bool enabled = false;
+  int every = 0;          // steps; 0 = not given
+  double interval = 0;    // s; 0 = not given
+  int line = 0;
+};
+
+struct Stage {
+  enum class Kind { Static, ResetDisplacement, Dynamic };
+  Kind kind = Kind::Static;
+  double time = 0, dt = 0;  // s
+  std::string scheme = "newmark";
+  double beta = 0.25, gamma = 0.5;
+  std::string mass = "consistent";
+  int line = 0;
+};
+
+struct Scene {
+  std::string deck_path, deck_name, deck_text;
+  std::string title;
+  Plane plane = Plane::Strain;
+  double thickness = 1.0;  // m
+  Vec2 gravity{0, 0};      // m/s²
+  double penalty_factor = 1e4;  // fixity penalty = factor · E / h (Pa/m per m of boundary)
+  int model_line = 0;      // 0: model.new was never called
+
+  geometry::DomainSpec domain;
+  CoverSpec cover;
+  std::map<std::string, Material> materials;
+  std::vector<MaterialAssign> material_assigns;
+  std::map<std::string, JointMaterial> joint_materials;
+  std::vector<Group> groups;
+  std::vector<ZoneMethod> zone_methods;
+
+  std::vector<Fix> fixes;
+  std::vector<PrescribedDisplacement> displacements;
+  std::vector<Traction> tractions;
+  std::vector<BoundaryStress> boundary_stresses;
+  std::vector<Pressure> pressures;
+  std::vector<Viscous> viscous;
+  std::vector<BodyForce> body_forces;
+  std::vector<InitialStress> initial_stresses;
+
+  std::vector<History> histories;
+  VtkOutput vtk;
+  std::vector<Stage> stages;
+};
+
+}  // namespace nmmkit::coupling
