@@ -1,1 +1,87 @@
-int main() { return 0; }  // placeholder until the driver lands
+// nmmkit: the command line. Parses arguments, sets up logging, runs the driver, and
+// turns every error into a message and a non-zero exit status.
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <exception>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "io/deck.hpp"
+#include "io/run.hpp"
+
+namespace {
+
+constexpr int exit_input_error = 1;  // bad deck, bad model, bad parameters
+constexpr int exit_run_error = 2;    // the solve itself failed
+
+std::map<std::string, std::string> parse_params(const std::vector<std::string>& defs) {
+  std::map<std::string, std::string> params;
+  for (const auto& d : defs) {
+    const auto eq = d.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw CLI::ValidationError("-D", "expected key=value, got '" + d + "'");
+    params[d.substr(0, eq)] = d.substr(eq + 1);
+  }
+  return params;
+}
+
+nmmkit::Logger make_logger(std::shared_ptr<spdlog::logger> logger) {
+  return [logger](nmmkit::LogLevel level, const std::string& message) {
+    switch (level) {
+      case nmmkit::LogLevel::Debug: logger->debug(message); break;
+      case nmmkit::LogLevel::Info: logger->info(message); break;
+      case nmmkit::LogLevel::Warn: logger->warn(message); break;
+    }
+  };
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"nmmkit: coupled NMM / particle NMM for dynamic rock fracturing"};
+  app.set_version_flag("--version", std::string("nmmkit ") + nmmkit::io::version());
+  app.require_subcommand(1);
+
+  nmmkit::io::RunOptions options;
+  std::vector<std::string> defines;
+  bool verbose = false;
+
+  auto* run = app.add_subcommand("run", "run a deck and write its outputs");
+  run->add_option("deck", options.deck_path, "the Lua deck")->required()->check(CLI::ExistingFile);
+  run->add_option("--out", options.out_dir, "output folder (default out/<deck name>)");
+  run->add_option("-D", defines, "deck parameter key=value, read in the deck as param.key");
+  run->add_flag("-v,--verbose", verbose, "debug log lines");
+
+  auto* check = app.add_subcommand("check", "read the deck and build the model; solve nothing");
+  check->add_option("deck", options.deck_path, "the Lua deck")->required()->check(CLI::ExistingFile);
+  check->add_option("-D", defines, "deck parameter key=value");
+
+  CLI11_PARSE(app, argc, argv);
+
+  auto logger = spdlog::stdout_color_mt("nmmkit");
+  logger->set_pattern("[%6o ms] %^%l%$ %v");
+  logger->set_level(verbose ? spdlog::level::debug : spdlog::level::info);
+  spdlog::set_pattern("[%6o ms] %^%l%$ %v");
+
+  try {
+    options.params = parse_params(defines);
+    options.check_only = check->parsed();
+    const auto summary = nmmkit::io::run(options, make_logger(logger));
+    if (options.check_only)
+      std::cout << "ok: " << summary.n_covers << " covers, " << summary.n_elements << " elements, "
+                << summary.n_dofs << " dofs\n";
+    return 0;
+  } catch (const nmmkit::io::DeckError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return exit_input_error;
+  } catch (const CLI::Error& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return exit_run_error;
+  }
+}

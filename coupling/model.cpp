@@ -1,0 +1,243 @@
+#include "coupling/model.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+#include "geometry/error.hpp"
+#include "geometry/polygon.hpp"
+#include "nmm/elasticity.hpp"
+
+namespace nmmkit::coupling {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string fmt_point(const Vec2& p) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%g, %g)", p.x(), p.y());
+  return buf;
+}
+
+/// Answers range.group(name) for a site by evaluating the group's own range there.
+class GroupResolver {
+ public:
+  explicit GroupResolver(const Scene& scene) : scene_(scene) {}
+  Range::GroupTest at(const Vec2& p) const {
+    return [this, p](const std::string& name) { return contains(name, p, 0); };
+  }
+
+ private:
+  const Scene& scene_;
+  bool contains(const std::string& name, const Vec2& p, int depth) const {
+    for (const auto& g : scene_.groups) {
+      if (g.name != name) continue;
+      if (depth > 32) throw InputError("group '" + name + "' refers to itself", g.line);
+      return g.range.contains(p, [&](const std::string& n) { return contains(n, p, depth + 1); });
+    }
+    return false;  // the deck checked that every group referred to exists
+  }
+};
+
+void require_kind(const Range& r, Range::Kind kind, const std::string& what, int line) {
+  if (r.kind() == kind) return;
+  if (kind == Range::Kind::Boundary)
+    throw InputError(what + " needs a boundary range, e.g. range.boundary(\"left\")", line);
+  throw InputError(what + " needs an area range (range.box, range.circle, range.all, ...), not a boundary range",
+                   line);
+}
+
+/// Boundary pieces (outer edges and holes) that a boundary range selects.
+std::vector<BoundaryPiece> select_pieces(const Model& m, const GroupResolver& groups, const Range& range,
+                                         const std::string& what, int line) {
+  require_kind(range, Range::Kind::Boundary, what, line);
+  std::vector<BoundaryPiece> pieces;
+  for (Id e = 0; e < m.n_elements(); ++e)
+    for (const auto& s : m.cut.elements[e].boundary) {
+      const Vec2 mid = 0.5 * (s.a + s.b);
+      if (range.selects_segment(m.cut.curves[s.curve].name, mid, groups.at(mid))) pieces.push_back({e, s.a, s.b});
+    }
+  if (pieces.empty())
+    throw InputError(what + " selects no boundary segment: check the boundary names and any range it is "
+                            "intersected with",
+                     line);
+  return pieces;
+}
+
+void check_material(const Material& mat) {
+  if (!(mat.E > 0)) throw InputError("material '" + mat.name + "': E must be > 0", mat.line);
+  if (!(mat.nu > -1 && mat.nu < 0.5))
+    throw InputError("material '" + mat.name + "': nu must satisfy -1 < nu < 0.5", mat.line);
+}
+
+}  // namespace
+
+Vec2 Model::element_centroid(Id e) const { return space->moments(e).centroid(); }
+
+geometry::SizeField cover_size_field(const Scene& scene) {
+  constexpr double grading = 0.3;  // m of size per m of distance
+  const double base = scene.cover.size;
+  struct Rule {
+    Range range;
+    double size;
+  };
+  std::vector<Rule> rules;
+  for (const auto& r : scene.cover.refine) {
+    try {
+      (void)r.range.distance(Vec2(0, 0));
+    } catch (const std::invalid_argument&) {
+      throw InputError("cover.mesh refine: this range has no distance (range.fn or range.group); use box, "
+                       "circle, annulus, polygon or halfplane",
+                       r.line);
+    }
+    rules.push_back({r.range, r.size});
+  }
+  return [base, rules](const Vec2& x) {
+    double h = base;
+    for (const auto& r : rules) h = std::min(h, r.size + grading * r.range.distance(x));
+    return h;
+  };
+}
+
+Model build_model(const Scene& scene, const Logger& log) {
+  Model m;
+  m.scene = &scene;
+  auto t0 = Clock::now();
+  if (scene.cover.size <= 0) throw InputError("the deck defines no cover: add cover.mesh{ size = ... }", 0);
+  if (scene.thickness <= 0) throw InputError("thickness must be > 0", scene.model_line);
+  m.domain = geometry::validate_domain(scene.domain);
+  for (const auto& [name, mat] : scene.materials) check_material(mat);
+  m.times.validate = seconds_since(t0);
+
+  t0 = Clock::now();
+  geometry::TriangleMesh mesh = geometry::mesh_polygon(m.domain.outer, cover_size_field(scene));
+  m.times.mesh = seconds_since(t0);
+  if (log) log(LogLevel::Info, "cover mesh: " + std::to_string(mesh.nodes.size()) + " nodes, " +
+                                   std::to_string(mesh.triangles.size()) + " triangles");
+
+  t0 = Clock::now();
+  m.cut = geometry::cut(m.domain, std::move(mesh));
+  m.times.cut = seconds_since(t0);
+  if (m.cut.elements.empty()) throw InputError("the domain has no element: is the cover size far too large?", 0);
+
+  t0 = Clock::now();
+  m.space = std::make_unique<nmm::CoverSpace>(m.cut);
+  m.locator = std::make_unique<geometry::PointLocator>(m.cut);
+  m.times.cover_space = seconds_since(t0);
+
+  t0 = Clock::now();
+  const GroupResolver groups(scene);
+  const Id ne = m.n_elements();
+
+  // Materials: the last material.assign whose range holds the element centroid wins.
+  for (const auto& a : scene.material_assigns) require_kind(a.range, Range::Kind::Area, "material.assign", a.line);
+  m.element_material.assign(ne, nullptr);
+  m.element_D.resize(ne);
+  m.element_method.assign(ne, 0);
+  m.element_body_force.assign(ne, Eigen::Vector3d::Zero());
+  m.stress.assign(ne, Eigen::Vector3d::Zero());
+  std::vector<bool> used(scene.material_assigns.size(), false);
+  for (Id e = 0; e < ne; ++e) {
+    const Vec2 c = m.element_centroid(e);
+    const auto in_group = groups.at(c);
+    for (size_t i = 0; i < scene.material_assigns.size(); ++i) {
+      const auto& a = scene.material_assigns[i];
+      if (a.range.contains(c, in_group)) {
+        m.element_material[e] = &scene.materials.at(a.material);
+        used[i] = true;
+      }
+    }
+    if (!m.element_material[e])
+      throw InputError("the element at " + fmt_point(c) +
+                           " has no material: cover it with material.assign(range.all(), \"name\") or another range",
+                       scene.material_assigns.empty() ? 0 : scene.material_assigns.back().line);
+    const Material& mat = *m.element_material[e];
+    m.element_D[e] = nmm::elasticity_matrix(mat.E, mat.nu, scene.plane);
+    const Vec2 g = mat.rho * scene.gravity;
+    m.element_body_force[e] = Eigen::Vector3d(g.x(), g.y(), 0);
+  }
+  for (size_t i = 0; i < used.size(); ++i)
+    if (!used[i] && log)
+      log(LogLevel::Warn, "material.assign at line " + std::to_string(scene.material_assigns[i].line) +
+                              " selects no element");
+
+  for (const auto& z : scene.zone_methods)
+    if (z.method != "nmm")
+      throw InputError("zone.method '" + z.method + "' is not available in this version (only \"nmm\")", z.line);
+
+  // Initial stress: the last stress.initial whose range holds the centroid wins.
+  for (const auto& s : scene.initial_stresses) {
+    require_kind(s.range, Range::Kind::Area, "stress.initial", s.line);
+    for (Id e = 0; e < ne; ++e) {
+      const Vec2 c = m.element_centroid(e);
+      if (s.range.contains(c, groups.at(c))) m.stress[e] = Eigen::Vector3d(s.sxx, s.syy, s.sxy);
+    }
+  }
+
+  // Fixities and prescribed displacements: penalty springs k = factor · E / h (Pa/m).
+  auto add_penalty = [&](const Range& range, bool x, bool y, std::optional<Value> ux, std::optional<Value> uy,
+                         const std::string& what, int line) {
+    PenaltyCondition p;
+    p.pieces = select_pieces(m, groups, range, what, line);
+    for (const auto& piece : p.pieces)
+      p.stiffness.push_back(scene.penalty_factor * m.element_material[piece.element]->E /
+                            m.space->size(piece.element));
+    p.x = x;
+    p.y = y;
+    p.ux = std::move(ux);
+    p.uy = std::move(uy);
+    p.line = line;
+    m.penalties.push_back(std::move(p));
+  };
+  for (const auto& f : scene.fixes) add_penalty(f.range, f.x, f.y, std::nullopt, std::nullopt, "bc.fix", f.line);
+  for (const auto& d : scene.displacements)
+    add_penalty(d.range, d.x.has_value(), d.y.has_value(), d.x, d.y, "bc.displacement", d.line);
+
+  for (const auto& t : scene.tractions)
+    m.loads.push_back({LoadCondition::Kind::Traction, select_pieces(m, groups, t.range, "bc.traction", t.line),
+                       {t.tx, t.ty, Value()}, t.line});
+  for (const auto& s : scene.boundary_stresses)
+    m.loads.push_back({LoadCondition::Kind::Stress, select_pieces(m, groups, s.range, "bc.stress", s.line),
+                       {s.sxx, s.syy, s.sxy}, s.line});
+  for (const auto& p : scene.pressures)
+    m.loads.push_back({LoadCondition::Kind::Pressure, select_pieces(m, groups, p.range, "bc.pressure", p.line),
+                       {p.p, Value(), Value()}, p.line});
+  for (const auto& b : scene.body_forces) {
+    require_kind(b.range, Range::Kind::Area, "load.body", b.line);
+    auto& elements = m.body_force_elements.emplace_back();
+    for (Id e = 0; e < ne; ++e) {
+      const Vec2 c = m.element_centroid(e);
+      if (b.range.contains(c, groups.at(c))) elements.push_back(e);
+    }
+  }
+  for (const auto& v : scene.viscous)
+    throw InputError("bc.viscous needs a dynamic stage, which this version does not run yet", v.line);
+  for (const auto& j : m.domain.joints)
+    if (!j.material.empty() && log)
+      log(LogLevel::Warn, "joint '" + j.name + "' (line " + std::to_string(j.line) +
+                              "): interface springs are not modelled yet; its faces are traction-free");
+
+  for (const auto& h : scene.histories) {
+    HistoryProbe probe{h.name, h.quantity, Vec2(0, 0), -1};
+    if (h.point) {
+      probe.point = *h.point;
+      probe.element = m.locator->locate(*h.point);
+      if (probe.element < 0)
+        throw InputError("history '" + h.name + "': the point " + fmt_point(*h.point) +
+                             " is outside the domain (or in a hole); move it into the rock",
+                         h.line);
+    }
+    m.probes.push_back(std::move(probe));
+  }
+
+  m.displacement = Eigen::VectorXd::Zero(m.n_dofs());
+  m.locked_penalty_force = Eigen::VectorXd::Zero(m.n_dofs());
+  m.times.setup = seconds_since(t0);
+  return m;
+}
+
+}  // namespace nmmkit::coupling

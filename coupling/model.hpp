@@ -1,0 +1,84 @@
+#pragma once
+// The model built from a scene: geometry cut into covers and elements, materials,
+// the boundary pieces each condition acts on, and the state (displacement, stress).
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "coupling/log.hpp"
+#include "coupling/scene.hpp"
+#include "geometry/cut.hpp"
+#include "geometry/point_locator.hpp"
+#include "nmm/cover_space.hpp"
+
+namespace nmmkit::coupling {
+
+/// One boundary piece a condition acts on.
+struct BoundaryPiece {
+  Id element;
+  Vec2 a, b;  // material on the left of a -> b
+};
+
+struct PenaltyCondition {  // bc.fix and bc.displacement
+  std::vector<BoundaryPiece> pieces;
+  std::vector<double> stiffness;  // Pa/m per piece: penalty_factor · E / h
+  bool x = false, y = false;
+  std::optional<Value> ux, uy;  // prescribed (m); unset = 0
+  int line = 0;
+};
+
+struct LoadCondition {  // bc.traction, bc.stress, bc.pressure
+  enum class Kind { Traction, Stress, Pressure } kind;
+  std::vector<BoundaryPiece> pieces;
+  std::array<Value, 3> values;  // traction: tx, ty; stress: sxx, syy, sxy; pressure: p
+  int line = 0;
+};
+
+struct HistoryProbe {
+  std::string name, quantity;
+  Vec2 point{0, 0};
+  Id element = -1;  // for point quantities
+};
+
+struct PhaseTimes {
+  double validate = 0, mesh = 0, cut = 0, cover_space = 0, setup = 0;
+};
+
+struct Model {
+  const Scene* scene = nullptr;
+  geometry::DomainSpec domain;  // validated
+  geometry::CutResult cut;
+  std::unique_ptr<nmm::CoverSpace> space;
+  std::unique_ptr<geometry::PointLocator> locator;
+
+  std::vector<const Material*> element_material;
+  std::vector<Eigen::Matrix3d> element_D;  // σ = D ε, Pa
+  std::vector<Id> element_method;          // 0 = NMM
+  std::vector<Eigen::Vector3d> element_body_force;  // N/m³ constant part (gravity)
+
+  std::vector<std::vector<Id>> body_force_elements;  // per scene.body_forces entry
+  std::vector<PenaltyCondition> penalties;
+  std::vector<LoadCondition> loads;
+  std::vector<HistoryProbe> probes;
+  PhaseTimes times;
+
+  // State. Stress is total (initial + increments), Pa, Voigt (xx, yy, xy).
+  Eigen::VectorXd displacement;
+  std::vector<Eigen::Vector3d> stress;
+  Eigen::VectorXd locked_penalty_force;  // spring forces kept over reset_displacement
+  double time = 0;
+
+  Id n_dofs() const { return space->n_dofs(); }
+  Id n_elements() const { return static_cast<Id>(cut.elements.size()); }
+  Vec2 element_centroid(Id e) const;
+};
+
+/// Builds the model. Throws InputError naming the deck line of the offending item.
+Model build_model(const Scene& scene, const Logger& log);
+
+/// The cover size field of the scene: h(x) = min(size, min_r(size_r + g·d_r(x))) with
+/// the grading g = 0.3 (a size grows by at most 0.3 m per metre away from a refinement).
+geometry::SizeField cover_size_field(const Scene& scene);
+
+}  // namespace nmmkit::coupling

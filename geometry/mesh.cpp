@@ -1,0 +1,178 @@
+#include "geometry/mesh.hpp"
+
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_mesh_face_base_2.h>
+#include <CGAL/Delaunay_mesh_vertex_base_2.h>
+#include <CGAL/Delaunay_mesher_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <sstream>
+
+#include "geometry/error.hpp"
+#include "geometry/polygon.hpp"
+
+namespace nmmkit::geometry {
+namespace {
+
+// Exact predicates keep the triangulation valid; Steiner points need no exactness.
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<Id, K,
+                                                       CGAL::Delaunay_mesh_vertex_base_2<K>>;
+using Fb = CGAL::Delaunay_mesh_face_base_2<K>;
+using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds>;
+
+// Refinement criteria for CGAL's Delaunay mesher (the model of DelaunayMeshCriteria_2,
+// written after Delaunay_mesh_size_criteria_2 but with a size field). A face is
+//   imperatively bad when its longest edge ℓ exceeds h(centroid): ℓ² / h² > 1;
+//   bad when its smallest angle θ is too small: sin²θ < B (B = 0.125: θ ≈ 20.7°),
+// with sin²θ = (2A)² / (ℓ₁² ℓ₂²), A the area and ℓ₁ ≥ ℓ₂ the two longest edges (the
+// smallest angle lies between them).
+class SizeFieldCriteria {
+ public:
+  static constexpr double kShapeBound = 0.125;
+
+  struct Quality {
+    double squared_sine = 1;  // sin² of the smallest angle
+    double size_ratio = 0;    // ℓ² / h(centroid)²
+    // CGAL refines the smallest Quality first: oversized faces, largest first, then
+    // the worst-shaped faces.
+    bool operator<(const Quality& q) const {
+      const bool big = size_ratio > 1, q_big = q.size_ratio > 1;
+      if (big != q_big) return big;
+      if (big) return size_ratio > q.size_ratio;
+      return squared_sine < q.squared_sine;
+    }
+  };
+
+  class Is_bad {
+   public:
+    explicit Is_bad(const SizeField* h) : h_(h) {}
+
+    CGAL::Mesh_2::Face_badness operator()(const Quality q) const {
+      if (q.size_ratio > 1) return CGAL::Mesh_2::IMPERATIVELY_BAD;
+      if (q.squared_sine < kShapeBound) return CGAL::Mesh_2::BAD;
+      return CGAL::Mesh_2::NOT_BAD;
+    }
+
+    CGAL::Mesh_2::Face_badness operator()(const CDT::Face_handle& fh, Quality& q) const {
+      const K::Point_2& a = fh->vertex(0)->point();
+      const K::Point_2& b = fh->vertex(1)->point();
+      const K::Point_2& c = fh->vertex(2)->point();
+      double l2[3] = {CGAL::squared_distance(b, c), CGAL::squared_distance(c, a),
+                      CGAL::squared_distance(a, b)};
+      std::sort(l2, l2 + 3);
+      const Vec2 centroid((a.x() + b.x() + c.x()) / 3, (a.y() + b.y() + c.y()) / 3);
+      const double h = (*h_)(centroid);
+      if (!(h > 0) || !std::isfinite(h)) {
+        std::ostringstream s;
+        s << "mesh size must be positive and finite, but h(" << centroid.x() << ", "
+          << centroid.y() << ") = " << h << "; fix the size field";
+        throw InputError(s.str());
+      }
+      const double twice_area = CGAL::area(a, b, c) * 2;
+      q.size_ratio = l2[2] / (h * h);
+      q.squared_sine = twice_area * twice_area / (l2[2] * l2[1]);
+      return (*this)(q);
+    }
+
+   private:
+    const SizeField* h_;
+  };
+
+  explicit SizeFieldCriteria(const SizeField& h) : h_(&h) {}
+  Is_bad is_bad_object() const { return Is_bad(h_); }
+
+ private:
+  const SizeField* h_;
+};
+
+bool is_boundary_edge(const CDT& cdt, CDT::Face_handle f, int opposite_vertex) {
+  const CDT::Face_handle other = f->neighbor(opposite_vertex);
+  return cdt.is_infinite(other) || !other->is_in_domain();
+}
+
+}  // namespace
+
+TriangleMesh mesh_polygon(const Polygon& outer, const SizeField& h) {
+  const std::size_t n_outer = outer.size();
+  if (n_outer < 3 || signed_area(outer) <= 0) {
+    throw InputError("mesh_polygon needs a counter-clockwise polygon with at least 3 "
+                     "vertices; validate the domain first");
+  }
+
+  CDT cdt;
+  std::vector<CDT::Vertex_handle> corner(n_outer);
+  CDT::Face_handle hint;
+  for (std::size_t i = 0; i < n_outer; ++i) {
+    corner[i] = cdt.insert(K::Point_2(outer[i].x(), outer[i].y()), hint);
+    hint = corner[i]->face();  // consecutive corners are close: walk from the last one
+  }
+  for (std::size_t i = 0; i < n_outer; ++i) {
+    cdt.insert_constraint(corner[i], corner[(i + 1) % n_outer]);
+  }
+  // Without seeds the mesher marks the faces inside the constraints as in_domain().
+  CGAL::refine_Delaunay_mesh_2(cdt, SizeFieldCriteria(h));
+
+  // Number the vertices used by inside faces, in the triangulation's (deterministic)
+  // storage order.
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) v->info() = -1;
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (!f->is_in_domain()) continue;
+    for (int k = 0; k < 3; ++k) f->vertex(k)->info() = 0;
+  }
+  TriangleMesh mesh;
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
+    if (v->info() < 0) continue;
+    v->info() = static_cast<Id>(mesh.nodes.size());
+    mesh.nodes.emplace_back(v->point().x(), v->point().y());
+  }
+
+  // Triangles (CGAL faces are counter-clockwise). Local edge k runs node k -> k+1, the
+  // edge opposite CGAL vertex k+2. A boundary edge has the inside to its left, so
+  // boundary_next maps its start node to its end node along the outer boundary.
+  std::vector<Id> boundary_next(mesh.nodes.size(), -1);
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (!f->is_in_domain()) continue;
+    const std::array<Id, 3> tri{f->vertex(0)->info(), f->vertex(1)->info(),
+                                f->vertex(2)->info()};
+    std::array<Id, 3> on_boundary{-1, -1, -1};
+    for (int k = 0; k < 3; ++k) {
+      if (!is_boundary_edge(cdt, f, (k + 2) % 3)) continue;
+      boundary_next[tri[k]] = tri[(k + 1) % 3];
+      on_boundary[k] = 0;  // outer-edge index filled in below
+    }
+    mesh.triangles.push_back(tri);
+    mesh.outer_edge.push_back(on_boundary);
+  }
+
+  // Walk the boundary from corner 0 counter-clockwise. Every boundary node between
+  // corner e and corner e+1 starts a piece of outer edge e. This is exact and O(n):
+  // Steiner points need not lie exactly on their edge's line.
+  std::vector<Id> edge_from(mesh.nodes.size(), -1);
+  const Id start = corner[0]->info();
+  Id node = start;
+  std::size_t edge = 0;
+  for (std::size_t steps = 0; steps < mesh.nodes.size(); ++steps) {
+    edge_from[node] = static_cast<Id>(edge);
+    node = boundary_next[node];
+    if (node < 0) break;
+    if (edge + 1 < n_outer && node == corner[edge + 1]->info()) ++edge;
+    if (node == start) break;
+  }
+  if (node != start || edge + 1 != n_outer) {
+    throw std::logic_error("mesh_polygon: the mesh boundary does not follow the polygon");
+  }
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      if (mesh.outer_edge[t][k] >= 0) mesh.outer_edge[t][k] = edge_from[mesh.triangles[t][k]];
+    }
+  }
+  return mesh;
+}
+
+}  // namespace nmmkit::geometry

@@ -1,0 +1,36 @@
+#pragma once
+// The Lua deck (docs/deck.md, the user's reference): runs a deck script in a sandbox and
+// records what it describes as a coupling::Scene. Lua itself stays inside io/deck*.cpp.
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "coupling/log.hpp"
+#include "coupling/scene.hpp"
+
+namespace nmmkit::io {
+
+/// Any error in a deck. The message already reads "file:line: text" (several such lines
+/// when the end-of-deck checks find several problems).
+class DeckError : public std::runtime_error {
+ public:
+  using runtime_error::runtime_error;
+};
+
+/// Runs the deck in a Lua 5.4 sandbox (base, math, string, table; no io/os/require/
+/// dofile/loadfile; `load` only of text) and records the scene.
+/// `params` become the global table `param` (values that parse fully as numbers become
+/// numbers). print() goes to `log` at Info; warnings (e.g. a load defined after
+/// model.solve) go to `log` at Warn.
+/// Throws DeckError on any error. Lua functions kept in the scene (Value, Range::fn) hold
+/// a shared_ptr to the Lua state, so they stay valid after this returns; an error raised
+/// inside them at evaluation time throws DeckError with the deck line. Calls into them
+/// are serialised by a mutex (a Lua state is single-threaded).
+coupling::Scene load_deck(const std::string& path, const std::map<std::string, std::string>& params,
+                          const Logger& log);
+
+/// Every deck function name exposed, as "table.function" (e.g. "geom.domain", "range.box").
+std::vector<std::string> deck_function_names();
+
+}  // namespace nmmkit::io

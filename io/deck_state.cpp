@@ -1,0 +1,133 @@
+#include "io/deck_state.hpp"
+
+#include <lua.hpp>
+
+#include <cmath>
+#include <utility>
+
+#include "io/deck.hpp"
+
+namespace nmmkit::io::detail {
+
+namespace {
+const char kStateKey = 0;  // its address keys the LuaState* in the registry
+}
+
+LuaState::LuaState(std::string path, Logger log)
+    : L_(luaL_newstate(), lua_close), path_(std::move(path)), log_(std::move(log)) {
+  if (!L_) throw DeckError(path_ + ": cannot create a Lua state (out of memory)");
+  lua_pushlightuserdata(L(), this);
+  lua_rawsetp(L(), LUA_REGISTRYINDEX, &kStateKey);
+  // Learn how Lua abbreviates this chunk name: compile an empty chunk under it.
+  const std::string chunk = "@" + path_;
+  if (luaL_loadbuffer(L(), "", 0, chunk.c_str()) == LUA_OK) {
+    lua_Debug ar;
+    lua_getinfo(L(), ">S", &ar);  // pops the function
+    short_src_ = ar.short_src;
+  } else {
+    lua_pop(L(), 1);
+    short_src_ = path_;
+  }
+}
+
+LuaState::~LuaState() = default;
+
+LuaState& LuaState::of(lua_State* L) {
+  lua_rawgetp(L, LUA_REGISTRYINDEX, &kStateKey);
+  auto* s = static_cast<LuaState*>(lua_touserdata(L, -1));
+  lua_pop(L, 1);
+  return *s;
+}
+
+std::string LuaState::full_message(std::string message) const {
+  const std::string cut = short_src_ + ":";
+  if (short_src_ != path_ && message.compare(0, cut.size(), cut) == 0)
+    message.replace(0, short_src_.size(), path_);
+  return message;
+}
+
+int LuaState::current_line(int level) const {
+  const std::string chunk = "@" + path_;
+  int any_lua_line = 0;
+  lua_Debug ar;
+  for (; lua_getstack(L(), level, &ar); ++level) {
+    lua_getinfo(L(), "Sl", &ar);
+    if (ar.currentline <= 0) continue;  // a C function
+    if (chunk == ar.source) return ar.currentline;
+    if (!any_lua_line) any_lua_line = ar.currentline;
+  }
+  return any_lua_line;
+}
+
+int message_handler(lua_State* L) {
+  if (lua_type(L, 1) == LUA_TSTRING) return 1;
+  if (luaL_callmeta(L, 1, "__tostring") && lua_type(L, -1) == LUA_TSTRING) return 1;
+  const LuaState& state = LuaState::of(L);
+  lua_pushfstring(L, "%s:%d: error(...) was given a %s value instead of a message",
+                  state.path().c_str(), state.current_line(1), luaL_typename(L, 1));
+  return 1;
+}
+
+LuaFunction::LuaFunction(std::shared_ptr<LuaState> state, int index) : state_(std::move(state)) {
+  lua_State* L = state_->L();
+  lua_Debug ar;
+  lua_pushvalue(L, index);
+  lua_getinfo(L, ">Su", &ar);  // pops the copy
+  line_defined_ = ar.linedefined;
+  nparams_ = ar.nparams;
+  lua_pushvalue(L, index);
+  ref_ = luaL_ref(L, LUA_REGISTRYINDEX);
+}
+
+LuaFunction::~LuaFunction() {
+  std::lock_guard<std::mutex> lock(state_->mutex());
+  luaL_unref(state_->L(), LUA_REGISTRYINDEX, ref_);
+}
+
+void LuaFunction::call(std::initializer_list<double> args, int nresults, int& base) const {
+  lua_State* L = state_->L();
+  base = lua_gettop(L);
+  lua_pushcfunction(L, message_handler);
+  lua_rawgeti(L, LUA_REGISTRYINDEX, ref_);
+  for (double a : args) lua_pushnumber(L, a);
+  if (lua_pcall(L, static_cast<int>(args.size()), nresults, base + 1) != LUA_OK) {
+    std::string message = lua_tostring(L, -1);
+    lua_settop(L, base);
+    throw DeckError(state_->full_message(std::move(message)));
+  }
+}
+
+void LuaFunction::bad_result(int base, const char* expected, int which) const {
+  lua_State* L = state_->L();
+  const std::string got = luaL_typename(L, base + 1 + which);
+  lua_settop(L, base);
+  throw DeckError(state_->where(line_defined_) + "the function defined here must return " +
+                  expected + (which > 1 ? " as result " + std::to_string(which) : "") +
+                  ", but returned " + (got == "number" ? "a non-finite number" : got));
+}
+
+double LuaFunction::number(std::initializer_list<double> args, int which) const {
+  std::lock_guard<std::mutex> lock(state_->mutex());
+  lua_State* L = state_->L();
+  int base = 0;
+  call(args, which, base);
+  const int at = base + 1 + which;  // base + handler + results 1..which
+  if (lua_type(L, at) != LUA_TNUMBER || !std::isfinite(lua_tonumber(L, at)))
+    bad_result(base, "a number", which);
+  const double v = lua_tonumber(L, at);
+  lua_settop(L, base);
+  return v;
+}
+
+bool LuaFunction::boolean(std::initializer_list<double> args) const {
+  std::lock_guard<std::mutex> lock(state_->mutex());
+  lua_State* L = state_->L();
+  int base = 0;
+  call(args, 1, base);
+  if (lua_type(L, base + 2) != LUA_TBOOLEAN) bad_result(base, "true or false", 1);
+  const bool v = lua_toboolean(L, base + 2);
+  lua_settop(L, base);
+  return v;
+}
+
+}  // namespace nmmkit::io::detail

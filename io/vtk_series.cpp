@@ -1,0 +1,260 @@
+#include "io/vtk_series.hpp"
+
+#include <fmt/format.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkCellType.h>
+#include <vtkCommand.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkIdTypeArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkTypeInt32Array.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridWriter.h>
+
+#include <array>
+#include <stdexcept>
+#include <string_view>
+#include <system_error>
+#include <utility>
+
+#include "io/atomic_file.hpp"
+
+namespace nmmkit::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* part_name(VtkSeries::Part part) {
+  switch (part) {
+    case VtkSeries::Part::elements: return "elements";
+    case VtkSeries::Part::particles: return "particles";
+    case VtkSeries::Part::cracks: return "cracks";
+  }
+  return "unknown";
+}
+
+void check_frame(const ElementFrame& f) {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("ElementFrame: " + what); };
+  const std::size_t np = f.points.size();
+  const std::size_t nc = f.cell_offsets.empty() ? 0 : f.cell_offsets.size() - 1;
+  if (f.displacement.size() != np || f.velocity.size() != np)
+    fail(fmt::format("{} points but {} displacements and {} velocities", np,
+                     f.displacement.size(), f.velocity.size()));
+  if (f.cell_offsets.empty() ? np != 0
+                             : f.cell_offsets.front() != 0 ||
+                                   static_cast<std::size_t>(f.cell_offsets.back()) != np)
+    fail(fmt::format("cell_offsets must run from 0 to the number of points ({})", np));
+  for (std::size_t c = 0; c < nc; ++c)
+    if (f.cell_offsets[c + 1] - f.cell_offsets[c] < 3)
+      fail(fmt::format("cell {} has {} points, a polygon needs 3", c,
+                       f.cell_offsets[c + 1] - f.cell_offsets[c]));
+  if (f.stress.size() != nc || f.element_id.size() != nc || f.block_id.size() != nc ||
+      f.method.size() != nc || f.cover_ids.size() != nc)
+    fail(fmt::format("{} cells but per-cell arrays of sizes stress {}, element_id {}, "
+                     "block_id {}, method {}, cover_ids {}",
+                     nc, f.stress.size(), f.element_id.size(), f.block_id.size(),
+                     f.method.size(), f.cover_ids.size()));
+}
+
+// 2D vectors as 3-component arrays: ParaView's Warp By Vector and glyphs expect 3.
+vtkNew<vtkDoubleArray> vectors(const char* name, const std::vector<Vec2>& v) {
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->SetNumberOfComponents(3);
+  a->SetNumberOfTuples(static_cast<vtkIdType>(v.size()));
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const double t[3] = {v[i].x(), v[i].y(), 0.0};
+    a->SetTypedTuple(static_cast<vtkIdType>(i), t);
+  }
+  return a;
+}
+
+// Symmetric tensors in ParaView's 6-component order XX YY ZZ XY YZ XZ; a 2D model has
+// no out-of-plane shear.
+vtkNew<vtkDoubleArray> stresses(const std::vector<std::array<double, 4>>& s) {
+  static const char* const names[6] = {"XX", "YY", "ZZ", "XY", "YZ", "XZ"};
+  vtkNew<vtkDoubleArray> a;
+  a->SetName("stress");
+  a->SetNumberOfComponents(6);
+  for (int k = 0; k < 6; ++k) a->SetComponentName(k, names[k]);
+  a->SetNumberOfTuples(static_cast<vtkIdType>(s.size()));
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double t[6] = {s[i][0], s[i][1], s[i][2], s[i][3], 0.0, 0.0};
+    a->SetTypedTuple(static_cast<vtkIdType>(i), t);
+  }
+  return a;
+}
+
+template <std::size_t N>
+vtkNew<vtkTypeInt32Array> ids(const char* name, const std::vector<std::array<Id, N>>& v) {
+  vtkNew<vtkTypeInt32Array> a;
+  a->SetName(name);
+  a->SetNumberOfComponents(static_cast<int>(N));
+  a->SetNumberOfTuples(static_cast<vtkIdType>(v.size()));
+  for (std::size_t i = 0; i < v.size(); ++i)
+    a->SetTypedTuple(static_cast<vtkIdType>(i), v[i].data());
+  return a;
+}
+
+vtkNew<vtkTypeInt32Array> ids(const char* name, const std::vector<Id>& v) {
+  vtkNew<vtkTypeInt32Array> a;
+  a->SetName(name);
+  a->SetNumberOfValues(static_cast<vtkIdType>(v.size()));
+  for (std::size_t i = 0; i < v.size(); ++i) a->SetValue(static_cast<vtkIdType>(i), v[i]);
+  return a;
+}
+
+vtkNew<vtkUnstructuredGrid> element_grid(double time, const ElementFrame& f) {
+  const auto np = static_cast<vtkIdType>(f.points.size());
+  const auto nc = static_cast<vtkIdType>(f.cell_offsets.empty() ? 0 : f.cell_offsets.size() - 1);
+
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(np);
+  for (vtkIdType i = 0; i < np; ++i)
+    points->SetPoint(i, f.points[static_cast<std::size_t>(i)].x(),
+                     f.points[static_cast<std::size_t>(i)].y(), 0.0);
+
+  // Points are not shared between cells, so the connectivity is simply 0, 1, 2, ...
+  vtkNew<vtkIdTypeArray> offsets, connectivity;
+  offsets->SetNumberOfValues(nc + 1);
+  offsets->SetValue(0, 0);
+  for (vtkIdType c = 1; c <= nc; ++c) offsets->SetValue(c, f.cell_offsets[static_cast<std::size_t>(c)]);
+  connectivity->SetNumberOfValues(np);
+  for (vtkIdType i = 0; i < np; ++i) connectivity->SetValue(i, i);
+  vtkNew<vtkCellArray> cells;
+  cells->SetData(offsets, connectivity);
+
+  vtkNew<vtkUnstructuredGrid> grid;
+  grid->SetPoints(points);
+  grid->SetCells(VTK_POLYGON, cells);
+
+  grid->GetPointData()->AddArray(vectors("displacement", f.displacement));
+  grid->GetPointData()->AddArray(vectors("velocity", f.velocity));
+  vtkCellData* cd = grid->GetCellData();
+  cd->AddArray(stresses(f.stress));
+  cd->AddArray(ids("element_id", f.element_id));
+  cd->AddArray(ids("block_id", f.block_id));
+  cd->AddArray(ids("method", f.method));
+  cd->AddArray(ids("cover_ids", f.cover_ids));
+
+  // The time also inside the file, for when a single .vtu is opened without the .pvd.
+  vtkNew<vtkDoubleArray> t;
+  t->SetName("TimeValue");
+  t->InsertNextValue(time);
+  grid->GetFieldData()->AddArray(t);
+  return grid;
+}
+
+// Keeps VTK's error text for our exception instead of letting VTK print it: an observed
+// ErrorEvent is not shown by vtkOutputWindow, and library code does not print.
+class ErrorCatcher : public vtkCommand {
+ public:
+  static ErrorCatcher* New() { return new ErrorCatcher; }
+  void Execute(vtkObject*, unsigned long, void* data) override {
+    if (data != nullptr) message = static_cast<const char*>(data);
+  }
+  std::string message;
+};
+
+void write_vtu(const fs::path& path, const vtkNew<vtkUnstructuredGrid>& grid) {
+  const fs::path temp = temp_path_for(path);
+  vtkNew<ErrorCatcher> errors;
+  vtkNew<vtkXMLUnstructuredGridWriter> writer;
+  writer->AddObserver(vtkCommand::ErrorEvent, errors);
+  writer->SetInputData(grid);
+  writer->SetFileName(temp.c_str());
+  writer->SetDataModeToAppended();
+  writer->EncodeAppendedDataOff();   // raw bytes: base64 would add a third to the size
+  writer->SetCompressorTypeToZLib();
+  writer->SetHeaderTypeToUInt64();   // arrays beyond 4 GiB stay addressable
+  if (writer->Write() != 1) {
+    std::error_code ignored;
+    fs::remove(temp, ignored);
+    throw std::runtime_error(fmt::format("cannot write '{}': {}", path.string(),
+                                         errors->message.empty() ? "VTK writer failed"
+                                                                 : errors->message));
+  }
+  std::error_code ec;
+  fs::rename(temp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(temp, ignored);
+    throw std::runtime_error(fmt::format("cannot rename '{}' to '{}': {}", temp.string(),
+                                         path.string(), ec.message()));
+  }
+}
+
+std::string xml_attribute(std::string_view s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+VtkSeries::VtkSeries(fs::path vtk_dir, std::string name)
+    : dir_(std::move(vtk_dir)), name_(std::move(name)) {
+  if (name_.empty() || name_.find('/') != std::string::npos)
+    throw std::invalid_argument("VtkSeries: name must be a plain file name, got '" + name_ + "'");
+  fs::create_directories(dir_);
+  pvd_ = dir_ / (name_ + ".pvd");
+}
+
+void VtkSeries::write(double time, const ElementFrame& frame) {
+  check_frame(frame);
+  const std::size_t step = step_for(time, Part::elements);
+  std::string file = file_name(step, Part::elements);
+  write_vtu(dir_ / file, element_grid(time, frame));
+  record(step, time, Part::elements, std::move(file));
+}
+
+std::size_t VtkSeries::step_for(double time, Part part) const {
+  if (datasets_.empty()) return 0;
+  const std::size_t last = datasets_.back().step;
+  // Exact comparison on purpose: parts of one step are written with the same double.
+  if (datasets_.back().time != time) return last + 1;
+  for (auto it = datasets_.rbegin(); it != datasets_.rend() && it->step == last; ++it)
+    if (it->part == part) return last + 1;  // this part is already in the last step
+  return last;
+}
+
+std::string VtkSeries::file_name(std::size_t step, Part part) const {
+  return fmt::format("{}_{}_{}.{}", name_, part_name(part), step,
+                     part == Part::elements ? "vtu" : "vtp");
+}
+
+void VtkSeries::record(std::size_t step, double time, Part part, std::string file) {
+  datasets_.push_back({step, time, part, std::move(file)});
+  write_pvd();
+}
+
+void VtkSeries::write_pvd() const {
+  // Rewritten whole each time (a few hundred bytes per step): simpler than appending,
+  // and it is always a complete, well-formed document.
+  std::string xml =
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"Collection\" version=\"1.0\">\n"
+      "  <Collection>\n";
+  for (const DataSet& d : datasets_)
+    // "{}" is the shortest text that reads back as the same double.
+    xml += fmt::format("    <DataSet timestep=\"{}\" group=\"\" part=\"{}\" file=\"{}\"/>\n",
+                       d.time, static_cast<int>(d.part), xml_attribute(d.file));
+  xml += "  </Collection>\n</VTKFile>\n";
+  write_file_atomic(pvd_, xml);
+}
+
+}  // namespace nmmkit::io

@@ -1,0 +1,65 @@
+#pragma once
+// The VTK output of a run: one ParaView collection (<name>.pvd) listing, per output
+// step, the files of that step. Today a step holds the elements (<name>_elements_<k>.vtu,
+// polygons); particles and cracks (.vtp) join the same steps later as further parts.
+//
+// Every file is written to a temporary name and renamed, and the .pvd is rewritten
+// atomically after each file, so a run stopped at any moment leaves a series ParaView
+// can open: every listed file is complete. No VTK type appears in this header.
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "io/frame.hpp"
+
+namespace nmmkit::io {
+
+class VtkSeries {
+ public:
+  /// What one file of a step holds; its value is the `part` attribute in the .pvd,
+  /// which is how ParaView tells several files of one time step apart.
+  enum class Part : int { elements = 0, particles = 1, cracks = 2 };
+
+  /// Creates vtk_dir if needed. Nothing is written before the first write(); that one
+  /// replaces a <name>.pvd left by an earlier run.
+  VtkSeries(std::filesystem::path vtk_dir, std::string name);
+
+  /// Writes <vtk_dir>/<name>_elements_<k>.vtu (unstructured grid of polygons, binary
+  /// appended, zlib) and rewrites <name>.pvd to list it at `time`. k is the step index:
+  /// a write at the time of the last step that has no elements yet joins that step
+  /// (so particles written first at the same time share it), any other starts a new one.
+  /// Throws std::invalid_argument if the frame's arrays disagree in size,
+  /// std::runtime_error if a file cannot be written.
+  ///
+  /// Arrays: point data "displacement", "velocity" (3 components, z = 0); cell data
+  /// "stress" (6 components XX YY ZZ XY YZ XZ, YZ = XZ = 0), Int32 "element_id",
+  /// "block_id", "method", "cover_ids" (3 components); field data "TimeValue".
+  void write(double time, const ElementFrame& frame);
+  // Later: void write(double time, const ParticleFrame&) and CrackFrame, each writing
+  // <name>_<part>_<k>.vtp through step_for() / file_name() / record() like write() above.
+
+  const std::filesystem::path& pvd_path() const { return pvd_; }
+  /// Number of time steps listed so far.
+  std::size_t steps() const { return datasets_.empty() ? 0 : datasets_.back().step + 1; }
+
+ private:
+  struct DataSet {
+    std::size_t step;
+    double time;
+    Part part;
+    std::string file;  // relative to the .pvd's folder
+  };
+
+  std::size_t step_for(double time, Part part) const;
+  std::string file_name(std::size_t step, Part part) const;
+  /// Lists a completely written file and rewrites the .pvd.
+  void record(std::size_t step, double time, Part part, std::string file);
+  void write_pvd() const;
+
+  std::filesystem::path dir_, pvd_;
+  std::string name_;
+  std::vector<DataSet> datasets_;
+};
+
+}  // namespace nmmkit::io
