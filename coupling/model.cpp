@@ -51,16 +51,20 @@ void require_kind(const Range& r, Range::Kind kind, const std::string& what, int
                    line);
 }
 
-/// Boundary pieces (outer edges and holes) that a boundary range selects.
+/// Boundary pieces (outer edges, holes, joint faces) that a boundary range selects.
 std::vector<BoundaryPiece> select_pieces(const Model& m, const GroupResolver& groups, const Range& range,
                                          const std::string& what, int line) {
   require_kind(range, Range::Kind::Boundary, what, line);
   std::vector<BoundaryPiece> pieces;
-  for (Id e = 0; e < m.n_elements(); ++e)
-    for (const auto& s : m.cut.elements[e].boundary) {
-      const Vec2 mid = 0.5 * (s.a + s.b);
-      if (range.selects_segment(m.cut.curves[s.curve].name, mid, groups.at(mid))) pieces.push_back({e, s.a, s.b});
-    }
+  auto take = [&](Id e, const geometry::Segment& s) {
+    const Vec2 mid = 0.5 * (s.a + s.b);
+    if (range.selects_segment(m.cut.curves[s.curve].name, mid, groups.at(mid))) pieces.push_back({e, s.a, s.b});
+  };
+  // Outer edges, holes, and the faces of joints (a pressurised crack is loaded on both).
+  for (Id e = 0; e < m.n_elements(); ++e) {
+    for (const auto& s : m.cut.elements[e].boundary) take(e, s);
+    for (const auto& s : m.cut.elements[e].joint_faces) take(e, s);
+  }
   if (pieces.empty())
     throw InputError(what + " selects no boundary segment: check the boundary names and any range it is "
                             "intersected with",
@@ -103,8 +107,9 @@ geometry::SizeField cover_size_field(const Scene& scene) {
   };
 }
 
-Model build_model(const Scene& scene, const Logger& log) {
-  Model m;
+std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log) {
+  auto owner = std::make_unique<Model>();
+  Model& m = *owner;
   m.scene = &scene;
   auto t0 = Clock::now();
   if (scene.cover.size <= 0) throw InputError("the deck defines no cover: add cover.mesh{ size = ... }", 0);
@@ -237,7 +242,7 @@ Model build_model(const Scene& scene, const Logger& log) {
   m.displacement = Eigen::VectorXd::Zero(m.n_dofs());
   m.locked_penalty_force = Eigen::VectorXd::Zero(m.n_dofs());
   m.times.setup = seconds_since(t0);
-  return m;
+  return owner;
 }
 
 }  // namespace nmmkit::coupling

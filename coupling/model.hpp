@@ -46,6 +46,10 @@ struct PhaseTimes {
 };
 
 struct Model {
+  Model() = default;
+  Model(const Model&) = delete;
+  Model& operator=(const Model&) = delete;
+
   const Scene* scene = nullptr;
   geometry::DomainSpec domain;  // validated
   geometry::CutResult cut;
@@ -75,7 +79,8 @@ struct Model {
 };
 
 /// Builds the model. Throws InputError naming the deck line of the offending item.
-Model build_model(const Scene& scene, const Logger& log);
+/// On the heap because parts of it (the point locator) point into other parts.
+std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log);
 
 /// The cover size field of the scene: h(x) = min(size, min_r(size_r + g·d_r(x))) with
 /// the grading g = 0.3 (a size grows by at most 0.3 m per metre away from a refinement).

@@ -46,6 +46,23 @@ struct CoverSpec {
   int line = 0;
 };
 
+// Particle contact (PNMM): unset values take defaults from E and the particle size.
+struct ContactParams {
+  std::optional<double> kn, ks;  // Pa/m
+  double friction = 0;           // degrees
+  int max_open_close = 8;        // open-close iterations per step
+  int line = 0;                  // 0: contact.params was never called
+};
+
+// A rigid line wall; particles stay on the side its normal points to.
+struct Wall {
+  std::string name;
+  Vec2 point{0, 0}, normal{0, 1};  // normal is unit length
+  Vec2 velocity{0, 0};             // m/s
+  double friction = 0;             // degrees
+  int line = 0;
+};
+
 struct Fix { Range range; bool x = false, y = false; int line = 0; };
 struct PrescribedDisplacement {
   Range range;
@@ -99,6 +116,8 @@ struct Scene {
   std::map<std::string, JointMaterial> joint_materials;
   std::vector<Group> groups;
   std::vector<ZoneMethod> zone_methods;
+  ContactParams contact;
+  std::vector<Wall> walls;
 
   std::vector<Fix> fixes;
   std::vector<PrescribedDisplacement> displacements;

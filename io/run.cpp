@@ -72,13 +72,14 @@ RunSummary run(const RunOptions& options, const Logger& log) {
   const double deck_s = seconds_since(t0);
   info(fmt::format("deck '{}' read in {:.3f} s", options.deck_path, deck_s));
 
-  coupling::Model model;
+  std::unique_ptr<coupling::Model> owner;
   try {
     check_stages(scene);
-    model = coupling::build_model(scene, log);
+    owner = coupling::build_model(scene, log);
   } catch (const InputError& e) {
     throw located(options.deck_path, e);
   }
+  coupling::Model& model = *owner;
   const auto& t = model.times;
   info(fmt::format("model: {} covers, {} elements ({} cut triangles), {} blocks, {} dofs", model.cut.covers.size(),
                    model.n_elements(), model.cut.n_cut_triangles, model.cut.n_blocks, model.n_dofs()));

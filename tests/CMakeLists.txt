@@ -11,7 +11,13 @@ function(nmmkit_test name)
 endfunction()
 
 file(GLOB test_dirs CONFIGURE_DEPENDS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+# NMMKIT_TEST_DIRS (e.g. "geometry;nmm") limits the build to some test folders.
+set(NMMKIT_TEST_DIRS "" CACHE STRING "test folders to build (empty: all)")
 foreach(d ${test_dirs})
+  get_filename_component(dir_name ${d} NAME)
+  if(NMMKIT_TEST_DIRS AND NOT dir_name IN_LIST NMMKIT_TEST_DIRS)
+    continue()
+  endif()
   if(IS_DIRECTORY ${d} AND EXISTS ${d}/CMakeLists.txt)
     add_subdirectory(${d})
   endif()

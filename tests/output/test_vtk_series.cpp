@@ -72,8 +72,13 @@ TEST_F(VtkSeriesTest, VtuReadsBackWithEveryArray) {
   ASSERT_EQ(g->GetNumberOfCells(), 2);
   EXPECT_EQ(g->GetCellType(0), VTK_POLYGON);
   EXPECT_EQ(g->GetCellType(1), VTK_POLYGON);
-  EXPECT_EQ(g->GetCellSize(0), 3);
-  EXPECT_EQ(g->GetCellSize(1), 5);
+  for (vtkIdType c = 0; c < 2; ++c) {
+    vtkIdType n = 0;
+    const vtkIdType* ids = nullptr;
+    g->GetCellPoints(c, n, ids);
+    ASSERT_EQ(n, c == 0 ? 3 : 5);
+    for (vtkIdType k = 0; k < n; ++k) EXPECT_EQ(ids[k], f.cell_offsets[static_cast<std::size_t>(c)] + k);
+  }
   for (vtkIdType i = 0; i < 8; ++i) {
     double p[3];
     g->GetPoint(i, p);

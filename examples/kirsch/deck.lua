@@ -1,0 +1,37 @@
+-- Kirsch: a circular tunnel (radius 1 m) excavated in pre-stressed rock, plane strain.
+-- Quarter model by symmetry; the far-field stress is the initial stress, and the outer
+-- boundary carries it as a balancing stress, so only the hole is out of balance.
+-- Parameters: -D h=<cover size at the wall> (m), -D R=<model size> (m).
+local a  = 1.0                      -- hole radius, m
+local R  = param.R or 20.0          -- model extent, m
+local h  = param.h or 0.04          -- cover size near the wall, m
+local sxx, syy = -5e6, -10e6        -- far field, Pa (compression negative)
+
+model.new{ title = "Kirsch quarter model", plane = "strain" }
+geom.domain{ polygon = {{0, 0}, {R, 0}, {R, R}, {0, R}},
+             edges = {"bottom", "right", "top", "left"} }
+geom.hole{ circle = {center = {0, 0}, radius = a}, segments = 720, name = "tunnel" }
+
+cover.mesh{ size = R / 10,
+            refine = { {range = range.circle{center = {0, 0}, radius = 1.6 * a}, size = h} } }
+
+material.define("rock", { E = 10e9, nu = 0.25, rho = 2500 })
+material.assign(range.all(), "rock")
+
+stress.initial(range.all(), { sxx = sxx, syy = syy, sxy = 0 })
+bc.stress(range.boundary{"right", "top"}, { sxx = sxx, syy = syy, sxy = 0 })
+bc.fix(range.boundary("left"), "x")      -- symmetry planes
+bc.fix(range.boundary("bottom"), "y")
+
+-- Hoop stress at r = 1.2 a (θ = 0°, 45°, 90°) and the wall's radial displacement.
+local r, c = 1.2 * a, math.sqrt(0.5)
+history.add("sxx_r12_t90", "stress_xx", {0.0, r})
+history.add("syy_r12_t0", "stress_yy", {r, 0.0})
+history.add("sxx_r12_t45", "stress_xx", {r * c, r * c})
+history.add("syy_r12_t45", "stress_yy", {r * c, r * c})
+history.add("sxy_r12_t45", "stress_xy", {r * c, r * c})
+history.add("ux_wall_t0", "displacement_x", {a + 1e-3, 1e-3})
+history.add("uy_wall_t90", "displacement_y", {1e-3, a + 1e-3})
+output.vtk{ every = 1 }
+
+model.solve{ static = true }

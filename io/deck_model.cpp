@@ -1,0 +1,115 @@
+// model.new, model.solve, model.reset_displacement: the model's settings and its stages.
+#include <lua.hpp>
+
+#include <algorithm>
+#include <fmt/format.h>
+
+#include "io/deck_args.hpp"
+#include "io/deck_builder.hpp"
+
+namespace nmmkit::io::detail {
+
+namespace {
+
+using coupling::Stage;
+
+std::string one_of(const std::string& value, const std::string& what,
+                   const std::vector<std::string>& allowed) {
+  if (std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
+    std::vector<std::string> quoted;
+    for (const auto& a : allowed) quoted.push_back("\"" + a + "\"");
+    fail(fmt::format("{} must be {}, got \"{}\"{}", what, join(quoted), value,
+                     did_you_mean(value, allowed)));
+  }
+  return value;
+}
+
+int model_new(lua_State* L, Builder& b) {
+  check_arg_count(L, 1, 1, "model.new{ title = \"...\", plane = \"strain\" }");
+  auto& s = b.scene;
+  if (s.model_line)
+    fail(fmt::format("model.new was already called at line {}; a deck describes one model",
+                     s.model_line));
+  TableArg t(L, 1, "argument 1", {"title", "plane", "thickness", "gravity", "penalty"});
+  s.title = t.string_or("title", "");
+  s.plane = one_of(t.string_or("plane", "strain"), "plane", {"strain", "stress"}) == "strain"
+                ? coupling::Plane::Strain
+                : coupling::Plane::Stress;
+  s.thickness = t.number_or("thickness", 1.0);
+  check_positive(s.thickness, "thickness", " (m)");
+  s.gravity = t.opt_vec2("gravity").value_or(Vec2(0, 0));
+  s.penalty_factor = t.number_or("penalty", s.penalty_factor);
+  check_positive(s.penalty_factor, "penalty", " (fixity penalty = penalty x E / h)");
+  s.model_line = b.line;
+  return 0;
+}
+
+const char* const kSolveUsage =
+    "model.solve{ static = true } or model.solve{ time = 0.01, dt = 1e-5 }";
+
+int model_solve(lua_State* L, Builder& b) {
+  check_arg_count(L, 1, 1, kSolveUsage);
+  TableArg t(L, 1, "argument 1", {"static", "time", "dt", "scheme", "beta", "gamma", "mass"});
+  Stage stage;
+  stage.line = b.line;
+  if (t.boolean_or("static", false)) {
+    for (const char* key : {"time", "dt", "scheme", "beta", "gamma", "mass"})
+      if (t.has(key))
+        fail(fmt::format("a static stage takes no '{}': remove it, or drop static = true for "
+                         "a dynamic stage",
+                         key));
+    stage.kind = Stage::Kind::Static;
+  } else {
+    if (!t.has("time") && !t.has("dt"))
+      fail(std::string("a stage is static or dynamic: call ") + kSolveUsage);
+    stage.kind = Stage::Kind::Dynamic;
+    stage.time = t.number("time", "the stage duration in s, e.g. time = 0.01");
+    check_positive(stage.time, "time", " (s)");
+    stage.dt = t.number("dt", "the time step in s, e.g. dt = 1e-5");
+    check_positive(stage.dt, "dt", " (s)");
+    if (stage.dt > stage.time)
+      fail(fmt::format("dt = {} is longer than the stage (time = {}); use dt <= time",
+                       stage.dt, stage.time));
+    stage.scheme = one_of(t.string_or("scheme", "newmark"), "scheme", {"newmark", "explicit"});
+    const bool newmark = stage.scheme == "newmark";
+    if (!newmark && (t.has("beta") || t.has("gamma")))
+      fail("beta and gamma are Newmark parameters: remove them, or use scheme = \"newmark\"");
+    stage.beta = t.number_or("beta", stage.beta);
+    check_positive(stage.beta, "beta");
+    stage.gamma = t.number_or("gamma", stage.gamma);
+    if (!(stage.gamma >= 0.5))
+      fail(fmt::format("gamma must be >= 0.5 (smaller values amplify the motion), got {}",
+                       stage.gamma));
+    stage.mass = one_of(t.string_or("mass", newmark ? "consistent" : "lumped"), "mass",
+                        {"consistent", "lumped"});
+    if (!newmark && stage.mass != "lumped")
+      fail("the explicit scheme needs mass = \"lumped\" (or leave mass out)");
+  }
+  b.scene.stages.push_back(stage);
+  return 0;
+}
+
+int model_reset_displacement(lua_State* L, Builder& b) {
+  check_arg_count(L, 0, 0, "model.reset_displacement()");
+  Stage stage;
+  stage.kind = Stage::Kind::ResetDisplacement;
+  stage.line = b.line;
+  b.scene.stages.push_back(stage);
+  return 0;
+}
+
+}  // namespace
+
+const std::vector<DeckFunction>& model_functions() {
+  static const std::vector<DeckFunction> fs = {{"model", "new", model_new}};
+  return fs;
+}
+
+const std::vector<DeckFunction>& stage_functions() {
+  static const std::vector<DeckFunction> fs = {
+      {"model", "solve", model_solve},
+      {"model", "reset_displacement", model_reset_displacement}};
+  return fs;
+}
+
+}  // namespace nmmkit::io::detail

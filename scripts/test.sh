@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds (Release unless NMMKIT_BUILD_TYPE says otherwise)
+# and runs every test with ctest. Extra arguments go to ctest (e.g. -R deck).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$root/scripts/install-deps.sh"
+dir="$("$root/scripts/build.sh" | tail -n 1)"
+cd "$dir"
+ctest --output-on-failure --timeout 900 -j "${NMMKIT_JOBS:-$(nproc)}" "$@"
