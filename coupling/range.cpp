@@ -6,13 +6,27 @@
 #include <stdexcept>
 #include <utility>
 
+#include "geometry/polygon.hpp"
+
 namespace nmmkit::coupling {
 
 // One node of an immutable range tree. A flat struct (rather than a class hierarchy)
 // keeps every rule of the selection algebra in the three functions below.
 struct Range::Node {
-  enum class Op { All, Box, Circle, Annulus, Polygon, Halfplane, Fn, Group, Boundary,
-                  Union, Intersection, Difference };
+  enum class Op {
+    All,
+    Box,
+    Circle,
+    Annulus,
+    Polygon,
+    Halfplane,
+    Fn,
+    Group,
+    Boundary,
+    Union,
+    Intersection,
+    Difference
+  };
   Op op = Op::All;
   Kind kind = Kind::Area;
   Vec2 a{0, 0}, b{0, 0};  // box: min, max; circle/annulus: center; halfplane: point, unit normal
@@ -37,44 +51,28 @@ std::shared_ptr<Node> leaf(Op op, Range::Kind kind = Range::Kind::Area) {
 
 bool finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
 
-// Crossing parity; a point exactly on an edge may go either way, as for centroids that
-// is immaterial.
-bool in_ring(const Polygon& ring, const Vec2& p) {
-  bool inside = false;
-  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
-    const Vec2& u = ring[i];
-    const Vec2& v = ring[j];
-    if ((u.y() > p.y()) != (v.y() > p.y()) &&
-        p.x() < (v.x() - u.x()) * (p.y() - u.y()) / (v.y() - u.y()) + u.x())
-      inside = !inside;
-  }
-  return inside;
-}
-
-double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
-  const Vec2 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double s = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + s * ab)).norm();
-}
-
 // A site is an element/particle centroid (curve == nullptr) or a boundary segment on
 // `curve` with midpoint p. Area leaves test the point either way, so an area factor in
 // an intersection restricts a boundary range by segment midpoint.
 bool eval(const Node& n, const Vec2& p, const std::string* curve,
           const Range::GroupTest& in_group) {
   switch (n.op) {
-    case Op::All: return true;
+    case Op::All:
+      return true;
     case Op::Box:
       return p.x() >= n.a.x() && p.x() <= n.b.x() && p.y() >= n.a.y() && p.y() <= n.b.y();
-    case Op::Circle: return (p - n.a).norm() <= n.r_out;
+    case Op::Circle:
+      return (p - n.a).norm() <= n.r_out;
     case Op::Annulus: {
       const double r = (p - n.a).norm();
       return r >= n.r_in && r <= n.r_out;
     }
-    case Op::Polygon: return in_ring(n.ring, p);
-    case Op::Halfplane: return (p - n.a).dot(n.b) >= 0;
-    case Op::Fn: return n.fn(p.x(), p.y());
+    case Op::Polygon:
+      return geometry::contains(n.ring, p);
+    case Op::Halfplane:
+      return (p - n.a).dot(n.b) >= 0;
+    case Op::Fn:
+      return n.fn(p.x(), p.y());
     case Op::Group:
       if (!in_group)
         throw std::invalid_argument("range.group('" + n.names.front() +
@@ -94,33 +92,42 @@ bool eval(const Node& n, const Vec2& p, const std::string* curve,
 
 double distance_of(const Node& n, const Vec2& p) {
   switch (n.op) {
-    case Op::All: return 0;
+    case Op::All:
+      return 0;
     case Op::Box: {
       const double dx = std::max({n.a.x() - p.x(), 0.0, p.x() - n.b.x()});
       const double dy = std::max({n.a.y() - p.y(), 0.0, p.y() - n.b.y()});
       return std::hypot(dx, dy);
     }
-    case Op::Circle: return std::max(0.0, (p - n.a).norm() - n.r_out);
+    case Op::Circle:
+      return std::max(0.0, (p - n.a).norm() - n.r_out);
     case Op::Annulus: {
       const double r = (p - n.a).norm();
       return std::max({0.0, n.r_in - r, r - n.r_out});
     }
     case Op::Polygon: {
-      if (in_ring(n.ring, p)) return 0;
-      double d = std::numeric_limits<double>::infinity();
+      if (geometry::contains(n.ring, p)) return 0;
+      double d2 = std::numeric_limits<double>::infinity();
       for (std::size_t i = 0, j = n.ring.size() - 1; i < n.ring.size(); j = i++)
-        d = std::min(d, distance_to_segment(p, n.ring[j], n.ring[i]));
-      return d;
+        d2 = std::min(d2, geometry::distance2_to_segment(p, n.ring[j], n.ring[i]));
+      return std::sqrt(d2);
     }
-    case Op::Halfplane: return std::max(0.0, -(p - n.a).dot(n.b));
+    case Op::Halfplane:
+      return std::max(0.0, -(p - n.a).dot(n.b));
     // The union is as close as its closer part; the intersection lies inside both, so
     // it is at least as far as the farther one (a lower bound, as promised).
-    case Op::Union: return std::min(distance_of(*n.left, p), distance_of(*n.right, p));
-    case Op::Intersection: return std::max(distance_of(*n.left, p), distance_of(*n.right, p));
-    case Op::Difference: return distance_of(*n.left, p);
-    case Op::Fn: throw std::invalid_argument("a range.fn range has no distance");
-    case Op::Group: throw std::invalid_argument("a range.group range has no distance");
-    case Op::Boundary: throw std::invalid_argument("a boundary range has no distance");
+    case Op::Union:
+      return std::min(distance_of(*n.left, p), distance_of(*n.right, p));
+    case Op::Intersection:
+      return std::max(distance_of(*n.left, p), distance_of(*n.right, p));
+    case Op::Difference:
+      return distance_of(*n.left, p);
+    case Op::Fn:
+      throw std::invalid_argument("a range.fn range has no distance");
+    case Op::Group:
+      throw std::invalid_argument("a range.group range has no distance");
+    case Op::Boundary:
+      throw std::invalid_argument("a boundary range has no distance");
   }
   return 0;
 }
@@ -244,8 +251,7 @@ bool Range::selects_segment(const std::string& curve, const Vec2& p,
 
 double Range::distance(const Vec2& p) const { return distance_of(*node_, p); }
 
-void Range::collect_names(std::set<std::string>& groups,
-                          std::set<std::string>& boundaries) const {
+void Range::collect_names(std::set<std::string>& groups, std::set<std::string>& boundaries) const {
   collect(*node_, groups, boundaries);
 }
 

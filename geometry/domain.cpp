@@ -95,8 +95,8 @@ bool check_and_make_ccw(Polygon& ring, const std::string& what, int line) {
     const Vec2& a = ring[i];
     const Vec2& b = ring[(i + 1) % n];
     if (a == b) {
-      const std::string hint = (i + 1 == n) ? "do not repeat the first vertex at the end"
-                                            : "remove the repeated vertex";
+      const std::string hint =
+          (i + 1 == n) ? "do not repeat the first vertex at the end" : "remove the repeated vertex";
       throw InputError(what + " edge " + std::to_string(i) + " has zero length (vertex " +
                            format_point(a) + " appears twice in a row); " + hint,
                        line);
@@ -151,8 +151,8 @@ bool strictly_inside_material(const std::vector<ExactPolygon>& outer_and_holes,
 // Does the open segment (a, b) meet the interior of the material? Split it where it meets
 // any boundary edge; between two consecutive split points it stays on one side of every
 // boundary, so testing each piece's midpoint is exact.
-bool segment_meets_material(const std::vector<ExactPolygon>& outer_and_holes,
-                            const ExactPoint& a, const ExactPoint& b) {
+bool segment_meets_material(const std::vector<ExactPolygon>& outer_and_holes, const ExactPoint& a,
+                            const ExactPoint& b) {
   if (strictly_inside_material(outer_and_holes, CGAL::midpoint(a, b))) return true;
   const Epeck::Segment_2 seg(a, b);
   std::vector<ExactPoint> cuts{a, b};
@@ -180,8 +180,7 @@ bool segment_meets_material(const std::vector<ExactPolygon>& outer_and_holes,
   return false;
 }
 
-bool joint_meets_material(const std::vector<ExactPolygon>& outer_and_holes,
-                          const Joint& joint) {
+bool joint_meets_material(const std::vector<ExactPolygon>& outer_and_holes, const Joint& joint) {
   std::vector<ExactPoint> pts;
   for (const Vec2& p : joint.polyline) pts.emplace_back(p.x(), p.y());
   // Fast path: any vertex strictly inside (the common case).
@@ -209,8 +208,7 @@ std::vector<Curve> curves_of(const DomainSpec& domain) {
     curves.push_back({CurveKind::Hole, hole_label(domain.holes[i], i), static_cast<int>(i)});
   }
   for (std::size_t i = 0; i < domain.joints.size(); ++i) {
-    curves.push_back(
-        {CurveKind::Joint, joint_label(domain.joints[i], i), static_cast<int>(i)});
+    curves.push_back({CurveKind::Joint, joint_label(domain.joints[i], i), static_cast<int>(i)});
   }
   return curves;
 }
@@ -238,8 +236,9 @@ DomainSpec validate_domain(DomainSpec domain) {
     ExactPolygonSet overlap = outer_set;
     overlap.intersection(to_exact_ccw(hole.ring));
     if (overlap.is_empty()) {
-      throw InputError(label + " lies outside the domain; move it so that it overlaps "
-                               "the outer boundary's interior, or remove it",
+      throw InputError(label +
+                           " lies outside the domain; move it so that it overlaps "
+                           "the outer boundary's interior, or remove it",
                        hole.line);
     }
   }
@@ -278,8 +277,9 @@ DomainSpec validate_domain(DomainSpec domain) {
       }
     }
     if (!joint_meets_material(outer_and_holes, joint)) {
-      throw InputError(label + " lies outside the domain (or only inside holes or along "
-                               "the boundary); move it so that it crosses the material",
+      throw InputError(label +
+                           " lies outside the domain (or only inside holes or along "
+                           "the boundary); move it so that it crosses the material",
                        joint.line);
     }
   }

@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstddef>
 #include <sstream>
+#include <stdexcept>
+#include <utility>
 
 #include "geometry/error.hpp"
 #include "geometry/polygon.hpp"
@@ -20,8 +22,7 @@ namespace {
 
 // Exact predicates keep the triangulation valid; Steiner points need no exactness.
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Vb = CGAL::Triangulation_vertex_base_with_info_2<Id, K,
-                                                       CGAL::Delaunay_mesh_vertex_base_2<K>>;
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<Id, K, CGAL::Delaunay_mesh_vertex_base_2<K>>;
 using Fb = CGAL::Delaunay_mesh_face_base_2<K>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds>;
@@ -51,7 +52,7 @@ class SizeFieldCriteria {
 
   class Is_bad {
    public:
-    explicit Is_bad(const SizeField* h) : h_(h) {}
+    Is_bad(const SizeField* h, double scale) : h_(h), scale_(scale) {}
 
     CGAL::Mesh_2::Face_badness operator()(const Quality q) const {
       if (q.size_ratio > 1) return CGAL::Mesh_2::IMPERATIVELY_BAD;
@@ -67,11 +68,11 @@ class SizeFieldCriteria {
                       CGAL::squared_distance(a, b)};
       std::sort(l2, l2 + 3);
       const Vec2 centroid((a.x() + b.x() + c.x()) / 3, (a.y() + b.y() + c.y()) / 3);
-      const double h = (*h_)(centroid);
+      const double h = scale_ * (*h_)(centroid);
       if (!(h > 0) || !std::isfinite(h)) {
         std::ostringstream s;
-        s << "mesh size must be positive and finite, but h(" << centroid.x() << ", "
-          << centroid.y() << ") = " << h << "; fix the size field";
+        s << "mesh size must be positive and finite, but h(" << centroid.x() << ", " << centroid.y()
+          << ") = " << h << "; fix the size field";
         throw InputError(s.str());
       }
       const double twice_area = CGAL::area(a, b, c) * 2;
@@ -82,13 +83,16 @@ class SizeFieldCriteria {
 
    private:
     const SizeField* h_;
+    double scale_;
   };
 
-  explicit SizeFieldCriteria(const SizeField& h) : h_(&h) {}
-  Is_bad is_bad_object() const { return Is_bad(h_); }
+  /// Targets edges of scale · h(x).
+  explicit SizeFieldCriteria(const SizeField& h, double scale = 1) : h_(&h), scale_(scale) {}
+  Is_bad is_bad_object() const { return Is_bad(h_, scale_); }
 
  private:
   const SizeField* h_;
+  double scale_;
 };
 
 bool is_boundary_edge(const CDT& cdt, CDT::Face_handle f, int opposite_vertex) {
@@ -96,13 +100,62 @@ bool is_boundary_edge(const CDT& cdt, CDT::Face_handle f, int opposite_vertex) {
   return cdt.is_infinite(other) || !other->is_in_domain();
 }
 
+// The point s/m of the way from p to q.
+K::Point_2 along(const K::Point_2& p, const K::Point_2& q, int s, int m) {
+  return K::Point_2(((m - s) * p.x() + s * q.x()) / m, ((m - s) * p.y() + s * q.y()) / m);
+}
+
+// Splits every inside triangle (a, b, c) into m² similar triangles by adding the points
+// (i a + j b + k c) / m, i + j + k = m. Similar triangles keep their angles, and the
+// constrained Delaunay triangulation of the new points has no smaller minimum angle than
+// this split, so the quality survives while the edges become m times shorter. Points on
+// the outer boundary go into their constrained edge, which splits the constraint.
+void split_inside_triangles(CDT& cdt, int m) {
+  std::vector<K::Point_2> new_points;
+  std::vector<std::pair<CDT::Vertex_handle, CDT::Vertex_handle>> boundary_edges;
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (!f->is_in_domain()) continue;
+    const K::Point_2 &a = f->vertex(0)->point(), &b = f->vertex(1)->point(),
+                     &c = f->vertex(2)->point();
+    for (int i = 1; i < m; ++i) {
+      for (int j = 1; i + j < m; ++j) {
+        const int k = m - i - j;
+        new_points.emplace_back((i * a.x() + j * b.x() + k * c.x()) / m,
+                                (i * a.y() + j * b.y() + k * c.y()) / m);
+      }
+    }
+    for (int e = 0; e < 3; ++e) {
+      const CDT::Vertex_handle u = f->vertex(CDT::ccw(e)), w = f->vertex(CDT::cw(e));
+      if (f->is_constrained(e)) {
+        boundary_edges.emplace_back(u, w);
+        continue;
+      }
+      // An interior edge is seen from both its faces (as u -> w and w -> u): take it once.
+      if (u->point() < w->point()) {
+        for (int s = 1; s < m; ++s) new_points.push_back(along(u->point(), w->point(), s, m));
+      }
+    }
+  }
+  for (const auto& [u, w] : boundary_edges) {
+    CDT::Vertex_handle previous = u;
+    for (int s = 1; s < m; ++s) {
+      CDT::Face_handle f;
+      int i = 0;
+      if (!cdt.is_edge(previous, w, f, i)) break;
+      previous = cdt.insert(along(u->point(), w->point(), s, m), CDT::EDGE, f, i);
+    }
+  }
+  cdt.insert(new_points.begin(), new_points.end());  // spatially sorted insertion
+}
+
 }  // namespace
 
 TriangleMesh mesh_polygon(const Polygon& outer, const SizeField& h) {
   const std::size_t n_outer = outer.size();
   if (n_outer < 3 || signed_area(outer) <= 0) {
-    throw InputError("mesh_polygon needs a counter-clockwise polygon with at least 3 "
-                     "vertices; validate the domain first");
+    throw InputError(
+        "mesh_polygon needs a counter-clockwise polygon with at least 3 "
+        "vertices; validate the domain first");
   }
 
   CDT cdt;
@@ -115,7 +168,13 @@ TriangleMesh mesh_polygon(const Polygon& outer, const SizeField& h) {
   for (std::size_t i = 0; i < n_outer; ++i) {
     cdt.insert_constraint(corner[i], corner[(i + 1) % n_outer]);
   }
-  // Without seeds the mesher marks the faces inside the constraints as in_domain().
+  // Speed: mesh first for 4h, split each triangle into 16 similar ones, then refine for
+  // h. Most triangles are already good, so the mesher's priority queue (the costly part
+  // of CGAL's refinement) sees few faces. Without seeds the mesher marks the faces inside
+  // the constraints as in_domain(), on each call.
+  constexpr int kSplit = 4;
+  CGAL::refine_Delaunay_mesh_2(cdt, SizeFieldCriteria(h, kSplit));
+  split_inside_triangles(cdt, kSplit);
   CGAL::refine_Delaunay_mesh_2(cdt, SizeFieldCriteria(h));
 
   // Number the vertices used by inside faces, in the triangulation's (deterministic)
@@ -138,8 +197,7 @@ TriangleMesh mesh_polygon(const Polygon& outer, const SizeField& h) {
   std::vector<Id> boundary_next(mesh.nodes.size(), -1);
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
     if (!f->is_in_domain()) continue;
-    const std::array<Id, 3> tri{f->vertex(0)->info(), f->vertex(1)->info(),
-                                f->vertex(2)->info()};
+    const std::array<Id, 3> tri{f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()};
     std::array<Id, 3> on_boundary{-1, -1, -1};
     for (int k = 0; k < 3; ++k) {
       if (!is_boundary_edge(cdt, f, (k + 2) % 3)) continue;

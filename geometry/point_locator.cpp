@@ -38,8 +38,8 @@ PointLocator::PointLocator(const CutResult& cut) : cut_(&cut) {
   const double w = box_.width(), h = box_.height();
   // cell² = W H / n, but at least max(W, H) / n so that a long thin (or degenerate)
   // box still gets no more than about 2n cells.
-  cell_ = std::max(std::sqrt(w * h / static_cast<double>(n)),
-                   std::max(w, h) / static_cast<double>(n));
+  cell_ =
+      std::max(std::sqrt(w * h / static_cast<double>(n)), std::max(w, h) / static_cast<double>(n));
   if (!(cell_ > 0)) cell_ = 1;  // all elements are one point
   nx_ = std::max(1, static_cast<int>(std::ceil(w / cell_)));
   ny_ = std::max(1, static_cast<int>(std::ceil(h / cell_)));
@@ -47,8 +47,10 @@ PointLocator::PointLocator(const CutResult& cut) : cut_(&cut) {
   const std::size_t n_cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
   cell_start_.assign(n_cells + 1, 0);
   auto for_each_cell = [&](const BBox& b, auto&& visit) {
-    const int i0 = cell_of(b.min.x(), box_.min.x(), nx_), i1 = cell_of(b.max.x(), box_.min.x(), nx_);
-    const int j0 = cell_of(b.min.y(), box_.min.y(), ny_), j1 = cell_of(b.max.y(), box_.min.y(), ny_);
+    const int i0 = cell_of(b.min.x(), box_.min.x(), nx_),
+              i1 = cell_of(b.max.x(), box_.min.x(), nx_);
+    const int j0 = cell_of(b.min.y(), box_.min.y(), ny_),
+              j1 = cell_of(b.max.y(), box_.min.y(), ny_);
     for (int j = j0; j <= j1; ++j) {
       for (int i = i0; i <= i1; ++i) visit(static_cast<std::size_t>(j) * nx_ + i);
     }
@@ -79,7 +81,25 @@ Id PointLocator::locate(const Vec2& p) const {
       if (contains(cut_->atoms[a].ring, p)) return e;
     }
   }
-  return -1;
+  // A point on the domain boundary (a tip, a support) may fail the parity test: take
+  // the element whose boundary passes within a rounding distance of it.
+  const double tolerance2 = std::pow(1e-9 * cell_, 2);
+  Id best = -1;
+  double best_d2 = tolerance2;
+  for (Id k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+    const Id e = cell_items_[k];
+    for (Id a : cut_->elements[e].atoms) {
+      const Polygon& ring = cut_->atoms[a].ring;
+      for (std::size_t i = 0; i < ring.size(); ++i) {
+        const double d2 = distance2_to_segment(p, ring[i], ring[(i + 1) % ring.size()]);
+        if (d2 <= best_d2) {
+          best_d2 = d2;
+          best = e;
+        }
+      }
+    }
+  }
+  return best;
 }
 
 }  // namespace nmmkit::geometry

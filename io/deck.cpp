@@ -2,11 +2,10 @@
 // and the run itself. The deck functions live in io/deck_<concern>.cpp.
 #include "io/deck.hpp"
 
-#include <lua.hpp>
-
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <lua.hpp>
 #include <sstream>
 
 #include "io/deck_args.hpp"
@@ -23,14 +22,18 @@ const char kBuilderKey = 0;  // its address keys the running Builder* in the reg
 
 const std::vector<const std::vector<DeckFunction>*>& all_functions() {
   static const std::vector<const std::vector<DeckFunction>*> lists = {
-      &model_functions(),    &geometry_functions(), &range_functions(), &material_functions(),
-      &contact_functions(),  &load_functions(),     &output_functions(), &stage_functions()};
+      &model_functions(),   &geometry_functions(), &range_functions(),  &material_functions(),
+      &contact_functions(), &load_functions(),     &output_functions(), &stage_functions()};
   return lists;
 }
 
 // Tables whose functions describe the scene, which is the same for every stage.
 bool unstaged(const std::string& table) {
   return table != "model" && table != "range" && table != "history" && table != "output";
+}
+
+std::string label_of(const DeckFunction& f) {
+  return f.table ? std::string(f.table) + "." + f.name : f.name;
 }
 
 // Every deck function runs through here: C++ exceptions stop at this frame and become
@@ -41,11 +44,11 @@ int dispatch(lua_State* L) {
   try {
     Builder& b = Builder::of(L);
     b.line = b.state->current_line(1);
-    if (f->table && unstaged(f->table)) warn_if_after_solve(b, f->table);
+    if (f->table && unstaged(f->table)) warn_if_after_solve(b, label_of(*f));
     return f->impl(L, b);
   } catch (const std::exception& e) {
     const LuaState& state = LuaState::of(L);
-    const std::string label = f->table ? std::string(f->table) + "." + f->name : f->name;
+    const std::string label = label_of(*f);
     const std::string message = state.where(state.current_line(1)) + label + ": " + e.what();
     lua_pushlstring(L, message.data(), message.size());
   }
@@ -78,6 +81,8 @@ int print_to_log(lua_State* L) {
 
 // Standard libraries a deck may use; everything that reaches files or the process is
 // left out (io, os, package/require, debug) or removed from base (dofile, loadfile).
+// Lua's own load() is shadowed by the deck table `load` (load.body), so no chunk, text
+// or precompiled, can be loaded from inside a deck.
 void open_sandbox(lua_State* L) {
   const std::pair<const char*, lua_CFunction> libs[] = {{LUA_GNAME, luaopen_base},
                                                         {LUA_MATHLIBNAME, luaopen_math},
@@ -87,20 +92,12 @@ void open_sandbox(lua_State* L) {
     luaL_requiref(L, name, open, 1);
     lua_pop(L, 1);
   }
-  for (const char* name : {"dofile", "loadfile"}) {
+  for (const char* name : {"dofile", "loadfile", "load"}) {
     lua_pushnil(L);
     lua_setglobal(L, name);
   }
   lua_pushcfunction(L, print_to_log);
   lua_setglobal(L, "print");
-  // load() of text only: a precompiled (binary) chunk can crash the interpreter.
-  const char* text_only_load =
-      "local raw_load = load\n"
-      "load = function(chunk, name, mode, ...) return raw_load(chunk, name, 't', ...) end\n";
-  if (luaL_loadbuffer(L, text_only_load, std::char_traits<char>::length(text_only_load),
-                      "=nmmkit") != LUA_OK ||
-      lua_pcall(L, 0, 0, 0) != LUA_OK)
-    throw DeckError(std::string("cannot set up the deck sandbox: ") + lua_tostring(L, -1));
 }
 
 void open_deck_api(lua_State* L) {
@@ -177,8 +174,9 @@ Builder& Builder::of(lua_State* L) {
   auto* b = static_cast<Builder*>(lua_touserdata(L, -1));
   lua_pop(L, 1);
   if (!b)
-    fail("deck functions can be called only while the deck runs, not from inside a load "
-         "or range function");
+    fail(
+        "deck functions can be called only while the deck runs, not from inside a load "
+        "or range function");
   return *b;
 }
 
@@ -191,7 +189,7 @@ void push_deck_function(lua_State* L, const DeckFunction& f) {
   lua_pushcclosure(L, dispatch, 1);
 }
 
-void warn_if_after_solve(Builder& b, const char* function) {
+void warn_if_after_solve(Builder& b, const std::string& function) {
   if (b.scene.stages.empty() || b.warned_after_solve) return;
   b.warned_after_solve = true;
   b.warn(b.state->where(b.line) + function + " comes after model.solve (line " +

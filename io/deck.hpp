@@ -19,7 +19,7 @@ class DeckError : public std::runtime_error {
 };
 
 /// Runs the deck in a Lua 5.4 sandbox (base, math, string, table; no io/os/require/
-/// dofile/loadfile; `load` only of text) and records the scene.
+/// dofile/loadfile/load: `load` is the deck table of load.body) and records the scene.
 /// `params` become the global table `param` (values that parse fully as numbers become
 /// numbers). print() goes to `log` at Info; warnings (e.g. a load defined after
 /// model.solve) go to `log` at Warn.

@@ -1,11 +1,11 @@
 #include "io/deck_args.hpp"
 
-#include <lua.hpp>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <fmt/format.h>
+#include <lua.hpp>
 
 #include "io/deck_range.hpp"
 
@@ -21,19 +21,20 @@ std::string lower(std::string s) {
   return s;
 }
 
+// Optimal string alignment distance: insertions, deletions, substitutions and swaps of
+// two neighbours ("nera" -> "near") each cost 1.
 std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
     for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
-      diagonal = up;
+      d[i][j] =
+          std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
-  }
-  return row[b.size()];
+  return d[a.size()][b.size()];
 }
 
 }  // namespace
@@ -54,9 +55,10 @@ std::string did_you_mean(const std::string& word, const std::vector<std::string>
   return best ? "; did you mean '" + *best + "'?" : "";
 }
 
-std::string join(const std::vector<std::string>& words) {
+std::string join(const std::vector<std::string>& words, const char* last) {
   std::string s;
-  for (const auto& w : words) s += (s.empty() ? "" : ", ") + w;
+  for (std::size_t i = 0; i < words.size(); ++i)
+    s += (i == 0 ? "" : i + 1 == words.size() ? last : ", ") + words[i];
   return s;
 }
 
@@ -149,17 +151,16 @@ void check_arg_count(lua_State* L, int min, int max, const char* usage) {
 }
 
 void check_positive(double v, const std::string& what, const char* meaning) {
-  if (!(v > 0)) fail(fmt::format("{} must be > 0{}, got {}", what, meaning, v));
+  if (!(v > 0)) fail(fmt::format("{} must be > 0{}, got {:g}", what, meaning, v));
 }
 
 void check_non_negative(double v, const std::string& what, const char* meaning) {
-  if (!(v >= 0)) fail(fmt::format("{} must be >= 0{}, got {}", what, meaning, v));
+  if (!(v >= 0)) fail(fmt::format("{} must be >= 0{}, got {:g}", what, meaning, v));
 }
 
 void check_angle(double degrees, const std::string& what) {
   if (!(degrees >= 0 && degrees < 90))
-    fail(fmt::format("{} is an angle in degrees and must lie in [0, 90), got {}", what,
-                     degrees));
+    fail(fmt::format("{} is an angle in degrees and must lie in [0, 90), got {}", what, degrees));
 }
 
 TableArg::TableArg(lua_State* L, int index, std::string what, std::vector<std::string> keys,

@@ -22,8 +22,8 @@ struct ArgError : std::runtime_error {
 /// "; did you mean 'x'?" for the candidate closest to `word` (edit distance, ignoring
 /// case), or "" when none is close.
 std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates);
-/// "a, b, c" for listing the accepted words in a message.
-std::string join(const std::vector<std::string>& words);
+/// "a, b, c" for listing words in a message; one_of = " or " gives "a, b or c".
+std::string join(const std::vector<std::string>& words, const char* last = ", ");
 
 /// Lua's type name, or "range" for a range.
 std::string type_name(lua_State* L, int index);
@@ -33,7 +33,7 @@ double to_number(lua_State* L, int index, const std::string& what);  // finite
 int to_integer(lua_State* L, int index, const std::string& what);
 bool to_boolean(lua_State* L, int index, const std::string& what);
 std::string to_string(lua_State* L, int index, const std::string& what);
-Vec2 to_vec2(lua_State* L, int index, const std::string& what);  // {x, y}
+Vec2 to_vec2(lua_State* L, int index, const std::string& what);                 // {x, y}
 std::vector<Vec2> to_points(lua_State* L, int index, const std::string& what);  // {{x,y},...}
 std::vector<std::string> to_strings(lua_State* L, int index, const std::string& what);
 /// Number of entries of the list at `index` (a table, else fails).

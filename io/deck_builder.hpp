@@ -59,7 +59,7 @@ const std::vector<DeckFunction>& stage_functions();     // model.solve, reset_di
 void push_deck_function(lua_State* L, const DeckFunction& f);
 
 /// Items defined after the first model.solve still apply to every stage; say so once.
-void warn_if_after_solve(Builder& b, const char* function);
+void warn_if_after_solve(Builder& b, const std::string& function);
 
 /// The end-of-deck checks: required items, and every name referenced before it could
 /// be defined. Throws DeckError listing every problem, each with its line.

@@ -1,8 +1,9 @@
 // The end-of-deck checks: a deck may use a name before defining it (a material in
 // material.assign, a group in range.group, ...), so names are resolved here, once the
 // whole deck has run, each error naming the line that used the name.
-#include <algorithm>
 #include <fmt/format.h>
+
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <set>
@@ -62,8 +63,9 @@ void check_required(const Builder& b, int last_line, std::vector<Problem>& out) 
        "0.25, rho = 2500 })");
   need(!s.material_assigns.empty(),
        "the deck assigns no material: add e.g. material.assign(range.all(), \"rock\")");
-  need(std::any_of(s.stages.begin(), s.stages.end(),
-                   [](const auto& st) { return st.kind != coupling::Stage::Kind::ResetDisplacement; }),
+  need(std::any_of(
+           s.stages.begin(), s.stages.end(),
+           [](const auto& st) { return st.kind != coupling::Stage::Kind::ResetDisplacement; }),
        "the deck never calls model.solve, so nothing would run: end it with e.g. "
        "model.solve{ static = true }");
 }
@@ -81,8 +83,7 @@ void check_names(const Builder& b, std::vector<Problem>& out) {
   for (const auto& j : s.domain.joints)
     if (!j.material.empty() && !s.joint_materials.count(j.material))
       out.push_back({j.line, fmt::format("joint material '{}' is not defined{}", j.material,
-                                         suggestion(j.material, joint_materials,
-                                                    "joint materials",
+                                         suggestion(j.material, joint_materials, "joint materials",
                                                     "joint.define(\"name\", {...})"))});
 
   std::vector<std::string> groups;

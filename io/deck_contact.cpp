@@ -1,7 +1,7 @@
 // contact.params, wall.add: particle contact and rigid walls.
-#include <lua.hpp>
-
 #include <fmt/format.h>
+
+#include <lua.hpp>
 
 #include "io/deck_args.hpp"
 #include "io/deck_builder.hpp"
@@ -13,9 +13,7 @@ namespace {
 int contact_params(lua_State* L, Builder& b) {
   check_arg_count(L, 1, 1, "contact.params{ kn = 100e9, friction = 30 }");
   auto& c = b.scene.contact;
-  if (c.line)
-    fail(fmt::format("contact.params was already called at line {}; give all keys in one call",
-                     c.line));
+  if (c.line) fail(fmt::format("already called at line {}; give all keys in one call", c.line));
   TableArg t(L, 1, "argument 1", {"kn", "ks", "friction", "max_open_close"});
   c.kn = t.opt_number("kn");
   if (c.kn) check_positive(*c.kn, "kn", " (Pa/m)");
@@ -25,8 +23,8 @@ int contact_params(lua_State* L, Builder& b) {
   check_angle(c.friction, "friction");
   c.max_open_close = t.integer_or("max_open_close", c.max_open_close);
   if (c.max_open_close < 1)
-    fail(fmt::format("max_open_close must be >= 1 (iterations per step), got {}",
-                     c.max_open_close));
+    fail(
+        fmt::format("max_open_close must be >= 1 (iterations per step), got {}", c.max_open_close));
   c.line = b.line;
   return 0;
 }

@@ -2,10 +2,10 @@
 // mathematical cover. Geometric validity (self-intersections, holes outside the domain)
 // is checked by geometry::validate_domain when the model is built; here only the shape
 // of the input.
-#include <lua.hpp>
+#include <fmt/format.h>
 
 #include <cmath>
-#include <fmt/format.h>
+#include <lua.hpp>
 
 #include "io/deck_args.hpp"
 #include "io/deck_builder.hpp"
@@ -28,16 +28,19 @@ int domain(lua_State* L, Builder& b) {
   check_arg_count(L, 1, 1, "geom.domain{ polygon = {{0,0},{1,0},{1,1}}, edges = {...} }");
   auto& d = b.scene.domain;
   if (d.line)
-    fail(fmt::format("geom.domain was already called at line {}; a deck has one domain "
-                     "(cut it with geom.hole and geom.joint)",
-                     d.line));
+    fail(
+        fmt::format("already called at line {}; a deck has one domain "
+                    "(cut it with geom.hole and geom.joint)",
+                    d.line));
   TableArg t(L, 1, "argument 1", {"polygon", "edges"});
-  d.outer = polygon_of(t, "polygon", "the outer boundary, e.g. polygon = {{0,0},{10,0},{10,10},{0,10}}");
+  d.outer =
+      polygon_of(t, "polygon", "the outer boundary, e.g. polygon = {{0,0},{10,0},{10,10},{0,10}}");
   d.edge_names = t.opt_strings("edges").value_or(std::vector<std::string>(d.outer.size()));
   if (d.edge_names.size() != d.outer.size())
-    fail(fmt::format("edges names {} edges but the polygon has {} (edge i runs from vertex i "
-                     "to vertex i+1): give one name per vertex",
-                     d.edge_names.size(), d.outer.size()));
+    fail(
+        fmt::format("edges names {} edges but the polygon has {} (edge i runs from vertex i "
+                    "to vertex i+1): give one name per vertex",
+                    d.edge_names.size(), d.outer.size()));
   d.line = b.line;
   return 0;
 }
@@ -47,8 +50,9 @@ int hole(lua_State* L, Builder& b) {
   TableArg t(L, 1, "argument 1", {"circle", "segments", "polygon", "name"});
   const bool circle = t.has("circle");
   if (circle == t.has("polygon"))
-    fail("give the hole as exactly one of circle = {center = {x, y}, radius = r} or "
-         "polygon = {{x, y}, ...}");
+    fail(
+        "give the hole as exactly one of circle = {center = {x, y}, radius = r} or "
+        "polygon = {{x, y}, ...}");
   geometry::Hole h;
   if (circle) {
     const int at = t.push("circle");
@@ -90,9 +94,10 @@ int joint(lua_State* L, Builder& b) {
 int cover_mesh(lua_State* L, Builder& b) {
   check_arg_count(L, 1, 1, "cover.mesh{ size = 1.0 }");
   if (b.scene.cover.line)
-    fail(fmt::format("cover.mesh was already called at line {}; a deck has one cover (refine "
-                     "it with refine = {{...}})",
-                     b.scene.cover.line));
+    fail(
+        fmt::format("already called at line {}; a deck has one cover (refine "
+                    "it with refine = {{...}})",
+                    b.scene.cover.line));
   TableArg t(L, 1, "argument 1", {"size", "refine"});
   auto& c = b.scene.cover;
   c.size = t.number("size", "the target triangle edge length in m, e.g. size = 1.0");
@@ -111,8 +116,9 @@ int cover_mesh(lua_State* L, Builder& b) {
       try {
         (void)range.distance(Vec2(0, 0));
       } catch (const std::invalid_argument&) {
-        fail(prefix + "range cannot use range.fn or range.group: grading the size needs a "
-                      "distance; use box, circle, annulus, polygon or halfplane");
+        fail(prefix +
+             "range cannot use range.fn or range.group: grading the size needs a "
+             "distance; use box, circle, annulus, polygon or halfplane");
       }
       const double size = r.number("size", "the size in m inside the range, e.g. size = 0.1");
       check_positive(size, prefix + "size", " (m)");

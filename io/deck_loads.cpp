@@ -1,8 +1,8 @@
 // bc.*, load.body, stress.initial: boundary conditions and loads. Boundary conditions
 // take boundary ranges, loads over the area take area ranges.
-#include <lua.hpp>
-
 #include <fmt/format.h>
+
+#include <lua.hpp>
 
 #include "io/deck_args.hpp"
 #include "io/deck_builder.hpp"
@@ -105,10 +105,9 @@ int initial_stress(lua_State* L, Builder& b) {
 
 const std::vector<DeckFunction>& load_functions() {
   static const std::vector<DeckFunction> fs = {
-      {"bc", "fix", fix},           {"bc", "displacement", displacement},
-      {"bc", "traction", traction}, {"bc", "stress", stress},
-      {"bc", "pressure", pressure}, {"bc", "viscous", viscous},
-      {"load", "body", body},       {"stress", "initial", initial_stress}};
+      {"bc", "fix", fix},       {"bc", "displacement", displacement}, {"bc", "traction", traction},
+      {"bc", "stress", stress}, {"bc", "pressure", pressure},         {"bc", "viscous", viscous},
+      {"load", "body", body},   {"stress", "initial", initial_stress}};
   return fs;
 }
 

@@ -1,7 +1,7 @@
 // material.define/assign, joint.define, zone.group, zone.method.
-#include <lua.hpp>
-
 #include <fmt/format.h>
+
+#include <lua.hpp>
 
 #include "io/deck_args.hpp"
 #include "io/deck_builder.hpp"
@@ -19,15 +19,16 @@ int material_define(lua_State* L, Builder& b) {
     fail(fmt::format("material '{}' is already defined at line {}; give this one another name",
                      m.name, it->second.line));
   TableArg t(L, 2, "argument 2",
-             {"E", "nu", "rho", "tensile", "cohesion", "friction", "jhb_C", "ref_rate",
-              "weibull_m", "seed"});
+             {"E", "nu", "rho", "tensile", "cohesion", "friction", "jhb_C", "ref_rate", "weibull_m",
+              "seed"});
   m.E = t.number("E", "Young's modulus in Pa, e.g. E = 60e9");
   check_positive(m.E, "E", " (Young's modulus, Pa)");
   m.nu = t.number("nu", "Poisson's ratio, e.g. nu = 0.25");
   if (!(m.nu > -1 && m.nu < 0.5))
-    fail(fmt::format("nu = {} is not allowed: an isotropic solid needs -1 < nu < 0.5 (use "
-                     "e.g. nu = 0.49 for a nearly incompressible one)",
-                     m.nu));
+    fail(
+        fmt::format("nu = {} is not allowed: an isotropic solid needs -1 < nu < 0.5 (use "
+                    "e.g. nu = 0.49 for a nearly incompressible one)",
+                    m.nu));
   m.rho = t.number_or("rho", 0);
   check_non_negative(m.rho, "rho", " (density, kg/m^3)");
   m.tensile = t.opt_number("tensile");
@@ -63,9 +64,10 @@ int joint_define(lua_State* L, Builder& b) {
   coupling::JointMaterial j;
   j.name = to_string(L, 1, "argument 1 (the joint material name)");
   if (auto it = b.scene.joint_materials.find(j.name); it != b.scene.joint_materials.end())
-    fail(fmt::format("joint material '{}' is already defined at line {}; give this one another "
-                     "name",
-                     j.name, it->second.line));
+    fail(
+        fmt::format("joint material '{}' is already defined at line {}; give this one another "
+                    "name",
+                    j.name, it->second.line));
   TableArg t(L, 2, "argument 2", {"kn", "ks", "friction", "cohesion", "tensile"});
   j.kn = t.number("kn", "the normal stiffness in Pa/m, e.g. kn = 50e9");
   check_non_negative(j.kn, "kn", " (Pa/m)");
@@ -87,16 +89,18 @@ int zone_group(lua_State* L, Builder& b) {
   std::string name = to_string(L, 1, "argument 1 (the group name)");
   for (const auto& g : b.scene.groups)
     if (g.name == name)
-      fail(fmt::format("group '{}' is already defined at line {}; combine the ranges with + "
-                       "instead",
-                       name, g.line));
+      fail(
+          fmt::format("group '{}' is already defined at line {}; combine the ranges with + "
+                      "instead",
+                      name, g.line));
   const coupling::Range r = to_area(L, 2, b, "argument 2");
   b.scene.groups.push_back({std::move(name), r, b.line});
   return 0;
 }
 
 int zone_method(lua_State* L, Builder& b) {
-  check_arg_count(L, 2, 3, "zone.method(\"pnmm\", range.group(\"near\"), { particle_size = 0.05 })");
+  check_arg_count(L, 2, 3,
+                  "zone.method(\"pnmm\", range.group(\"near\"), { particle_size = 0.05 })");
   coupling::ZoneMethod z{to_string(L, 1, "argument 1 (the method)"), to_area(L, 2, b, "argument 2"),
                          0, b.line};
   if (z.method != "pnmm" && z.method != "nmm")
@@ -106,8 +110,9 @@ int zone_method(lua_State* L, Builder& b) {
     if (lua_gettop(L) < 3)
       fail("pnmm needs options: zone.method(\"pnmm\", range, { particle_size = 0.05 })");
     TableArg t(L, 3, "argument 3", {"particle_size"});
-    z.particle_size = t.number("particle_size", "the particle edge length in m, e.g. "
-                                                "particle_size = 0.05");
+    z.particle_size = t.number("particle_size",
+                               "the particle edge length in m, e.g. "
+                               "particle_size = 0.05");
     check_positive(z.particle_size, "particle_size", " (m)");
   } else if (lua_gettop(L) == 3) {
     TableArg t(L, 3, "argument 3", {"particle_size"});

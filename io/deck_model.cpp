@@ -1,8 +1,8 @@
 // model.new, model.solve, model.reset_displacement: the model's settings and its stages.
-#include <lua.hpp>
+#include <fmt/format.h>
 
 #include <algorithm>
-#include <fmt/format.h>
+#include <lua.hpp>
 
 #include "io/deck_args.hpp"
 #include "io/deck_builder.hpp"
@@ -18,7 +18,7 @@ std::string one_of(const std::string& value, const std::string& what,
   if (std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
     std::vector<std::string> quoted;
     for (const auto& a : allowed) quoted.push_back("\"" + a + "\"");
-    fail(fmt::format("{} must be {}, got \"{}\"{}", what, join(quoted), value,
+    fail(fmt::format("{} must be {}, got \"{}\"{}", what, join(quoted, " or "), value,
                      did_you_mean(value, allowed)));
   }
   return value;
@@ -28,8 +28,7 @@ int model_new(lua_State* L, Builder& b) {
   check_arg_count(L, 1, 1, "model.new{ title = \"...\", plane = \"strain\" }");
   auto& s = b.scene;
   if (s.model_line)
-    fail(fmt::format("model.new was already called at line {}; a deck describes one model",
-                     s.model_line));
+    fail(fmt::format("already called at line {}; a deck describes one model", s.model_line));
   TableArg t(L, 1, "argument 1", {"title", "plane", "thickness", "gravity", "penalty"});
   s.title = t.string_or("title", "");
   s.plane = one_of(t.string_or("plane", "strain"), "plane", {"strain", "stress"}) == "strain"
@@ -55,9 +54,10 @@ int model_solve(lua_State* L, Builder& b) {
   if (t.boolean_or("static", false)) {
     for (const char* key : {"time", "dt", "scheme", "beta", "gamma", "mass"})
       if (t.has(key))
-        fail(fmt::format("a static stage takes no '{}': remove it, or drop static = true for "
-                         "a dynamic stage",
-                         key));
+        fail(
+            fmt::format("a static stage takes no '{}': remove it, or drop static = true for "
+                        "a dynamic stage",
+                        key));
     stage.kind = Stage::Kind::Static;
   } else {
     if (!t.has("time") && !t.has("dt"))
@@ -68,8 +68,8 @@ int model_solve(lua_State* L, Builder& b) {
     stage.dt = t.number("dt", "the time step in s, e.g. dt = 1e-5");
     check_positive(stage.dt, "dt", " (s)");
     if (stage.dt > stage.time)
-      fail(fmt::format("dt = {} is longer than the stage (time = {}); use dt <= time",
-                       stage.dt, stage.time));
+      fail(fmt::format("dt = {} is longer than the stage (time = {}); use dt <= time", stage.dt,
+                       stage.time));
     stage.scheme = one_of(t.string_or("scheme", "newmark"), "scheme", {"newmark", "explicit"});
     const bool newmark = stage.scheme == "newmark";
     if (!newmark && (t.has("beta") || t.has("gamma")))
@@ -107,8 +107,7 @@ const std::vector<DeckFunction>& model_functions() {
 
 const std::vector<DeckFunction>& stage_functions() {
   static const std::vector<DeckFunction> fs = {
-      {"model", "solve", model_solve},
-      {"model", "reset_displacement", model_reset_displacement}};
+      {"model", "solve", model_solve}, {"model", "reset_displacement", model_reset_displacement}};
   return fs;
 }
 

@@ -1,8 +1,8 @@
 // history.add, output.vtk: what a run records.
-#include <lua.hpp>
+#include <fmt/format.h>
 
 #include <algorithm>
-#include <fmt/format.h>
+#include <lua.hpp>
 
 #include "io/deck_args.hpp"
 #include "io/deck_builder.hpp"
@@ -28,9 +28,10 @@ int history_add(lua_State* L, Builder& b) {
   h.name = to_string(L, 1, "argument 1 (the column name)");
   // The name becomes a history.csv column.
   if (h.name.empty() || h.name == "time" || h.name.find_first_of(",\"\n\r") != std::string::npos)
-    fail(fmt::format("'{}' cannot name a history.csv column: use a non-empty name other than "
-                     "\"time\", without commas, quotes or line breaks",
-                     h.name));
+    fail(
+        fmt::format("'{}' cannot name a history.csv column: use a non-empty name other than "
+                    "\"time\", without commas, quotes or line breaks",
+                    h.name));
   for (const auto& other : b.scene.histories)
     if (other.name == h.name)
       fail(fmt::format("history '{}' is already recorded (line {}); give this one another name",
@@ -39,9 +40,10 @@ int history_add(lua_State* L, Builder& b) {
   const bool has_third = lua_gettop(L) == 3;
   if (in(kPointQuantities, h.quantity)) {
     if (!has_third)
-      fail(fmt::format("{} is measured at a point: add it, e.g. history.add(\"{}\", \"{}\", "
-                       "{{0, 1}})",
-                       h.quantity, h.name, h.quantity));
+      fail(
+          fmt::format("{} is measured at a point: add it, e.g. history.add(\"{}\", \"{}\", "
+                      "{{0, 1}})",
+                      h.quantity, h.name, h.quantity));
     h.point = to_vec2(L, 3, "argument 3 (the point)");
   } else if (in(kModelQuantities, h.quantity)) {
     if (has_third)
@@ -57,7 +59,7 @@ int history_add(lua_State* L, Builder& b) {
     all.insert(all.end(), kModelQuantities.begin(), kModelQuantities.end());
     all.insert(all.end(), kWallQuantities.begin(), kWallQuantities.end());
     const std::string hint = did_you_mean(h.quantity, all);
-    fail(fmt::format("unknown quantity '{}'{}; the quantities are {}", h.quantity, hint,
+    fail(fmt::format("unknown quantity '{}'{} (the quantities are {})", h.quantity, hint,
                      join(all)));
   }
   h.line = b.line;
@@ -68,8 +70,7 @@ int history_add(lua_State* L, Builder& b) {
 int output_vtk(lua_State* L, Builder& b) {
   check_arg_count(L, 0, 1, "output.vtk{ every = 10 } or output.vtk{ interval = 1e-4 }");
   auto& v = b.scene.vtk;
-  if (v.line)
-    fail(fmt::format("output.vtk was already called at line {}; call it once", v.line));
+  if (v.line) fail(fmt::format("already called at line {}; call it once", v.line));
   if (lua_gettop(L) == 1) {
     TableArg t(L, 1, "argument 1", {"every", "interval"});
     if (t.has("every") && t.has("interval"))

@@ -1,9 +1,9 @@
 // range.*: selections, and the + * - operators on them.
 #include "io/deck_range.hpp"
 
-#include <lua.hpp>
-
 #include <fmt/format.h>
+
+#include <lua.hpp>
 
 #include "io/deck_args.hpp"
 
@@ -134,12 +134,15 @@ int describe(lua_State* L, Builder& b) {
 }  // namespace
 
 const std::vector<DeckFunction>& range_functions() {
-  static const std::vector<DeckFunction> fs = {
-      {"range", "all", all},         {"range", "box", box},
-      {"range", "circle", circle},   {"range", "annulus", annulus},
-      {"range", "polygon", polygon}, {"range", "halfplane", halfplane},
-      {"range", "fn", fn},           {"range", "group", group},
-      {"range", "boundary", boundary}};
+  static const std::vector<DeckFunction> fs = {{"range", "all", all},
+                                               {"range", "box", box},
+                                               {"range", "circle", circle},
+                                               {"range", "annulus", annulus},
+                                               {"range", "polygon", polygon},
+                                               {"range", "halfplane", halfplane},
+                                               {"range", "fn", fn},
+                                               {"range", "group", group},
+                                               {"range", "boundary", boundary}};
   return fs;
 }
 
@@ -165,8 +168,8 @@ bool is_range(lua_State* L, int index) { return luaL_testudata(L, index, kRangeT
 
 const Range& to_range(lua_State* L, int index, const Builder& b, const std::string& what) {
   if (!is_range(L, index))
-    fail(fmt::format("{} must be a range (e.g. range.all(), range.boundary(\"top\")), got {}",
-                     what, type_name(L, index)));
+    fail(fmt::format("{} must be a range (e.g. range.all(), range.boundary(\"top\")), got {}", what,
+                     type_name(L, index)));
   const int i = *static_cast<const int*>(lua_touserdata(L, index));
   return b.ranges.at(static_cast<std::size_t>(i));
 }
@@ -174,10 +177,12 @@ const Range& to_range(lua_State* L, int index, const Builder& b, const std::stri
 void check_kind(const Range& r, Range::Kind kind, const std::string& what) {
   if (r.kind() == kind) return;
   if (kind == Range::Kind::Boundary)
-    fail(what + " must be a boundary range, e.g. range.boundary(\"left\") or "
-                "range.boundary(\"left\") * range.box{...}; got an area range");
-  fail(what + " must be an area range (range.all(), range.box{...}, range.group(...), ...); "
-              "got a boundary range");
+    fail(what +
+         " must be a boundary range, e.g. range.boundary(\"left\") or "
+         "range.boundary(\"left\") * range.box{...}; got an area range");
+  fail(what +
+       " must be an area range (range.all(), range.box{...}, range.group(...), ...); "
+       "got a boundary range");
 }
 
 const Range& to_area(lua_State* L, int index, const Builder& b, const std::string& what) {

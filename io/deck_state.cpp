@@ -1,8 +1,7 @@
 #include "io/deck_state.hpp"
 
-#include <lua.hpp>
-
 #include <cmath>
+#include <lua.hpp>
 #include <utility>
 
 #include "io/deck.hpp"

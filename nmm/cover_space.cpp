@@ -43,7 +43,9 @@ CoverSpace::CoverSpace(const geometry::CutResult& cut)
 
     const auto& tri = mesh.triangles[me.triangle];
     const Vec2 p[3] = {mesh.nodes[tri[0]], mesh.nodes[tri[1]], mesh.nodes[tri[2]]};
-    el.origin = (p[0] + p[1] + p[2]) / 3;
+    // Node 0, not the centroid: a rounded centroid would make w(origin) = 1/3 only to
+    // about |x| · 1e-16 / h, which far from the global origin is visible in the mass.
+    el.origin = p[0];
     // Twice the signed area; coordinates relative to p0 to limit cancellation.
     const Vec2 e1 = p[1] - p[0], e2 = p[2] - p[0];
     const double two_area = e1.x() * e2.y() - e1.y() * e2.x();
@@ -90,7 +92,7 @@ std::array<Id, 6> CoverSpace::dofs(Id e) const {
 std::array<double, 3> CoverSpace::weights(Id e, const Vec2& x) const {
   const Element& el = elements_[e];
   const Vec2 r = x - el.origin;
-  const Eigen::Vector3d w = Eigen::Vector3d::Constant(1.0 / 3) + el.grad * r;
+  const Eigen::Vector3d w = Eigen::Vector3d::UnitX() + el.grad * r;  // δ_k0 + ∇w_k · r
   return {w[0], w[1], w[2]};
 }
 

@@ -44,9 +44,9 @@ class CoverSpace {
 
   /// Monomial moments about the global origin, summed over the element's atoms.
   const geometry::Moments& moments(Id e) const { return elements_[e].global; }
-  /// The same moments about origin(e) (the triangle centroid, where every w_k = 1/3):
-  /// small numbers, so products of weights integrate without cancellation far from the
-  /// global origin. w_k(x) = 1/3 + ∇w_k · (x - origin(e)).
+  /// The same moments about origin(e), the triangle's node 0, where w = (1, 0, 0)
+  /// exactly: small numbers, so products of weights integrate without cancellation far
+  /// from the global origin. w_k(x) = δ_k0 + ∇w_k · (x - origin(e)).
   const geometry::Moments& local_moments(Id e) const { return elements_[e].local; }
   const Vec2& origin(Id e) const { return elements_[e].origin; }
   /// Element area (m²): the summed area of its atoms.
@@ -66,7 +66,7 @@ class CoverSpace {
   struct Element {
     std::array<Id, 3> covers;
     Id triangle;
-    Vec2 origin;  // triangle centroid (m)
+    Vec2 origin;  // triangle node 0 (m): a stored point, so w(origin) = (1, 0, 0) exactly
     Matrix32d grad;  // ∇w_k (1/m)
     Matrix36d B;
     geometry::Moments local, global;

@@ -4,11 +4,13 @@ namespace nmmkit::nmm {
 
 namespace {
 
-/// ∫ w_k dA over the element (m²). With r = x - o (o the centroid, w_k(o) = 1/3):
-/// ∫ w_k = A/3 + ∇w_k · ∫r.
+// Weights about the element's local origin o (CoverSpace::origin, triangle node 0):
+// w_k(x) = w0_k + g_k · r with r = x - o, w0 = (1, 0, 0) and g_k = ∇w_k.
+
+/// ∫ w_k dA over the element (m²): w0_k A + g_k · ∫r.
 Eigen::Vector3d weight_integrals(const CoverSpace& space, Id e) {
   const geometry::Moments& m = space.local_moments(e);
-  return Eigen::Vector3d::Constant(m.area / 3) + space.weight_gradients(e) * Vec2(m.x, m.y);
+  return Eigen::Vector3d::UnitX() * m.area + space.weight_gradients(e) * Vec2(m.x, m.y);
 }
 
 }  // namespace
@@ -32,17 +34,16 @@ Vector6d initial_stress_force(const CoverSpace& space, Id e, const Eigen::Vector
 }
 
 Matrix6d consistent_mass(const CoverSpace& space, Id e, double rho, double thickness) {
-  // ∫ w_j w_k = ∫ (1/3 + g_j·r)(1/3 + g_k·r) = A/9 + (g_j + g_k)·∫r / 3 + g_jᵀ (∫r rᵀ) g_k
-  // with g = ∇w and r = x - centroid.
+  // ∫ w_j w_k = ∫ (w0_j + g_j·r)(w0_k + g_k·r)
+  //           = w0_j w0_k A + w0_j (g_k·∫r) + w0_k (g_j·∫r) + g_jᵀ (∫r rᵀ) g_k.
   const geometry::Moments& m = space.local_moments(e);
   const Matrix32d& g = space.weight_gradients(e);
-  const Vec2 m1(m.x, m.y);
+  const Eigen::Vector3d w0 = Eigen::Vector3d::UnitX();
   Eigen::Matrix2d m2;
   m2 << m.xx, m.xy, m.xy, m.yy;
-  const Eigen::Vector3d gm1 = g * m1;
-  const Eigen::Matrix3d W = Eigen::Matrix3d::Constant(m.area / 9) +
-                            (gm1.replicate<1, 3>() + gm1.transpose().replicate<3, 1>()) / 3 +
-                            g * m2 * g.transpose();
+  const Eigen::Vector3d gm1 = g * Vec2(m.x, m.y);
+  const Eigen::Matrix3d W = m.area * w0 * w0.transpose() + w0 * gm1.transpose() +
+                            gm1 * w0.transpose() + g * m2 * g.transpose();
   Matrix6d M = Matrix6d::Zero();
   const double s = rho * thickness;
   for (int j = 0; j < 3; ++j)

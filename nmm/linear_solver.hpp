@@ -21,8 +21,10 @@ struct SolverParams {
   double pcg_tolerance = 1e-12;  // relative residual ‖b - A x‖ / ‖b‖
   int pcg_max_iterations = 10000;
   /// Cholesky: a pivot below this fraction of its column's diagonal entry A_jj means the
-  /// matrix is singular to working precision (a floating body leaves a pivot of about
-  /// machine epsilon × A_jj, not an exact zero).
+  /// matrix is singular to working precision (a floating body leaves rounding-size
+  /// pivots, not exact zeros). Measured on grids of up to 80 000 elements: floating
+  /// bodies give ratios below 1e-13 (ν = 0.4999) or fail outright, held ones above 1e-5
+  /// (a 2000 × 4 strip held at one end by a penalty of 0.01 E, or ν = 0.4999).
   double singular_pivot_ratio = 1e-10;
 };
 

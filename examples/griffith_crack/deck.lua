@@ -20,8 +20,8 @@ material.assign(range.all(), "rock")
 bc.stress(range.boundary{"top", "bottom"}, { sxx = 0, syy = sigma, sxy = 0 })
 -- Rigid-body modes only, on the symmetry lines x = 0 and y = 0 where the exact
 -- solution has ux = 0 and uy = 0: these supports add no force.
-bc.fix(range.boundary{"top", "bottom"} * range.box{min = {-W / 20, -W}, max = {W / 20, W}}, "x")
-bc.fix(range.boundary{"left", "right"} * range.box{min = {-W, -W / 20}, max = {W, W / 20}}, "y")
+bc.fix(range.boundary{"top", "bottom"} * range.box{min = {-W / 5, -W}, max = {W / 5, W}}, "x")
+bc.fix(range.boundary{"left", "right"} * range.box{min = {-W, -W / 5}, max = {W, W / 5}}, "y")
 
 history.add("uy_top_face", "displacement_y", {0, 1e-6})
 history.add("uy_bottom_face", "displacement_y", {0, -1e-6})

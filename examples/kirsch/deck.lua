@@ -1,7 +1,8 @@
 -- Kirsch: a circular tunnel (radius 1 m) excavated in pre-stressed rock, plane strain.
 -- Quarter model by symmetry; the far-field stress is the initial stress, and the outer
 -- boundary carries it as a balancing stress, so only the hole is out of balance.
--- Parameters: -D h=<cover size at the wall> (m), -D R=<model size> (m).
+-- Parameters: -D h=<cover size at the wall> (m), -D R=<model size> (m),
+-- -D size=<cover size elsewhere> (m).
 local a  = 1.0                      -- hole radius, m
 local R  = param.R or 20.0          -- model extent, m
 local h  = param.h or 0.04          -- cover size near the wall, m
@@ -12,7 +13,7 @@ geom.domain{ polygon = {{0, 0}, {R, 0}, {R, R}, {0, R}},
              edges = {"bottom", "right", "top", "left"} }
 geom.hole{ circle = {center = {0, 0}, radius = a}, segments = 720, name = "tunnel" }
 
-cover.mesh{ size = R / 10,
+cover.mesh{ size = param.size or R / 10,
             refine = { {range = range.circle{center = {0, 0}, radius = 1.6 * a}, size = h} } }
 
 material.define("rock", { E = 10e9, nu = 0.25, rho = 2500 })

@@ -56,8 +56,7 @@ TEST(CurvesOf, NamesOuterEdgesThenHolesThenJoints) {
   d.joints.push_back({{{5, 6}, {6, 7}}, "fault", "weak", 8});
   const auto curves = curves_of(d);
   ASSERT_EQ(curves.size(), 8u);
-  const char* names[] = {"bottom", "edge1", "top",    "edge3",
-                         "tunnel", "hole1", "joint0", "fault"};
+  const char* names[] = {"bottom", "edge1", "top", "edge3", "tunnel", "hole1", "joint0", "fault"};
   const CurveKind kinds[] = {CurveKind::OuterEdge, CurveKind::OuterEdge, CurveKind::OuterEdge,
                              CurveKind::OuterEdge, CurveKind::Hole,      CurveKind::Hole,
                              CurveKind::Joint,     CurveKind::Joint};
@@ -96,7 +95,7 @@ TEST(ValidateDomain, MakesRingsCounterClockwiseAndKeepsEdgeNamesOnTheirEdges) {
 
 TEST(ValidateDomain, AcceptsHoleCuttingTheBoundaryAndJointsCrossingIt) {
   DomainSpec d = square_domain();
-  d.holes.push_back({regular_polygon(64, 1), "quarter", 4});  // centred on a corner
+  d.holes.push_back({regular_polygon(64, 1), "quarter", 4});   // centred on a corner
   d.joints.push_back({{{-1, 5}, {11, 5}}, "through", "", 5});  // both ends outside
   d.joints.push_back({{{5, 5}, {6, 7}, {8, 8}}, "inside", "", 6});
   EXPECT_NO_THROW(validate_domain(d));

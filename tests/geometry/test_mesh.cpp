@@ -129,6 +129,18 @@ TEST(MeshPolygon, NonConvexLShapeAndPolygonalDisc) {
   check_mesh(mesh_polygon(disc, hd), disc, hd);
 }
 
+TEST(MeshPolygon, SharpCornerAndManyVertices) {
+  // A 5.7° wedge: near a small input angle no mesher can keep 20°, so only the other
+  // properties are checked there.
+  const Polygon wedge{{0, 0}, {1, 0}, {1, 0.1}};
+  const SizeField h = [](const Vec2&) { return 0.02; };
+  check_mesh(mesh_polygon(wedge, h), wedge, h, /*min_angle_bound_deg=*/0);
+  // A 2000-gon whose edges are much shorter than h.
+  const Polygon disc = regular_polygon(2000, 1);
+  const SizeField hd = [](const Vec2& p) { return 0.02 + 0.2 * (1 - p.norm()); };
+  check_mesh(mesh_polygon(disc, hd), disc, hd);
+}
+
 TEST(MeshPolygon, CoarseSizeStillGivesAValidShapeMesh) {
   const SizeField h = [](const Vec2&) { return 100.0; };
   check_mesh(mesh_polygon(kLShape, h), kLShape, h);
@@ -164,8 +176,7 @@ TEST(MeshPolygon, RejectsClockwisePolygonAndBadSize) {
   Polygon cw = rectangle(0, 1, 0, 1);
   std::reverse(cw.begin(), cw.end());
   EXPECT_THROW(mesh_polygon(cw, [](const Vec2&) { return 0.1; }), InputError);
-  EXPECT_THROW(mesh_polygon(rectangle(0, 1, 0, 1), [](const Vec2&) { return 0.0; }),
-               InputError);
+  EXPECT_THROW(mesh_polygon(rectangle(0, 1, 0, 1), [](const Vec2&) { return 0.0; }), InputError);
 }
 
 TEST(MeshPolygon, TimingTwoHundredThousandNodes) {
@@ -251,8 +262,8 @@ TEST(PointLocator, AgreesWithScanAndHandlesEdgesVerticesAndGaps) {
     for (int k = 0; k < 3; ++k) {
       for (const Vec2& p : {Vec2((ring[k] + ring[(k + 1) % 3]) / 2), ring[k]}) {
         if (std::min({p.x(), p.y(), 2 - p.x(), 2 - p.y()}) < 1e-9) continue;  // boundary
-        if ((p - Vec2(0.5, 0.5)).norm() < 0.45) continue;  // near the gap's rim
-        if (p.x() > 1 - 1e-9 && p.y() > 1 - 1e-9) continue;  // re-entrant boundary
+        if ((p - Vec2(0.5, 0.5)).norm() < 0.45) continue;                     // near the gap's rim
+        if (p.x() > 1 - 1e-9 && p.y() > 1 - 1e-9) continue;                   // re-entrant boundary
         const Id found = locator.locate(p);
         ASSERT_GE(found, 0) << p.transpose();
         EXPECT_TRUE(element_touches(cut, found, p)) << p.transpose();
@@ -269,14 +280,15 @@ TEST(PointLocator, ElementWithSeveralAtoms) {
   cut.mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
   cut.mesh.outer_edge = {{0, 1, -1}, {-1, 2, 3}};
   const Vec2 mid(0.5, 0.5);
-  cut.atoms = {{0, {{0, 0}, {1, 0}, mid}}, {0, {{1, 0}, {1, 1}, mid}}, {1, {{0, 0}, {1, 1}, {0, 1}}}};
+  cut.atoms = {
+      {0, {{0, 0}, {1, 0}, mid}}, {0, {{1, 0}, {1, 1}, mid}}, {1, {{0, 0}, {1, 1}, {0, 1}}}};
   ManifoldElement lower, upper;
   lower.triangle = 0, lower.atoms = {0, 1}, lower.area = 0.5;
   upper.triangle = 1, upper.atoms = {2}, upper.area = 0.5;
   cut.elements = {lower, upper};
   const PointLocator locator(cut);
-  EXPECT_EQ(locator.locate({0.5, 0.1}), 0);  // first atom
-  EXPECT_EQ(locator.locate({0.9, 0.5}), 0);  // second atom
+  EXPECT_EQ(locator.locate({0.5, 0.1}), 0);    // first atom
+  EXPECT_EQ(locator.locate({0.9, 0.5}), 0);    // second atom
   EXPECT_EQ(locator.locate({0.75, 0.25}), 0);  // on the split between the atoms
   EXPECT_EQ(locator.locate({0.2, 0.8}), 1);
   EXPECT_GE(locator.locate({0.3, 0.3}), 0);  // on the diagonal: either element

@@ -18,8 +18,8 @@ constexpr double kPi = 3.14159265358979323846;
 void expect_moments_near(const Moments& got, const Moments& want, double rel = 1e-13) {
   const double scale_area = std::abs(want.area) + 1e-300;
   const double scale1 = std::max({std::abs(want.x), std::abs(want.y), scale_area});
-  const double scale2 = std::max({std::abs(want.xx), std::abs(want.xy), std::abs(want.yy),
-                                  scale_area});
+  const double scale2 =
+      std::max({std::abs(want.xx), std::abs(want.xy), std::abs(want.yy), scale_area});
   EXPECT_NEAR(got.area, want.area, rel * scale_area);
   EXPECT_NEAR(got.x, want.x, rel * scale1);
   EXPECT_NEAR(got.y, want.y, rel * scale1);
@@ -28,7 +28,8 @@ void expect_moments_near(const Moments& got, const Moments& want, double rel = 1
   EXPECT_NEAR(got.yy, want.yy, rel * scale2);
 }
 
-// ∫ over [x0, x1] × [y0, y1]: products of the 1D integrals ∫ x^k dx = (x1^{k+1} - x0^{k+1}) / (k+1).
+// ∫ over [x0, x1] × [y0, y1]: products of the 1D integrals ∫ x^k dx = (x1^{k+1} - x0^{k+1}) /
+// (k+1).
 Moments rectangle_moments(double x0, double x1, double y0, double y1) {
   auto i0 = [](double a, double b) { return b - a; };
   auto i1 = [](double a, double b) { return (b * b - a * a) / 2; };
@@ -80,8 +81,10 @@ TEST(Moments, TriangleMatchesClosedForm) {
   want.area = a;
   want.x = a * (x[0] + x[1] + x[2]) / 3;
   want.y = a * (y[0] + y[1] + y[2]) / 3;
-  want.xx = a / 6 * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[0] * x[1] + x[1] * x[2] + x[0] * x[2]);
-  want.yy = a / 6 * (y[0] * y[0] + y[1] * y[1] + y[2] * y[2] + y[0] * y[1] + y[1] * y[2] + y[0] * y[2]);
+  want.xx =
+      a / 6 * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[0] * x[1] + x[1] * x[2] + x[0] * x[2]);
+  want.yy =
+      a / 6 * (y[0] * y[0] + y[1] * y[1] + y[2] * y[2] + y[0] * y[1] + y[1] * y[2] + y[0] * y[2]);
   double cross = 0;
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) cross += (i == j ? 2 : 1) * x[i] * y[j];
@@ -129,7 +132,7 @@ TEST(Moments, WeaklySimpleRingWithBridgeEqualsSquareMinusHole) {
 
   EXPECT_TRUE(contains(ring, {3, 3}));
   EXPECT_TRUE(contains(ring, {0.5, 1}));
-  EXPECT_TRUE(contains(ring, {0.5, 2}));  // on the bridge line: still material
+  EXPECT_TRUE(contains(ring, {0.5, 2}));   // on the bridge line: still material
   EXPECT_FALSE(contains(ring, {1.5, 2}));  // in the hole
   EXPECT_FALSE(contains(ring, {5, 2}));
 }
@@ -189,7 +192,7 @@ TEST(BBoxOf, CoversAllVertices) {
 
 TEST(DistanceToSegment, InteriorEndsAndDegenerate) {
   const Vec2 a(0, 0), b(4, 0);
-  EXPECT_DOUBLE_EQ(distance2_to_segment({2, 3}, a, b), 9.0);   // foot inside
+  EXPECT_DOUBLE_EQ(distance2_to_segment({2, 3}, a, b), 9.0);    // foot inside
   EXPECT_DOUBLE_EQ(distance2_to_segment({-3, 4}, a, b), 25.0);  // beyond a
   EXPECT_DOUBLE_EQ(distance2_to_segment({5, 1}, a, b), 2.0);    // beyond b
   EXPECT_DOUBLE_EQ(distance2_to_segment({1, 1}, a, a), 2.0);    // zero-length segment

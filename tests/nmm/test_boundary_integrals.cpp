@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "fixtures.hpp"
 #include "nmm/boundary_integrals.hpp"
 
@@ -88,7 +90,8 @@ TEST(BoundaryIntegrals, PenaltyRhsOfConstantDisplacementIsPenaltyTimesIt) {
   const Vector6d ry = segment_penalty_rhs(space, 0, a, b, k, false, true,
                                           [&](const Vec2&) { return ubar; }, kT);
   EXPECT_EQ(ry[0] + ry[2] + ry[4], 0);
-  EXPECT_NEAR(ry[1] + ry[3] + ry[5], k * kT * ubar.y() * (b - a).norm(), 1e-9);
+  const double exact = k * kT * ubar.y() * (b - a).norm();
+  EXPECT_NEAR(ry[1] + ry[3] + ry[5], exact, 1e-14 * std::abs(exact));
 }
 
 TEST(BoundaryIntegrals, DashpotResistsNormalAndShearVelocity) {

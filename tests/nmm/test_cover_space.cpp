@@ -94,9 +94,10 @@ TEST(CoverSpace, MomentsSumOverAtoms) {
   EXPECT_NEAR(m.xx, whole.xx, 1e-14);
   EXPECT_NEAR(m.xy, whole.xy, 1e-14);
   EXPECT_NEAR(m.yy, whole.yy, 1e-14);
-  // About the centroid the first moments vanish.
-  EXPECT_NEAR(space.local_moments(0).x, 0, 1e-15);
-  EXPECT_NEAR(space.local_moments(0).y, 0, 1e-15);
+  // About node 0 = (0, 0) they are the same.
+  EXPECT_EQ(space.origin(0), Vec2(0, 0));
+  EXPECT_NEAR(space.local_moments(0).x, m.x, 1e-15);
+  EXPECT_NEAR(space.local_moments(0).yy, m.yy, 1e-15);
   EXPECT_NEAR(space.size(0), std::sqrt(3.0), 1e-15);
 }
 

@@ -1,0 +1,7 @@
+-- bc.fix needs a boundary range.
+geom.domain{ polygon = {{0,0},{10,0},{10,10},{0,10}}, edges = {"bottom","right","top","left"} }
+cover.mesh{ size = 1 }
+material.define("granite", { E = 60e9, nu = 0.25, rho = 2650 })
+material.assign(range.all(), "granite")
+bc.fix(range.all(), "y")
+model.solve{ static = true }

@@ -1,0 +1,7 @@
+-- material.define without E.
+geom.domain{ polygon = {{0,0},{10,0},{10,10},{0,10}}, edges = {"bottom","right","top","left"} }
+cover.mesh{ size = 1 }
+material.define("granite", { nu = 0.25 })
+material.assign(range.all(), "granite")
+bc.fix(range.boundary("bottom"), "y")
+model.solve{ static = true }
