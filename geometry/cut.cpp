@@ -21,7 +21,6 @@
 #include <CGAL/Arr_segment_traits_2.h>
 #include <CGAL/Arrangement_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
-#include <CGAL/Polygon_2.h>
 #include <CGAL/intersections.h>
 
 #include <algorithm>
@@ -161,9 +160,10 @@ class TriangleCutter {
   TriangleCutter(const DomainSpec& domain, const TriangleMesh& mesh, Id n_outer)
       : mesh_(mesh), n_outer_(n_outer) {
     for (const auto& h : domain.holes) {
-      CGAL::Polygon_2<K> p;
-      for (const auto& v : h.ring) p.push_back(exact_point(v));
-      holes_.push_back(std::move(p));
+      ExactRing ring;
+      for (const auto& v : h.ring) ring.points.push_back(exact_point(v));
+      ring.box = bbox(h.ring);
+      holes_.push_back(std::move(ring));
     }
   }
 
@@ -245,11 +245,35 @@ class TriangleCutter {
  private:
   const TriangleMesh& mesh_;
   Id n_outer_;
-  std::vector<CGAL::Polygon_2<K>> holes_;
+  struct ExactRing {
+    std::vector<Point> points;
+    BBox box;
+  };
+  std::vector<ExactRing> holes_;
+
+  // Exact crossing parity for a point off the ring: count the edges crossing the
+  // horizontal ray to the right of p (orientation decides which side the crossing is).
+  static bool in_ring(const ExactRing& ring, const Point& p) {
+    bool inside = false;
+    const auto& v = ring.points;
+    for (size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
+      const bool i_above = v[i].y() > p.y(), j_above = v[j].y() > p.y();
+      if (i_above == j_above) continue;
+      const auto turn = CGAL::orientation(v[j], v[i], p);
+      if (i_above ? turn == CGAL::LEFT_TURN : turn == CGAL::RIGHT_TURN) inside = !inside;
+    }
+    return inside;
+  }
 
   bool in_some_hole(const Point& p) const {
-    for (const auto& h : holes_)
-      if (h.bounded_side(p) == CGAL::ON_BOUNDED_SIDE) return true;
+    const Vec2 approx(CGAL::to_double(p.x()), CGAL::to_double(p.y()));
+    for (const auto& h : holes_) {
+      const double pad = 1e-9 * (h.box.width() + h.box.height());
+      if (approx.x() < h.box.min.x() - pad || approx.x() > h.box.max.x() + pad ||
+          approx.y() < h.box.min.y() - pad || approx.y() > h.box.max.y() + pad)
+        continue;
+      if (in_ring(h, p)) return true;
+    }
     return false;
   }
 

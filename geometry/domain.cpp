@@ -1,3 +1,10 @@
+// GCC 12 with sanitizers reports a false "maybe-uninitialized" inside CGAL's
+// Epic_converter (a std::pair it fills before use). The warning is located in a standard
+// header included first, so it can only be silenced for the whole file.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
 #include "geometry/domain.hpp"
 
 #include <CGAL/Boolean_set_operations_2.h>
