@@ -4,6 +4,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <exception>
 #include <iostream>
 #include <map>
@@ -29,12 +30,15 @@ std::map<std::string, std::string> parse_params(const std::vector<std::string>& 
   return params;
 }
 
+/// Log lines carry the seconds since the program started, so phase timings read off.
 nmmkit::Logger make_logger(std::shared_ptr<spdlog::logger> logger) {
-  return [logger](nmmkit::LogLevel level, const std::string& message) {
+  const auto start = std::chrono::steady_clock::now();
+  return [logger, start](nmmkit::LogLevel level, const std::string& message) {
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     switch (level) {
-      case nmmkit::LogLevel::Debug: logger->debug(message); break;
-      case nmmkit::LogLevel::Info: logger->info(message); break;
-      case nmmkit::LogLevel::Warn: logger->warn(message); break;
+      case nmmkit::LogLevel::Debug: logger->debug("[{:8.3f} s] {}", t, message); break;
+      case nmmkit::LogLevel::Info: logger->info("[{:8.3f} s] {}", t, message); break;
+      case nmmkit::LogLevel::Warn: logger->warn("[{:8.3f} s] {}", t, message); break;
     }
   };
 }
@@ -63,9 +67,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   auto logger = spdlog::stdout_color_mt("nmmkit");
-  logger->set_pattern("[%6o ms] %^%l%$ %v");
+  logger->set_pattern("%^%-5l%$ %v");
   logger->set_level(verbose ? spdlog::level::debug : spdlog::level::info);
-  spdlog::set_pattern("[%6o ms] %^%l%$ %v");
 
   try {
     options.params = parse_params(defines);

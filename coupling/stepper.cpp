@@ -107,19 +107,22 @@ Eigen::VectorXd Stepper::out_of_balance(double t) const {
   return R;
 }
 
+void Stepper::prepare() {
+  if (factorized_) return;
+  assemble_stiffness();
+  try {
+    solver_.factorize(K_.matrix());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string(e.what()) +
+                             " (a static stage needs every block held by bc.fix or bc.displacement)");
+  }
+  factorized_ = true;
+}
+
 StageReport Stepper::static_stage() {
   StageReport report;
   report.kind = Stage::Kind::Static;
-  if (!factorized_) {
-    assemble_stiffness();
-    try {
-      solver_.factorize(K_.matrix());
-    } catch (const std::runtime_error& e) {
-      throw std::runtime_error(std::string(e.what()) +
-                               " (a static stage needs every block held by bc.fix or bc.displacement)");
-    }
-    factorized_ = true;
-  }
+  prepare();
   Eigen::VectorXd R = out_of_balance(m_.time);
   const double scale = std::max(R.norm(), 1e-300);
   solver_.solve_in_place(R);  // R now holds the increment Δd

@@ -23,6 +23,9 @@ class Stepper {
  public:
   Stepper(Model& model, const Logger& log, nmm::SolverParams solver = {});
 
+  /// Assembles and factorises the stiffness; throws std::runtime_error for a model with
+  /// a rigid-body mode. Called by the first stage if not before.
+  void prepare();
   StageReport static_stage();
   /// Keeps stresses; zeroes displacements, and keeps the fixity spring forces that
   /// held the old displacement so the state stays in equilibrium.

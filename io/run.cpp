@@ -96,13 +96,21 @@ RunSummary run(const RunOptions& options, const Logger& log) {
     return summary;
   }
 
+  // Factorise before anything is written: an unsupported model fails here, cleanly.
+  coupling::Stepper stepper(model, log);
+  const int first_solve_line = scene.stages.empty() ? 0 : scene.stages.front().line;
+  try {
+    stepper.prepare();
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(fmt::format("{}:{}: model.solve: {}", options.deck_path, first_solve_line, e.what()));
+  }
+
   std::filesystem::create_directories(summary.out_dir / "vtk");
   std::vector<std::string> names;
   for (const auto& p : model.probes) names.push_back(p.name);
   HistoryCsv history(summary.out_dir / "history.csv", names);
   VtkSeries vtk(summary.out_dir / "vtk", scene.deck_name);
 
-  coupling::Stepper stepper(model, log);
   Json stages = Json::array();
   double output_s = 0;
   auto record = [&]() {

@@ -24,5 +24,11 @@ bc.traction(range.boundary("tip"), { 0, function(t, x, y) return P / (2 * I) * (
 
 history.add("tip_uy", "displacement_y", {L, 0})
 history.add("root_sxx_top", "stress_xx", {h / 4, D / 2 - h / 4})
+-- Deflection of the neutral axis y = 0 at x = 0, 4, ..., 48 for examples/cantilever/plot.py:
+-- "uy_y0_x12" is displacement_y at (12, 0).
+for i = 0, 12 do
+  local xi = i * L / 12
+  history.add(string.format("uy_y0_x%02d", math.floor(xi + 0.5)), "displacement_y", {xi, 0})
+end
 output.vtk{ every = 1 }
 model.solve{ static = true }

@@ -25,5 +25,14 @@ bc.fix(range.boundary{"left", "right"} * range.box{min = {-W, -W / 5}, max = {W,
 
 history.add("uy_top_face", "displacement_y", {0, 1e-6})
 history.add("uy_bottom_face", "displacement_y", {0, -1e-6})
+-- Crack opening profile for examples/griffith_crack/plot.py: displacement_y just above
+-- (y = +1e-6) and just below (y = -1e-6) the crack at 21 points x = -0.98 a .. 0.98 a.
+-- "uy_top_x-0.490" is displacement_y at (-0.49, 1e-6), "uy_bot_x-0.490" at (-0.49, -1e-6).
+for i = -10, 10 do
+  local xi = 0.098 * i * a
+  local tag = string.format("_x%+.3f", xi)
+  history.add("uy_top" .. tag, "displacement_y", {xi, 1e-6})
+  history.add("uy_bot" .. tag, "displacement_y", {xi, -1e-6})
+end
 output.vtk{ every = 1 }
 model.solve{ static = true }

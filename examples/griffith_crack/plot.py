@@ -1,0 +1,115 @@
+#!/usr/bin/python3
+"""Opening of the Griffith crack: nmmkit against the closed form.
+
+Usage: /usr/bin/python3 examples/griffith_crack/plot.py OUT_DIR FIGURE.png
+
+Reads OUT_DIR/history.csv written by `nmmkit run examples/griffith_crack/deck.lua --out OUT_DIR`
+(the columns uy_top_x* and uy_bot_x*, 1 µm above and below the crack), plots the opening
+δ(x) = uy(x, 0+) − uy(x, 0−) against the infinite-plate solution
+δ(x) = 4σ(1 − ν²)/E · sqrt(a² − x²), prints the errors and writes the figure.
+"""
+import csv
+import json
+import math
+import os
+import re
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+# The deck's constants (examples/griffith_crack/deck.lua).
+A, SIGMA, E, NU = 1.0, 1e6, 10e9, 0.25
+
+
+def opening_exact(x):
+    """Plane-strain opening of a crack of half-length A under remote tension (m)."""
+    return 4 * SIGMA * (1 - NU * NU) / E * math.sqrt(max(A * A - x * x, 0.0))
+
+
+def read_history(out_dir):
+    """The last row of history.csv as {name: value}."""
+    with open(os.path.join(out_dir, "history.csv"), newline="") as f:
+        rows = list(csv.reader(f))
+    if len(rows) < 2:
+        sys.exit(f"{out_dir}/history.csv has no data row")
+    return {k: float(v) for k, v in zip(rows[0], rows[-1])}
+
+
+def dofs(out_dir):
+    try:
+        with open(os.path.join(out_dir, "summary.json")) as f:
+            return json.load(f)["counts"]["dofs"]
+    except (OSError, KeyError, ValueError):
+        return None
+
+
+def side(h, face):
+    pat = re.compile(r"uy_" + face + r"_x([-+0-9.]+)$")
+    return {float(m.group(1)): v for k, v in h.items() if (m := pat.match(k))}
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    out_dir, figure = sys.argv[1], sys.argv[2]
+    h = read_history(out_dir)
+    top, bot = side(h, "top"), side(h, "bot")
+    xs = sorted(set(top) & set(bot))
+    if not xs:
+        sys.exit("no 'uy_top_x*'/'uy_bot_x*' columns in history.csv: "
+                 "run the current examples/griffith_crack/deck.lua")
+
+    print(f"{'x (m)':>7} {'δ nmmkit (mm)':>14} {'exact (mm)':>11} {'error':>9}")
+    delta, errs = [], []
+    for x in xs:
+        d = top[x] - bot[x]
+        ex = opening_exact(x)
+        e = 100 * (d - ex) / ex
+        delta.append(d)
+        errs.append(e)
+        print(f"{x:7.3f} {1e3 * d:14.5f} {1e3 * ex:11.5f} {e:8.2f} %")
+    if "uy_top_face" in h and "uy_bottom_face" in h:
+        d0 = h["uy_top_face"] - h["uy_bottom_face"]
+        print(f"centre opening {d0:.5e} m, exact {opening_exact(0):.5e} m, "
+              f"error {100 * (d0 - opening_exact(0)) / opening_exact(0):+.2f} %; "
+              f"mid-plane shift (uy+ + uy-)/2 = {(h['uy_top_face'] + h['uy_bottom_face']) / 2:.3e} m")
+
+    fig, (ax, ax_err) = plt.subplots(1, 2, figsize=(11, 4.6), gridspec_kw={"width_ratios": [1.6, 1]})
+    xx = [A * (-1 + 2 * i / 800) for i in range(801)]
+    ax.plot(xx, [1e3 * opening_exact(x) for x in xx], "-", color="k", lw=1.4,
+            label="Griffith (infinite plate): 4σ(1−ν²)/E·√(a²−x²)")
+    ax.plot(xs, [1e3 * d for d in delta], "o", color="tab:blue", ms=6, mfc="white", mew=1.5,
+            label="nmmkit: δ = uy(x, +1 µm) − uy(x, −1 µm)")
+    ax.plot(xs, [1e3 * top[x] for x in xs], "^", color="tab:green", ms=4,
+            label="nmmkit: uy of the upper face")
+    ax.plot(xs, [1e3 * bot[x] for x in xs], "v", color="tab:orange", ms=4,
+            label="nmmkit: uy of the lower face")
+    ax.axhline(0, color="0.5", lw=0.6)
+    ax.set_xlim(-1.1 * A, 1.1 * A)
+    ax.set_xlabel("position along the crack x (m)  [half-length a = 1 m]")
+    ax.set_ylabel("displacement / opening (mm)")
+    n = dofs(out_dir)
+    ax.set_title(f"Griffith crack, σ = {SIGMA / 1e6:g} MPa, plane strain" + (f" ({n} dofs)" if n else ""))
+    ax.grid(True, lw=0.4, alpha=0.6)
+    ax.legend(loc="lower center", fontsize=8)
+    ymax = 1e3 * opening_exact(0)
+    ax.set_ylim(-0.75 * ymax, 1.35 * ymax)
+
+    ax_err.axhline(0, color="k", lw=0.6)
+    ax_err.plot(xs, errs, "o-", color="tab:blue", ms=4, lw=1, mfc="white")
+    ax_err.set_xlim(-1.1 * A, 1.1 * A)
+    ax_err.set_xlabel("x (m)")
+    ax_err.set_ylabel("(δ nmmkit − Griffith) / Griffith (%)")
+    ax_err.set_title("opening error")
+    ax_err.grid(True, lw=0.4, alpha=0.6)
+
+    fig.tight_layout()
+    fig.savefig(figure, dpi=110)
+    print(f"wrote {figure}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,38 @@
+# Decks whose errors need the model (geometry, point location, supports): each must
+# fail with the given status, name the deck line, hold the fragment, and write nothing.
+#            deck                       status line fragment
+set(cases
+  "self_intersecting_domain|1|2|crosses or touches itself"
+  "zero_length_edge|1|2|has zero length"
+  "hole_outside_domain|1|6|lies outside the domain"
+  "hole_covers_domain|1|6|covers the whole domain"
+  "joint_outside_domain|1|6|lies outside the domain"
+  "history_outside_domain|1|7|is outside the domain"
+  "history_in_hole|1|8|is outside the domain (or in a hole)"
+  "bc_selects_nothing|1|6|selects no boundary segment"
+  "bc_area_range|1|6|must be a boundary range"
+  "material_not_everywhere|1|5|has no material"
+  "dynamic_stage|1|7|not available in this version"
+  "pnmm_zone|1|6|not available in this version"
+  "no_support|2|7|rigid-body mode")
+foreach(c ${cases})
+  string(REPLACE "|" ";" f "${c}")
+  list(GET f 0 deck)
+  list(GET f 1 status)
+  list(GET f 2 line)
+  list(GET f 3 fragment)
+  add_test(NAME cli_bad_${deck}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh $<TARGET_FILE:nmmkit>
+            tests/cli/bad/${deck}.lua ${status} ${line} "${fragment}"
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_bad_${deck} PROPERTIES LABELS cli)
+endforeach()
+
+add_test(NAME cli_version COMMAND nmmkit --version)
+set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "nmmkit ${PROJECT_VERSION}" LABELS cli)
+add_test(NAME cli_check COMMAND nmmkit check examples/kirsch/deck.lua -D h=0.2
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_check PROPERTIES PASS_REGULAR_EXPRESSION "ok: [0-9]+ covers" LABELS cli)
+add_test(NAME cli_bad_param COMMAND nmmkit run examples/kirsch/deck.lua -D novalue
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_bad_param PROPERTIES WILL_FAIL TRUE LABELS cli)

@@ -1,0 +1,7 @@
+model.new{ plane = "strain" }
+geom.domain{ polygon = {{0, 0}, {4, 0}, {4, 2}, {0, 2}}, edges = {"bottom", "right", "top", "left"} }
+cover.mesh{ size = 0.5 }
+material.define("rock", { E = 10e9, nu = 0.25 })
+material.assign(range.all(), "rock")
+bc.fix(range.box{min = {0, 0}, max = {1, 1}}, "xy")
+model.solve{ static = true }

@@ -1,0 +1,8 @@
+model.new{ plane = "strain" }
+geom.domain{ polygon = {{0, 0}, {4, 0}, {4, 2}, {0, 2}}, edges = {"bottom", "right", "top", "left"} }
+cover.mesh{ size = 0.5 }
+material.define("rock", { E = 10e9, nu = 0.25 })
+material.assign(range.all(), "rock")
+geom.hole{ polygon = {{-1, -1}, {5, -1}, {5, 3}, {-1, 3}}, name = "all" }
+bc.fix(range.boundary("bottom"), "xy")
+model.solve{ static = true }
