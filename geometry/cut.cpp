@@ -45,6 +45,7 @@ using Traits = CGAL::Arr_consolidated_curve_data_traits_2<SegmentTraits, int>;
 using Dcel = CGAL::Arr_face_extended_dcel<Traits, int>;  // face data: inside state
 using Arrangement = CGAL::Arrangement_2<Traits, Dcel>;
 
+constexpr double sliver_ratio = 1e-10;  // atoms smaller than this fraction of their triangle are dropped
 constexpr int side_label(int k) { return -1 - k; }
 constexpr int side_of_label(int label) { return -1 - label; }
 
@@ -449,7 +450,18 @@ CutResult cut(const DomainSpec& domain, TriangleMesh mesh) {
 
     ++r.n_cut_triangles;
     TriangleAtoms local = cutter.cut(t, pieces, curve_is_hole);
+    const double triangle_area = 0.5 * std::abs((mesh.nodes[tri[1]] - mesh.nodes[tri[0]]).x() *
+                                                    (mesh.nodes[tri[2]] - mesh.nodes[tri[0]]).y() -
+                                                (mesh.nodes[tri[1]] - mesh.nodes[tri[0]]).y() *
+                                                    (mesh.nodes[tri[2]] - mesh.nodes[tri[0]]).x());
     for (size_t i = 0; i < local.rings.size(); ++i) {
+      // A sliver below 1e-10 of its triangle (a hole vertex a rounding error inside a
+      // boundary, say) would give a cover with next to no support and a singular
+      // stiffness; it is dropped, and its area, at most 1e-10 of one triangle, with it.
+      if (signed_area(local.rings[i]) < sliver_ratio * triangle_area) {
+        ++r.n_dropped_slivers;
+        continue;
+      }
       const Id atom = static_cast<Id>(r.atoms.size());
       r.atoms.push_back({t, std::move(local.rings[i])});
       atom_boundary.push_back(std::move(local.boundary[i]));

@@ -48,6 +48,7 @@ struct CutResult {
   std::vector<Id> element_block;  // connected set of elements (sharing covers)
   Id n_blocks = 0;
   Id n_cut_triangles = 0;  // triangles that went through an arrangement
+  Id n_dropped_slivers = 0;  // atoms below 1e-10 of their triangle's area, left out
 };
 
 /// Cuts `mesh` (a mesh of domain.outer) by the holes and joints of a validated domain.

@@ -64,8 +64,13 @@ int hole(lua_State* L, Builder& b) {
     const int n = t.integer_or("segments", 64);
     if (n < 3) fail(fmt::format("segments must be >= 3 (the circle is a polygon), got {}", n));
     for (int i = 0; i < n; ++i) {
+      // Vertices on the axes are exact (cos 90° is 6e-17 in floating point), so a hole
+      // centred on a symmetry edge meets it exactly instead of leaving a sliver.
+      const int quarter = 4 * i % n == 0 ? 4 * i / n : -1;
       const double a = 2 * kPi * i / n;
-      h.ring.emplace_back(center.x() + r * std::cos(a), center.y() + r * std::sin(a));
+      const double cx = quarter == 0 ? 1 : quarter == 2 ? -1 : (quarter == 1 || quarter == 3) ? 0 : std::cos(a);
+      const double sy = quarter == 1 ? 1 : quarter == 3 ? -1 : (quarter == 0 || quarter == 2) ? 0 : std::sin(a);
+      h.ring.emplace_back(center.x() + r * cx, center.y() + r * sy);
     }
   } else {
     if (t.has("segments")) fail("segments applies to a circle hole only: remove it");

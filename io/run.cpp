@@ -48,6 +48,7 @@ Json counts_json(const coupling::Model& m) {
       .set("mesh_nodes", static_cast<long>(c.mesh.nodes.size()))
       .set("mesh_triangles", static_cast<long>(c.mesh.triangles.size()))
       .set("cut_triangles", static_cast<long>(c.n_cut_triangles))
+      .set("dropped_slivers", static_cast<long>(c.n_dropped_slivers))
       .set("atoms", static_cast<long>(c.atoms.size()))
       .set("covers", static_cast<long>(c.covers.size()))
       .set("elements", static_cast<long>(c.elements.size()))

@@ -12,16 +12,21 @@ geom.domain{ polygon = {{-W, -W}, {W, -W}, {W, W}, {-W, W}},
              edges = {"bottom", "right", "top", "left"} }
 geom.joint{ polyline = {{-a, 0}, {a, 0}}, name = "crack" }   -- no material: traction-free
 
+-- The supports (below) sit on short, refined pieces of the boundary at the symmetry lines.
+local s = 0.05   -- support piece size, m
+local function at(x, y) return range.circle{center = {x, y}, radius = 4 * s} end
 cover.mesh{ size = W / 5,
-            refine = { {range = range.box{min = {-1.2 * a, -0.2 * a}, max = {1.2 * a, 0.2 * a}}, size = h} } }
+            refine = { {range = range.box{min = {-1.2 * a, -0.2 * a}, max = {1.2 * a, 0.2 * a}}, size = h},
+                       {range = at(0, W) + at(0, -W) + at(W, 0) + at(-W, 0), size = s} } }
 material.define("rock", { E = E, nu = nu, rho = 2600 })
 material.assign(range.all(), "rock")
 
 bc.stress(range.boundary{"top", "bottom"}, { sxx = 0, syy = sigma, sxy = 0 })
--- Rigid-body modes only, on the symmetry lines x = 0 and y = 0 where the exact
--- solution has ux = 0 and uy = 0: these supports add no force.
-bc.fix(range.boundary{"top", "bottom"} * range.box{min = {-W / 5, -W}, max = {W / 5, W}}, "x")
-bc.fix(range.boundary{"left", "right"} * range.box{min = {-W, -W / 5}, max = {W, W / 5}}, "y")
+-- Rigid-body modes only: ux = 0 where x = 0 meets the top and bottom, uy = 0 where
+-- y = 0 meets the sides. The exact solution has these values there by symmetry, and
+-- each support is one boundary piece (|x| or |y| < 1.2 s) where it barely varies.
+bc.fix(range.boundary{"top", "bottom"} * range.box{min = {-1.2 * s, -W}, max = {1.2 * s, W}}, "x")
+bc.fix(range.boundary{"left", "right"} * range.box{min = {-W, -1.2 * s}, max = {W, 1.2 * s}}, "y")
 
 history.add("uy_top_face", "displacement_y", {0, 1e-6})
 history.add("uy_bottom_face", "displacement_y", {0, -1e-6})

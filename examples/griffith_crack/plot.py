@@ -94,12 +94,23 @@ def main():
     n = dofs(out_dir)
     ax.set_title(f"Griffith crack, σ = {SIGMA / 1e6:g} MPa, plane strain" + (f" ({n} dofs)" if n else ""))
     ax.grid(True, lw=0.4, alpha=0.6)
-    ax.legend(loc="lower center", fontsize=8)
+    ax.legend(loc="upper center", fontsize=8, ncol=2)
     ymax = 1e3 * opening_exact(0)
-    ax.set_ylim(-0.75 * ymax, 1.35 * ymax)
+    ax.set_ylim(-0.7 * ymax, 1.5 * ymax)
 
+    # The points next to the tips lie inside the element holding the tip, where the
+    # opening is far off (see the README); show them clipped, with their value.
+    lo, hi = -12.0, 6.0
     ax_err.axhline(0, color="k", lw=0.6)
-    ax_err.plot(xs, errs, "o-", color="tab:blue", ms=4, lw=1, mfc="white")
+    ax_err.plot(xs, [min(max(e, lo), hi) for e in errs], "o-", color="tab:blue", ms=4, lw=1, mfc="white")
+    for x, e in zip(xs, errs):
+        if e < lo or e > hi:
+            y = lo if e < lo else hi
+            ax_err.plot([x], [y], "v" if e < lo else "^", color="tab:red", ms=7)
+            ax_err.annotate(f"{e:.0f} %", (x, y), xytext=(-4 if x > 0 else 4, 8 if e < lo else -14),
+                            textcoords="offset points", ha="right" if x > 0 else "left",
+                            fontsize=8, color="tab:red")
+    ax_err.set_ylim(lo - 1, hi + 1)
     ax_err.set_xlim(-1.1 * A, 1.1 * A)
     ax_err.set_xlabel("x (m)")
     ax_err.set_ylabel("(δ nmmkit − Griffith) / Griffith (%)")

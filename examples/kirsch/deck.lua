@@ -37,17 +37,19 @@ history.add("uy_wall_t90", "displacement_y", {1e-3, a + 1e-3})
 -- Profiles for examples/kirsch/plot.py: σxx and σyy at 25 radii from 1.02 a to 5 a,
 -- spaced geometrically (denser at the wall), on the line θ = 0° (y = 1e-3) and on the
 -- line θ = 90° (x = 1e-3), just off the symmetry planes. The name carries the radius:
--- "syy_t0_r1.20" is σyy at (1.20, 1e-3), which is σθθ there; "sxx_t90_r1.20" is σxx at
--- (1e-3, 1.20), σθθ on the vertical line. Radii are rounded to 2 decimals, so the name
--- is exact.
+-- "syy_t0_r1.24" is σyy at (1.24, 1e-3), which is σθθ there; "sxx_t90_r1.24" is σxx at
+-- (1e-3, 1.24), σθθ on the vertical line. Radii are rounded to 2 decimals, so the name
+-- is exact. Radii beyond a small model (-D R < 5) are left out.
 local n_profile = 25
 for i = 0, n_profile - 1 do
   local ri = math.floor(100 * 1.02 * (5.0 / 1.02) ^ (i / (n_profile - 1)) + 0.5) / 100
-  local tag = string.format("_r%.2f", ri)
-  history.add("sxx_t0" .. tag, "stress_xx", {ri * a, 1e-3})
-  history.add("syy_t0" .. tag, "stress_yy", {ri * a, 1e-3})
-  history.add("sxx_t90" .. tag, "stress_xx", {1e-3, ri * a})
-  history.add("syy_t90" .. tag, "stress_yy", {1e-3, ri * a})
+  if ri * a < R then
+    local tag = string.format("_r%.2f", ri)
+    history.add("sxx_t0" .. tag, "stress_xx", {ri * a, 1e-3})
+    history.add("syy_t0" .. tag, "stress_yy", {ri * a, 1e-3})
+    history.add("sxx_t90" .. tag, "stress_xx", {1e-3, ri * a})
+    history.add("syy_t90" .. tag, "stress_yy", {1e-3, ri * a})
+  end
 end
 output.vtk{ every = 1 }
 

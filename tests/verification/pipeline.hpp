@@ -25,6 +25,12 @@ struct Solved {
     if (e < 0) throw std::invalid_argument("point outside the model");
     return model->space->displacement(e, x, model->displacement);
   }
+  /// Centroid of the element holding x: where its constant stress is best compared.
+  Vec2 element_centroid_at(const Vec2& x) const {
+    const Id e = model->locator->locate(x);
+    if (e < 0) throw std::invalid_argument("point outside the model");
+    return model->element_centroid(e);
+  }
   Eigen::Vector3d stress_at(const Vec2& x) const {
     const Id e = model->locator->locate(x);
     if (e < 0) throw std::invalid_argument("point outside the model");

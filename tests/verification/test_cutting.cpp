@@ -167,3 +167,47 @@ TEST(Cutting, HoleCuttingTheBoundaryIsSubtracted) {
 
 }  // namespace
 }  // namespace nmmkit::geometry
+
+namespace nmmkit::geometry {
+namespace {
+
+// A hole vertex a rounding error inside the outer boundary (cos 90° = 6e-17) leaves a
+// sliver atom of ~1e-35 m²; its cover would have next to no support and make the
+// stiffness singular. The cut drops atoms below 1e-10 of their triangle.
+TEST(Cutting, RoundingSliversAreDropped) {
+  // A fan of four triangles around (1, 1); the hole's edge x + y = 2 − 2e-15 passes a
+  // rounding error below the diagonal (2, 0) – (1, 1) – (0, 2), leaving slivers of
+  // ~3e-15 m² in the two lower triangles. Kept, the cover of node (0, 0) would live on
+  // them alone: a singular stiffness.
+  DomainSpec d;
+  d.outer = {{0, 0}, {2, 0}, {2, 2}, {0, 2}};
+  const double eps = 2e-15;
+  d.holes.push_back({{{-1, -1}, {3 - eps, -1}, {-1, 3 - eps}}, "cut", 1});
+  d = validate_domain(d);
+  TriangleMesh mesh;
+  mesh.nodes = {{0, 0}, {2, 0}, {2, 2}, {0, 2}, {1, 1}};
+  mesh.triangles = {{0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}};
+  mesh.outer_edge = {{0, -1, -1}, {1, -1, -1}, {2, -1, -1}, {3, -1, -1}};
+  const CutResult r = cut(d, mesh);
+  EXPECT_EQ(r.n_dropped_slivers, 2);
+  double sum = 0;
+  for (const auto& e : r.elements) {
+    sum += e.area;
+    EXPECT_GT(e.area, 1e-10);
+  }
+  EXPECT_NEAR(sum, domain_area(d), 1e-12 * 4);  // the slivers held ~1e-15 of it
+  for (const auto& c : r.covers) EXPECT_NE(c.node, 0) << "node (0, 0) keeps a cover";
+}
+
+TEST(Cutting, UntouchedTrianglesSkipTheArrangement) {
+  DomainSpec d;
+  d.outer = {{0, 0}, {4, 0}, {4, 4}, {0, 4}};
+  d = validate_domain(d);
+  const CutResult r = cut(d, mesh_polygon(d.outer, [](const Vec2&) { return 0.5; }));
+  EXPECT_EQ(r.n_cut_triangles, 0);
+  EXPECT_EQ(r.elements.size(), r.mesh.triangles.size());
+  EXPECT_EQ(r.covers.size(), r.mesh.nodes.size());
+}
+
+}  // namespace
+}  // namespace nmmkit::geometry
