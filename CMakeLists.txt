@@ -31,7 +31,9 @@ add_library(nmmkit_warnings INTERFACE)
 target_compile_options(nmmkit_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
   $<$<CONFIG:Developer>:-Werror>)
 if(NMMKIT_SANITIZE)
-  target_compile_options(nmmkit_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  # GCC 12 under the sanitizers reports false "maybe uninitialized" inside CGAL headers.
+  target_compile_options(nmmkit_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+    -Wno-maybe-uninitialized)
   target_link_options(nmmkit_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 

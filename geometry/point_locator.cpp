@@ -28,10 +28,11 @@ PointLocator::PointLocator(const CutResult& cut) : cut_(&cut) {
   std::vector<BBox> boxes(n);
   for (std::size_t e = 0; e < n; ++e) {
     boxes[e] = element_bbox(cut, cut.elements[e]);
+    if (boxes[e].width() < 0) continue;  // an element without atoms covers no cell
     box_.add(boxes[e].min);
     box_.add(boxes[e].max);
   }
-  if (n == 0 || box_.width() < 0) {  // nothing to find
+  if (box_.width() < 0) {  // nothing to find
     cell_start_.assign(2, 0);
     return;
   }

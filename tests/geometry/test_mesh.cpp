@@ -299,6 +299,15 @@ TEST(PointLocator, EmptyCutFindsNothing) {
   const CutResult cut;
   const PointLocator locator(cut);
   EXPECT_EQ(locator.locate({0, 0}), -1);
+
+  // An element without atoms (nothing left of it) is skipped, not spread over the grid.
+  CutResult with_empty;
+  with_empty.atoms = {{0, {{0, 0}, {1, 0}, {0, 1}}}};
+  with_empty.elements.resize(2);
+  with_empty.elements[1].atoms = {0};
+  const PointLocator locator2(with_empty);
+  EXPECT_EQ(locator2.locate({0.2, 0.2}), 1);
+  EXPECT_EQ(locator2.locate({0.8, 0.8}), -1);
 }
 
 }  // namespace

@@ -28,8 +28,8 @@ void expect_moments_near(const Moments& got, const Moments& want, double rel = 1
   EXPECT_NEAR(got.yy, want.yy, rel * scale2);
 }
 
-// ∫ over [x0, x1] × [y0, y1]: products of the 1D integrals ∫ x^k dx = (x1^{k+1} - x0^{k+1}) /
-// (k+1).
+// ∫ over [x0, x1] × [y0, y1]: products of the 1D integrals
+// ∫ x^k dx = (x1^{k+1} - x0^{k+1}) / (k+1).
 Moments rectangle_moments(double x0, double x1, double y0, double y1) {
   auto i0 = [](double a, double b) { return b - a; };
   auto i1 = [](double a, double b) { return (b * b - a * a) / 2; };
