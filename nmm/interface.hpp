@@ -1,0 +1,197 @@
+#pragma once
+// Zero-thickness interfaces between the two faces of a discontinuity (DESIGN.md "Joints
+// (NMM)" and "PNMM"): one code for joints with material, traction-free cracks (normal
+// contact only) and, later, broken PNMM facets.
+//
+// 1. Pairing. geometry::cut gives every manifold element its joint faces, each oriented
+//    with the element's material on its left. pair_joint_faces matches, per joint curve,
+//    a face of element A with a collinear face of element B ≠ A running the other way;
+//    their overlap [p, q] is one InterfacePiece, oriented as A's face, so
+//        s = (q - p) / L,   n = (s_y, -s_x)   (L = |q - p|)
+//    and n points out of A, into B.
+//
+// 2. Kinematics. On a piece, with u_E(x) = Σ_k w^E_k(x) d_{c^E_k} the displacement of
+//    element E (CoverSpace), the jump is
+//        δ(x) = u_B(x) - u_A(x) = N(x) d_e,
+//        N(x) = [ -w^A_0 I  -w^A_1 I  -w^A_2 I   w^B_0 I  w^B_1 I  w^B_2 I ]   (2 × 12),
+//    d_e the 12 dofs (CoverSpace::dofs(A), then CoverSpace::dofs(B); a cover that A and
+//    B share appears twice, which DofSets / SparseAssembler::add sum correctly). Its
+//    local components are the opening and the shear slip
+//        δn = n · δ   (> 0: the faces separate),      δs = s · δ.
+//    d is the TOTAL displacement since the interfaces were made (not an increment), so
+//    δn is the true gap and contact is found from it. A stepper that resets its
+//    displacement between stages must keep passing the total one here.
+//
+// 3. Law, at the two Gauss points of the piece (ξ = 1/2 ∓ √3/6 along p → q, weight L/2
+//    each: exact for the stiffness, whose integrand NᵀDN is quadratic along the piece).
+//    Tension positive:  σn = kn δn,  τ = ks (δs - s_p)  with s_p the plastic slip.
+//    Strengths: T = tensile, c = cohesion, unless law.bonded_until_failure and the point
+//    has failed (opened or slid once): then T = c = 0 (residual friction only).
+//        Open   when σn > T  (for T = 0: whenever δn > 0)   → no traction
+//        Stick  when σn ≤ T and |ks (δs - s_p)| ≤ τmax,  τmax = max(0, c - σn tanφ)
+//               → σn = kn δn, τ = ks (δs - s_p);   D = kn n nᵀ + ks s sᵀ
+//        Slide  otherwise → σn = kn δn, τ = sign(δs - s_p) τmax;   D = kn n nᵀ
+//               (the tangent keeps only the normal term; the Coulomb force is a load)
+//    A traction-free crack is the same law with tensile = cohesion = 0 and ks = 0 (normal
+//    contact only) or ks > 0 with a friction angle (Coulomb friction once closed).
+//
+// 4. Forces. The interface's internal force, with the traction t_g = σn n + τ s, is
+//        f = t ∫ Nᵀ t_g ds = K d_e + g,   K = t ∫ Nᵀ D N ds,
+//    g the part K does not carry (for Stick: -t ∫ Nᵀ s ks s_p ds; for Slide: the Coulomb
+//    force t ∫ Nᵀ s τ ds). The global system K_s d + f = F becomes
+//        (K_s + K) d = F - g.
+//
+// 5. Open-close iteration (the stepper): committed states C from the last converged
+//    step; trial states S := C; repeat { assemble K, g with S; solve; changed =
+//    update_states(..., C, d, S) } until changed == 0 (bounded); then C := S.
+//    update_states computes S from C and d only (never from the previous S), so repeated
+//    trials do not accumulate slip:
+//        Open  → s_p := δs (the shear spring restarts where the faces touch again)
+//        Stick → s_p := s_p(C)
+//        Slide → s_p := δs - τ/ks, so that ks (δs - s_p) = τ: a sliding point keeps its
+//                slip, and when it sticks again the spring holds τ at that offset.
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "geometry/cut.hpp"
+#include "nmm/cover_space.hpp"
+#include "nmm/sparse_assembler.hpp"
+
+namespace nmmkit::nmm {
+
+using Matrix12d = Eigen::Matrix<double, 12, 12>;
+using Vector12d = Eigen::Matrix<double, 12, 1>;
+using Matrix2x12d = Eigen::Matrix<double, 2, 12>;
+
+/// The overlap of a face of element_a and the opposite face of element_b on one joint
+/// curve: p → q runs along A's face (A's material on the left), n = (dy, -dx)/L points
+/// from A into B. element_a < element_b.
+struct InterfacePiece {
+  Id element_a = -1, element_b = -1;
+  Vec2 p, q;
+  Id curve = -1;  // index into CutResult::curves
+};
+
+/// Pairs the joint faces of `cut` (ManifoldElement::joint_faces) into interface pieces.
+///
+/// Faces are grouped by curve, then by supporting line (direction within 1e-8 rad,
+/// offset within 1e-9 of the mesh size), sorted by position along the line and swept,
+/// so the cost is O(n log n) in the number of faces. A face pairs with every collinear,
+/// opposite face of another element that it overlaps by more than 1e-9 of the mesh size.
+///
+/// Left out: faces with no partner (a joint along the domain boundary or into a hole),
+/// faces of the same element on both sides (the antenna of a joint that ends inside a
+/// triangle whose covers it does not split), and pieces whose jump is identically zero,
+/// i.e. every global cover has the same weight in A and B at both ends of the piece
+/// (weights are affine along it, so then everywhere; tolerance 1e-12). The last case is
+/// a joint along a mesh edge that ends inside the patches of both edge nodes: the
+/// covers are the same on both sides, u_A = u_B there for every d, and a spring would
+/// only add zeros. Where a joint ends inside a patch but some cover differs, the piece
+/// is kept: its jump is w_k (d_c' - d_c) for the differing covers, which tapers to zero
+/// towards the tip (e.g. at the mesh edge beyond which the covers are shared).
+///
+/// Output order: by curve, then along the curve's lines; deterministic.
+std::vector<InterfacePiece> pair_joint_faces(const geometry::CutResult& cut);
+
+/// The piece's frame: unit tangent s = (q - p)/L, unit normal n = (s_y, -s_x) (from A
+/// into B), length L (m).
+struct InterfaceFrame {
+  Vec2 s, n;
+  double length = 0;
+};
+InterfaceFrame interface_frame(const InterfacePiece& piece);
+
+/// The 12 global dofs: CoverSpace::dofs(element_a), then CoverSpace::dofs(element_b).
+std::array<Id, 12> interface_dofs(const CoverSpace& space, const InterfacePiece& piece);
+
+/// Adds one 12-dof set per piece to `sets` (for SparseAssembler) and returns the slot of
+/// the first: piece i is slot first + i.
+Id add_interface_dof_sets(const CoverSpace& space, const std::vector<InterfacePiece>& pieces,
+                          DofSets& sets);
+
+/// The two Gauss points p + ξ (q - p), ξ = 1/2 ∓ √3/6; each weighs L/2.
+std::array<Vec2, 2> interface_gauss_points(const InterfacePiece& piece);
+
+/// N(x) with δ = u_B(x) - u_A(x) = N(x) d_e in global (x, y) components.
+Matrix2x12d jump_matrix(const CoverSpace& space, const InterfacePiece& piece, const Vec2& x);
+
+/// The 12 dofs of the piece gathered from the global vector d (size n_dofs).
+Vector12d gather(const CoverSpace& space, const InterfacePiece& piece, const Eigen::VectorXd& d);
+
+/// δ = u_B - u_A at x: normal (opening > 0) and shear components (m).
+struct InterfaceJump {
+  double normal = 0, shear = 0;
+};
+InterfaceJump interface_jump(const CoverSpace& space, const InterfacePiece& piece,
+                             const Vec2& x, const Eigen::VectorXd& d);
+
+/// Constitutive data of an interface. kn > 0 and ks ≥ 0 in Pa/m (for a crack kn is a
+/// contact penalty chosen by the caller), friction angle in degrees, cohesion and tensile
+/// strength in Pa (≥ 0).
+struct InterfaceLaw {
+  double kn = 0, ks = 0;
+  double friction_deg = 0, cohesion = 0, tensile = 0;
+  /// true: a point loses its cohesion and tensile strength once it opens or slides
+  /// (then only friction remains); false: the strengths stay for good.
+  bool bonded_until_failure = true;
+};
+
+/// A traction-free crack: normal contact with penalty kn; with ks > 0 and a friction
+/// angle, Coulomb friction once closed (ks = 0: no shear at all). No cohesion or tension.
+InterfaceLaw crack_law(double kn, double ks = 0, double friction_deg = 0);
+
+/// State of the two Gauss points of a piece. The default is a closed, intact interface
+/// with no slip (at d = 0 every law gives Stick).
+struct InterfaceState {
+  enum Mode : std::uint8_t { Open = 0, Stick = 1, Slide = 2 };
+  std::array<Mode, 2> mode{Stick, Stick};
+  std::array<double, 2> shear_slip{0.0, 0.0};  // plastic slip s_p (m)
+  std::array<bool, 2> failed{false, false};    // has opened or slid at least once
+};
+
+/// Element terms of one piece for the modes of `state` at the total displacement d.
+struct InterfaceTangent {
+  Matrix12d stiffness;  // K = t ∫ Nᵀ D N ds (N/m), symmetric positive semi-definite
+  Vector12d force;      // f = t ∫ Nᵀ (σn n + τ s) ds (N): internal force at d
+  Vector12d load;       // g = f - K d_e (N): move to the right-hand side as -g
+  std::array<InterfaceJump, 2> jump;   // δn, δs at the Gauss points (m)
+  std::array<double, 2> normal_stress; // σn (Pa), tension positive; 0 when open
+  std::array<double, 2> shear_stress;  // τ (Pa) along s; 0 when open
+};
+
+/// K, f and g of one piece (thickness t in m), the modes taken from `state` as they are
+/// (call update_state first to make them consistent with d). Throws std::invalid_argument
+/// for kn ≤ 0 or ks < 0. Allocates nothing.
+InterfaceTangent interface_terms(const CoverSpace& space, const InterfacePiece& piece,
+                                 const InterfaceLaw& law, const InterfaceState& state,
+                                 const Eigen::VectorXd& d, double thickness);
+
+/// Re-evaluates the two points of a piece from the committed state and the total
+/// displacement d (see the header comment); writes modes, slip and failure into `trial`
+/// and returns how many of the two modes differ from those `trial` had (0, 1 or 2).
+int update_state(const CoverSpace& space, const InterfacePiece& piece, const InterfaceLaw& law,
+                 const InterfaceState& committed, const Eigen::VectorXd& d,
+                 InterfaceState& trial);
+
+/// update_state for every piece; law of piece i is law_of_curve[pieces[i].curve].
+/// Returns the number of points whose mode changed. Throws std::invalid_argument on a
+/// size mismatch or a curve without a law.
+int update_states(const CoverSpace& space, const std::vector<InterfacePiece>& pieces,
+                  const std::vector<InterfaceLaw>& law_of_curve,
+                  const std::vector<InterfaceState>& committed, const Eigen::VectorXd& d,
+                  std::vector<InterfaceState>& trial);
+
+/// The law of update_state at one point: the mode for an opening δn and a shear jump δs
+/// (m) given the point's committed slip and failure, and the slip and failure it would
+/// commit.
+struct PointUpdate {
+  InterfaceState::Mode mode;
+  double shear_slip;
+  bool failed;
+};
+PointUpdate update_point(const InterfaceLaw& law, double committed_slip, bool committed_failed,
+                         double dn, double ds);
+
+}  // namespace nmmkit::nmm
