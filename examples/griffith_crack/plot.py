@@ -8,17 +8,14 @@ Reads OUT_DIR/history.csv written by `nmmkit run examples/griffith_crack/deck.lu
 δ(x) = uy(x, 0+) − uy(x, 0−) against the infinite-plate solution
 δ(x) = 4σ(1 − ν²)/E · sqrt(a² − x²), prints the errors and writes the figure.
 """
-import csv
-import json
 import math
 import os
 import re
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import plot_common  # noqa: E402
 
 # The deck's constants (examples/griffith_crack/deck.lua).
 A, SIGMA, E, NU = 1.0, 1e6, 10e9, 0.25
@@ -29,33 +26,14 @@ def opening_exact(x):
     return 4 * SIGMA * (1 - NU * NU) / E * math.sqrt(max(A * A - x * x, 0.0))
 
 
-def read_history(out_dir):
-    """The last row of history.csv as {name: value}."""
-    with open(os.path.join(out_dir, "history.csv"), newline="") as f:
-        rows = list(csv.reader(f))
-    if len(rows) < 2:
-        sys.exit(f"{out_dir}/history.csv has no data row")
-    return {k: float(v) for k, v in zip(rows[0], rows[-1])}
-
-
-def dofs(out_dir):
-    try:
-        with open(os.path.join(out_dir, "summary.json")) as f:
-            return json.load(f)["counts"]["dofs"]
-    except (OSError, KeyError, ValueError):
-        return None
-
-
 def side(h, face):
     pat = re.compile(r"uy_" + face + r"_x([-+0-9.]+)$")
     return {float(m.group(1)): v for k, v in h.items() if (m := pat.match(k))}
 
 
 def main():
-    if len(sys.argv) != 3:
-        sys.exit(__doc__)
-    out_dir, figure = sys.argv[1], sys.argv[2]
-    h = read_history(out_dir)
+    out_dir, figure = plot_common.args(__doc__)
+    h = plot_common.read_history(out_dir)
     top, bot = side(h, "top"), side(h, "bot")
     xs = sorted(set(top) & set(bot))
     if not xs:
@@ -77,7 +55,7 @@ def main():
               f"error {100 * (d0 - opening_exact(0)) / opening_exact(0):+.2f} %; "
               f"mid-plane shift (uy+ + uy-)/2 = {(h['uy_top_face'] + h['uy_bottom_face']) / 2:.3e} m")
 
-    fig, (ax, ax_err) = plt.subplots(1, 2, figsize=(11, 4.6), gridspec_kw={"width_ratios": [1.6, 1]})
+    fig, (ax, ax_err) = plot_common.figure_pair()
     xx = [A * (-1 + 2 * i / 800) for i in range(801)]
     ax.plot(xx, [1e3 * opening_exact(x) for x in xx], "-", color="k", lw=1.4,
             label="Griffith (infinite plate): 4σ(1−ν²)/E·√(a²−x²)")
@@ -88,12 +66,11 @@ def main():
     ax.plot(xs, [1e3 * bot[x] for x in xs], "v", color="tab:orange", ms=4,
             label="nmmkit: uy of the lower face")
     ax.axhline(0, color="0.5", lw=0.6)
-    ax.set_xlim(-1.1 * A, 1.1 * A)
-    ax.set_xlabel("position along the crack x (m)  [half-length a = 1 m]")
-    ax.set_ylabel("displacement / opening (mm)")
-    n = dofs(out_dir)
-    ax.set_title(f"Griffith crack, σ = {SIGMA / 1e6:g} MPa, plane strain" + (f" ({n} dofs)" if n else ""))
-    ax.grid(True, lw=0.4, alpha=0.6)
+    plot_common.frame(ax, (-1.1 * A, 1.1 * A),
+                      "position along the crack x (m)  [half-length a = 1 m]",
+                      "displacement / opening (mm)",
+                      f"Griffith crack, σ = {SIGMA / 1e6:g} MPa, plane strain"
+                      + plot_common.dofs_suffix(out_dir))
     ax.legend(loc="upper center", fontsize=8, ncol=2)
     ymax = 1e3 * opening_exact(0)
     ax.set_ylim(-0.7 * ymax, 1.5 * ymax)
@@ -111,15 +88,10 @@ def main():
                             textcoords="offset points", ha="right" if x > 0 else "left",
                             fontsize=8, color="tab:red")
     ax_err.set_ylim(lo - 1, hi + 1)
-    ax_err.set_xlim(-1.1 * A, 1.1 * A)
-    ax_err.set_xlabel("x (m)")
-    ax_err.set_ylabel("(δ nmmkit − Griffith) / Griffith (%)")
-    ax_err.set_title("opening error")
-    ax_err.grid(True, lw=0.4, alpha=0.6)
+    plot_common.frame(ax_err, (-1.1 * A, 1.1 * A), "x (m)", "(δ nmmkit − Griffith) / Griffith (%)",
+                      "opening error")
 
-    fig.tight_layout()
-    fig.savefig(figure, dpi=110)
-    print(f"wrote {figure}")
+    plot_common.save(fig, figure)
 
 
 if __name__ == "__main__":

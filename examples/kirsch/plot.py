@@ -8,17 +8,14 @@ Reads OUT_DIR/history.csv written by `nmmkit run examples/kirsch/deck.lua --out 
 σrr(r) on the lines θ = 0° and θ = 90° against Kirsch's solution, prints the errors and
 writes the figure.
 """
-import csv
-import json
 import math
 import os
 import re
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import plot_common  # noqa: E402
 
 # The deck's constants (examples/kirsch/deck.lua): far field, hole radius.
 SX, SY, A = -5e6, -10e6, 1.0
@@ -33,23 +30,6 @@ def kirsch(r, theta):
     return srr, stt
 
 
-def read_history(out_dir):
-    """The last row of history.csv as {name: value}."""
-    with open(os.path.join(out_dir, "history.csv"), newline="") as f:
-        rows = list(csv.reader(f))
-    if len(rows) < 2:
-        sys.exit(f"{out_dir}/history.csv has no data row")
-    return {k: float(v) for k, v in zip(rows[0], rows[-1])}
-
-
-def dofs(out_dir):
-    try:
-        with open(os.path.join(out_dir, "summary.json")) as f:
-            return json.load(f)["counts"]["dofs"]
-    except (OSError, KeyError, ValueError):
-        return None
-
-
 def profile(h, prefix):
     """Sorted [(r, value)] of the columns '<prefix>_r<r>'."""
     pat = re.compile(re.escape(prefix) + r"_r([0-9.]+)$")
@@ -60,10 +40,8 @@ def profile(h, prefix):
 
 
 def main():
-    if len(sys.argv) != 3:
-        sys.exit(__doc__)
-    out_dir, figure = sys.argv[1], sys.argv[2]
-    h = read_history(out_dir)
+    out_dir, figure = plot_common.args(__doc__)
+    h = plot_common.read_history(out_dir)
 
     # On θ = 0° (the x axis) σθθ = σyy and σrr = σxx; on θ = 90° (the y axis) σθθ = σxx
     # and σrr = σyy. The points sit 1 mm off the axis: an angle of 1e-3 rad, negligible.
@@ -72,7 +50,7 @@ def main():
         ("θ = 90°", math.pi / 2, profile(h, "sxx_t90"), profile(h, "syy_t90"), "tab:red"),
     ]
 
-    fig, (ax, ax_err) = plt.subplots(1, 2, figsize=(11, 4.6), gridspec_kw={"width_ratios": [1.6, 1]})
+    fig, (ax, ax_err) = plot_common.figure_pair()
     rr = [1 + 4 * i / 400 for i in range(401)]
     print(f"{'line':8} {'r (m)':>6} {'σθθ nmmkit (MPa)':>17} {'Kirsch (MPa)':>13} {'error':>8}")
     for label, theta, hoop, radial, colour in lines:
@@ -92,29 +70,20 @@ def main():
         worst = max(range(len(err)), key=lambda i: abs(err[i]))
         print(f"{label}: largest σθθ error {err[worst]:+.2f} % at r = {hoop[worst][0]:.2f} m")
 
-    n = dofs(out_dir)
     ax.axhline(SX / 1e6, color="0.6", lw=0.6, ls=":")
     ax.axhline(SY / 1e6, color="0.6", lw=0.6, ls=":")
-    ax.set_xlim(1, 5)
-    ax.set_xlabel("distance from the tunnel centre r (m)  [tunnel radius a = 1 m]")
-    ax.set_ylabel("stress (MPa, tension positive)")
-    ax.set_title("Kirsch: stresses along the symmetry lines"
-                 + (f" ({n} dofs)" if n else ""))
-    ax.grid(True, lw=0.4, alpha=0.6)
+    plot_common.frame(ax, (1, 5), "distance from the tunnel centre r (m)  [tunnel radius a = 1 m]",
+                      "stress (MPa, tension positive)",
+                      "Kirsch: stresses along the symmetry lines" + plot_common.dofs_suffix(out_dir))
     ax.legend(fontsize=7.5, ncol=2, loc="lower right")
 
     ax_err.axhline(0, color="k", lw=0.6)
     ax_err.axvspan(1, 1.6, color="0.9", zorder=0, label="refine zone of the deck (r < 1.6 a)")
-    ax_err.set_xlim(1, 5)
-    ax_err.set_xlabel("r (m)")
-    ax_err.set_ylabel("(σθθ nmmkit − Kirsch) / |Kirsch| (%)")
-    ax_err.set_title("hoop stress error")
-    ax_err.grid(True, lw=0.4, alpha=0.6)
+    plot_common.frame(ax_err, (1, 5), "r (m)", "(σθθ nmmkit − Kirsch) / |Kirsch| (%)",
+                      "hoop stress error")
     ax_err.legend(fontsize=8)
 
-    fig.tight_layout()
-    fig.savefig(figure, dpi=110)
-    print(f"wrote {figure}")
+    plot_common.save(fig, figure)
 
 
 if __name__ == "__main__":

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "fixtures.hpp"
 #include "geometry/domain.hpp"
 #include "geometry/error.hpp"
 #include "geometry/polygon.hpp"
@@ -12,20 +13,7 @@
 namespace nmmkit::geometry {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-Polygon rectangle(double x0, double x1, double y0, double y1) {
-  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-}
-
-Polygon regular_polygon(int n, double r, const Vec2& c = Vec2::Zero()) {
-  Polygon ring;
-  for (int k = 0; k < n; ++k) {
-    const double t = 2 * kPi * k / n;
-    ring.push_back(c + r * Vec2(std::cos(t), std::sin(t)));
-  }
-  return ring;
-}
+using namespace test;
 
 DomainSpec square_domain(double size = 10) {
   DomainSpec d;

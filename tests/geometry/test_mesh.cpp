@@ -9,6 +9,7 @@
 #include <random>
 #include <utility>
 
+#include "fixtures.hpp"
 #include "geometry/error.hpp"
 #include "geometry/mesh.hpp"
 #include "geometry/point_locator.hpp"
@@ -17,20 +18,7 @@
 namespace nmmkit::geometry {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-Polygon rectangle(double x0, double x1, double y0, double y1) {
-  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-}
-
-Polygon regular_polygon(int n, double r, const Vec2& c = Vec2::Zero()) {
-  Polygon ring;
-  for (int k = 0; k < n; ++k) {
-    const double t = 2 * kPi * k / n;
-    ring.push_back(c + r * Vec2(std::cos(t), std::sin(t)));
-  }
-  return ring;
-}
+using namespace test;
 
 const Polygon kLShape{{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
 

@@ -8,12 +8,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fixtures.hpp"
 #include "geometry/polygon.hpp"
 
 namespace nmmkit::geometry {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using namespace test;
 
 void expect_moments_near(const Moments& got, const Moments& want, double rel = 1e-13) {
   const double scale_area = std::abs(want.area) + 1e-300;
@@ -42,20 +43,6 @@ Moments rectangle_moments(double x0, double x1, double y0, double y1) {
   m.xy = i1(x0, x1) * i1(y0, y1);
   m.yy = i0(x0, x1) * i2(y0, y1);
   return m;
-}
-
-Polygon rectangle(double x0, double x1, double y0, double y1) {
-  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-}
-
-// Regular n-gon of radius r about c, a vertex at angle 0.
-Polygon regular_polygon(int n, double r, const Vec2& c = Vec2::Zero()) {
-  Polygon ring;
-  for (int k = 0; k < n; ++k) {
-    const double t = 2 * kPi * k / n;
-    ring.push_back(c + r * Vec2(std::cos(t), std::sin(t)));
-  }
-  return ring;
 }
 
 TEST(Moments, RectangleMatchesClosedForm) {
