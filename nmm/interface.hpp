@@ -77,9 +77,10 @@ struct InterfacePiece {
 /// Pairs the joint faces of `cut` (ManifoldElement::joint_faces) into interface pieces.
 ///
 /// Faces are grouped by curve, then by supporting line (direction within 1e-8 rad,
-/// offset within 1e-9 of the mesh size), sorted by position along the line and swept,
-/// so the cost is O(n log n) in the number of faces. A face pairs with every collinear,
-/// opposite face of another element that it overlaps by more than 1e-9 of the mesh size.
+/// offset within tol = 1e-9 × the diagonal of the mesh's bounding box), sorted by
+/// position along the line and swept, so the cost is O(n log n) in the number of faces.
+/// A face pairs with every collinear, opposite face of another element that it overlaps
+/// by more than tol; piece ends within tol of an end of A's face are that end exactly.
 ///
 /// Left out: faces with no partner (a joint along the domain boundary or into a hole),
 /// faces of the same element on both sides (the antenna of a joint that ends inside a
