@@ -82,6 +82,18 @@ void check_material(const Material& mat) {
 
 Vec2 Model::element_centroid(Id e) const { return space->moments(e).centroid(); }
 
+double p_wave_speed(const Material& mat, Plane plane) {
+  if (!(mat.rho > 0)) return 0;
+  const double M = plane == Plane::Strain ? mat.E * (1 - mat.nu) / ((1 + mat.nu) * (1 - 2 * mat.nu))
+                                          : mat.E / (1 - mat.nu * mat.nu);
+  return std::sqrt(M / mat.rho);
+}
+
+double s_wave_speed(const Material& mat) {
+  if (!(mat.rho > 0)) return 0;
+  return std::sqrt(mat.E / (2 * (1 + mat.nu)) / mat.rho);
+}
+
 geometry::SizeField cover_size_field(const Scene& scene) {
   constexpr double grading = 0.3;  // m of size per m of distance
   const double base = scene.cover.size;
@@ -219,8 +231,17 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log) {
       if (b.range.contains(c, groups.at(c))) elements.push_back(e);
     }
   }
-  for (const auto& v : scene.viscous)
-    throw InputError("bc.viscous needs a dynamic stage, which this version does not run yet", v.line);
+  for (const auto& v : scene.viscous) {
+    ViscousCondition c;
+    c.pieces = select_pieces(m, groups, v.range, "bc.viscous", v.line);
+    for (const auto& piece : c.pieces) {
+      const Material& mat = *m.element_material[piece.element];
+      c.normal_impedance.push_back(mat.rho * p_wave_speed(mat, scene.plane));
+      c.shear_impedance.push_back(mat.rho * s_wave_speed(mat));
+    }
+    c.line = v.line;
+    m.viscous.push_back(std::move(c));
+  }
   for (const auto& j : m.domain.joints)
     if (!j.material.empty() && log)
       log(LogLevel::Warn, "joint '" + j.name + "' (line " + std::to_string(j.line) +
@@ -240,6 +261,8 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log) {
   }
 
   m.displacement = Eigen::VectorXd::Zero(m.n_dofs());
+  m.velocity = Eigen::VectorXd::Zero(m.n_dofs());
+  m.acceleration = Eigen::VectorXd::Zero(m.n_dofs());
   m.locked_penalty_force = Eigen::VectorXd::Zero(m.n_dofs());
   m.times.setup = seconds_since(t0);
   return owner;

@@ -35,6 +35,20 @@ struct LoadCondition {  // bc.traction, bc.stress, bc.pressure
   int line = 0;
 };
 
+/// bc.viscous (Lysmer): dashpots of impedance rho c_p (normal) and rho c_s (shear) per
+/// piece, from the material of the piece's element (Pa s/m).
+struct ViscousCondition {
+  std::vector<BoundaryPiece> pieces;
+  std::vector<double> normal_impedance, shear_impedance;
+  int line = 0;
+};
+
+/// P- and S-wave speeds (m/s) of a material in the model's plane: c_p = sqrt(M/rho) with
+/// the P-wave modulus M = E(1-nu)/((1+nu)(1-2nu)) (plane strain) or E/(1-nu^2) (plane
+/// stress), c_s = sqrt(G/rho). Zero for rho = 0.
+double p_wave_speed(const Material& mat, Plane plane);
+double s_wave_speed(const Material& mat);
+
 struct HistoryProbe {
   std::string name, quantity;
   Vec2 point{0, 0};
@@ -64,11 +78,13 @@ struct Model {
   std::vector<std::vector<Id>> body_force_elements;  // per scene.body_forces entry
   std::vector<PenaltyCondition> penalties;
   std::vector<LoadCondition> loads;
+  std::vector<ViscousCondition> viscous;
   std::vector<HistoryProbe> probes;
   PhaseTimes times;
 
-  // State. Stress is total (initial + increments), Pa, Voigt (xx, yy, xy).
-  Eigen::VectorXd displacement;
+  // State. Stress is total (initial + increments), Pa, Voigt (xx, yy, xy). Velocity
+  // (m/s) and acceleration (m/s²) are zero outside dynamic stages' motion.
+  Eigen::VectorXd displacement, velocity, acceleration;
   std::vector<Eigen::Vector3d> stress;
   Eigen::VectorXd locked_penalty_force;  // spring forces kept over reset_displacement
   double time = 0;

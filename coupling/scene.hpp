@@ -97,6 +97,8 @@ struct Stage {
   std::string scheme = "newmark";
   double beta = 0.25, gamma = 0.5;
   std::string mass = "consistent";
+  // Rayleigh damping C = alpha M + beta K (alpha in 1/s, beta in s); 0 = none.
+  double damping_alpha = 0, damping_beta = 0;
   int line = 0;
 };
 

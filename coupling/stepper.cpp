@@ -1,9 +1,13 @@
 #include "coupling/stepper.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
+#include "coupling/progress.hpp"
+#include "geometry/error.hpp"
 #include "nmm/boundary_integrals.hpp"
 #include "nmm/element_integrals.hpp"
 
@@ -19,120 +23,355 @@ void scatter(Eigen::VectorXd& F, const std::array<Id, 6>& dofs, const nmm::Vecto
   for (int i = 0; i < 6; ++i) F[dofs[i]] += f[i];
 }
 
-/// Traction (Pa) of a boundary load at point x of a piece with outward normal n.
-Vec2 traction_at(const LoadCondition& load, double t, const Vec2& x, const Vec2& n) {
-  const auto& v = load.values;
-  switch (load.kind) {
-    case LoadCondition::Kind::Traction:
-      return {v[0](t, x.x(), x.y()), v[1](t, x.x(), x.y())};
-    case LoadCondition::Kind::Stress: {  // t = σ · n
-      const double sxx = v[0](t, x.x(), x.y()), syy = v[1](t, x.x(), x.y()), sxy = v[2](t, x.x(), x.y());
-      return {sxx * n.x() + sxy * n.y(), sxy * n.x() + syy * n.y()};
-    }
-    case LoadCondition::Kind::Pressure:  // p > 0 pushes on the surface: t = −p n
-      return -v[0](t, x.x(), x.y()) * n;
+/// y += s · A x for a compressed column matrix A.
+void sparse_add(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& x, Eigen::VectorXd& y, double s) {
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  const double* v = A.valuePtr();
+  for (Eigen::Index j = 0; j < A.outerSize(); ++j) {
+    if (outer[j] == outer[j + 1]) continue;
+    const double xj = s * x[j];
+    for (int p = outer[j]; p < outer[j + 1]; ++p) y[inner[p]] += v[p] * xj;
   }
-  return {0, 0};
 }
 
-Vec2 outward_normal(const BoundaryPiece& p) {
-  const Vec2 d = p.b - p.a;
-  return Vec2(d.y(), -d.x()).normalized();
+/// The nonzero entries of a value array over the pattern of P, as a compact matrix.
+Eigen::SparseMatrix<double> pruned(const Eigen::SparseMatrix<double>& P, const Eigen::VectorXd& values) {
+  std::vector<Eigen::Triplet<double>> t;
+  for (Eigen::Index j = 0; j < P.outerSize(); ++j)
+    for (int p = P.outerIndexPtr()[j]; p < P.outerIndexPtr()[j + 1]; ++p)
+      if (values[p] != 0) t.emplace_back(P.innerIndexPtr()[p], static_cast<int>(j), values[p]);
+  Eigen::SparseMatrix<double> A(P.rows(), P.cols());
+  A.setFromTriplets(t.begin(), t.end());
+  A.makeCompressed();
+  return A;
 }
+
+std::string fmt_g(double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+std::string fmt_point(const Vec2& p) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.4g, %.4g)", p.x(), p.y());
+  return buf;
+}
+
+/// Steps of a stage: time / dt rounded up (a dt that does not divide the stage is made
+/// slightly smaller so the stage ends exactly at its time).
+long step_count(const Stage& s) {
+  return std::max(1L, static_cast<long>(std::ceil(s.time / s.dt * (1 - 1e-12))));
+}
+
+bool is_explicit(const Stage& s) { return s.scheme == "explicit"; }
 
 }  // namespace
 
+// The settings an effective matrix (or the explicit system) was built for.
+struct Stepper::Effective {
+  bool expl = false, lumped = false;
+  double dt = 0, beta = 0, gamma = 0, alpha = 0, beta_r = 0;
+  static Effective of(const Stage& s, double dt) {
+    Effective e;
+    e.expl = is_explicit(s);
+    e.lumped = e.expl || s.mass == "lumped";
+    e.dt = dt;
+    e.beta = e.expl ? 0 : s.beta;
+    e.gamma = e.expl ? 0.5 : s.gamma;
+    e.alpha = s.damping_alpha;
+    e.beta_r = s.damping_beta;
+    return e;
+  }
+  bool operator==(const Effective& o) const {
+    return expl == o.expl && lumped == o.lumped && dt == o.dt && beta == o.beta && gamma == o.gamma &&
+           alpha == o.alpha && beta_r == o.beta_r;
+  }
+};
+
 Stepper::Stepper(Model& model, const Logger& log, nmm::SolverParams solver)
-    : m_(model), log_(log), solver_(solver) {
+    : m_(model), log_(log), force_(model), solver_(solver), boundary_solver_(solver) {
   nmm::DofSets sets;
   sets.reserve(m_.n_elements(), 6 * static_cast<size_t>(m_.n_elements()));
-  for (Id e = 0; e < m_.n_elements(); ++e) sets.add(m_.space->dofs(e));
+  edofs_.resize(m_.n_elements());
+  pack_.resize(m_.n_elements());
+  for (Id e = 0; e < m_.n_elements(); ++e) {
+    edofs_[e] = m_.space->dofs(e);
+    sets.add(edofs_[e]);
+    ElementPack& p = pack_[e];
+    const auto& g = m_.space->weight_gradients(e);
+    for (int k = 0; k < 3; ++k) p.g[2 * k] = g(k, 0), p.g[2 * k + 1] = g(k, 1);
+    p.tA = m_.scene->thickness * m_.space->area(e);
+    p.d = -1;
+    for (size_t i = 0; i < pack_D_.size() && p.d < 0; ++i)
+      if (pack_D_[i] == m_.element_D[e]) p.d = static_cast<int>(i);
+    if (p.d < 0) {
+      p.d = static_cast<int>(pack_D_.size());
+      pack_D_.push_back(m_.element_D[e]);
+    }
+  }
+  // Joint interfaces will add here one set per interface piece: the dofs of the two
+  // elements on either face, so their coupling terms have a place in the pattern.
   K_ = nmm::SparseAssembler(m_.n_dofs(), sets);
+  A_ = K_.matrix();
+  const Id n = m_.n_dofs();
+  diagonal_.resize(n);
+  for (Id j = 0; j < n; ++j) {
+    const int* first = A_.innerIndexPtr() + A_.outerIndexPtr()[j];
+    const int* last = A_.innerIndexPtr() + A_.outerIndexPtr()[j + 1];
+    diagonal_[j] = static_cast<int>(std::lower_bound(first, last, j) - A_.innerIndexPtr());
+  }
+  for (auto* v : {&R_, &w_, &u_, &dd_, &tmp_, &fint_, &reset_offset_}) v->setZero(n);
+  if (m_.velocity.size() != n) m_.velocity = Eigen::VectorXd::Zero(n);
+  if (m_.acceleration.size() != n) m_.acceleration = Eigen::VectorXd::Zero(n);
+}
+
+Stepper::~Stepper() = default;
+
+// ---------------------------------------------------------------------------------------
+// Matrices
+
+void Stepper::add_interface_stiffness(nmm::SparseAssembler&) {}
+void Stepper::add_interface_forces(Eigen::VectorXd&) const {}
+int Stepper::update_interface_states(bool& stiffness_changed) {
+  stiffness_changed = false;
+  return 0;
 }
 
 void Stepper::assemble_stiffness() {
   const auto t0 = Clock::now();
   const double thick = m_.scene->thickness;
+  const auto nnz = static_cast<Eigen::Index>(K_.matrix().nonZeros());
   K_.zero();
   for (Id e = 0; e < m_.n_elements(); ++e) K_.add(e, nmm::stiffness(*m_.space, e, m_.element_D[e], thick));
+  add_interface_stiffness(K_);
+  kel_ = Eigen::Map<const Eigen::VectorXd>(K_.matrix().valuePtr(), nnz);
+  std::vector<Eigen::Triplet<double>> pen;
   for (const auto& p : m_.penalties)
     for (size_t i = 0; i < p.pieces.size(); ++i) {
       const auto& piece = p.pieces[i];
-      K_.add(piece.element, nmm::segment_penalty(*m_.space, piece.element, piece.a, piece.b, p.stiffness[i], p.x,
-                                                 p.y, thick));
+      const nmm::Matrix6d Kp =
+          nmm::segment_penalty(*m_.space, piece.element, piece.a, piece.b, p.stiffness[i], p.x, p.y, thick);
+      K_.add(piece.element, Kp);
+      const auto dofs = m_.space->dofs(piece.element);
+      for (int c = 0; c < 6; ++c)
+        for (int r = 0; r < 6; ++r)
+          if (Kp(r, c) != 0) pen.emplace_back(dofs[r], dofs[c], Kp(r, c));
     }
+  kfull_ = Eigen::Map<const Eigen::VectorXd>(K_.matrix().valuePtr(), nnz);
+  Kpen_.resize(m_.n_dofs(), m_.n_dofs());
+  Kpen_.setFromTriplets(pen.begin(), pen.end());
+  Kpen_.makeCompressed();
+  assembled_ = true;
+  critical_omega_ = -1;
   assemble_s_ += seconds_since(t0);
 }
 
-Eigen::VectorXd Stepper::out_of_balance(double t) const {
+void Stepper::ensure_assembled() {
+  if (!assembled_) assemble_stiffness();
+}
+
+void Stepper::ensure_consistent_mass() {
+  if (has_mcons_) return;
+  const auto t0 = Clock::now();
+  const double thick = m_.scene->thickness;
+  K_.zero();
+  for (Id e = 0; e < m_.n_elements(); ++e)
+    K_.add(e, nmm::consistent_mass(*m_.space, e, m_.element_material[e]->rho, thick));
+  mcons_ = Eigen::Map<const Eigen::VectorXd>(K_.matrix().valuePtr(), K_.matrix().nonZeros());
+  // M = W ⊗ I₂ (the same weight products in x and y): keep W over covers for products.
+  std::vector<Eigen::Triplet<double>> t;
+  const auto& P = K_.matrix();
+  for (Eigen::Index j = 0; j < P.outerSize(); j += 2)
+    for (int p = P.outerIndexPtr()[j]; p < P.outerIndexPtr()[j + 1]; ++p) {
+      const int i = P.innerIndexPtr()[p];
+      if (i % 2 == 0 && mcons_[p] != 0) t.emplace_back(i / 2, static_cast<int>(j / 2), mcons_[p]);
+    }
+  Mcover_.resize(m_.n_dofs() / 2, m_.n_dofs() / 2);
+  Mcover_.setFromTriplets(t.begin(), t.end());
+  Mcover_.makeCompressed();
+  has_mcons_ = true;
+  assemble_s_ += seconds_since(t0);
+}
+
+void Stepper::ensure_lumped_mass() {
+  if (has_mlump_) return;
+  const double thick = m_.scene->thickness;
+  mlump_ = Eigen::VectorXd::Zero(m_.n_dofs());
+  for (Id e = 0; e < m_.n_elements(); ++e)
+    scatter(mlump_, m_.space->dofs(e), nmm::lumped_mass(*m_.space, e, m_.element_material[e]->rho, thick));
+  has_mlump_ = true;
+}
+
+void Stepper::ensure_dashpots() {
+  if (has_cdash_ || m_.viscous.empty()) return;
+  const auto t0 = Clock::now();
+  const double thick = m_.scene->thickness;
+  K_.zero();
+  for (const auto& v : m_.viscous)
+    for (size_t i = 0; i < v.pieces.size(); ++i) {
+      const auto& p = v.pieces[i];
+      K_.add(p.element, nmm::segment_dashpot(*m_.space, p.element, p.a, p.b, v.normal_impedance[i],
+                                             v.shear_impedance[i], thick));
+    }
+  cdash_ = Eigen::Map<const Eigen::VectorXd>(K_.matrix().valuePtr(), K_.matrix().nonZeros());
+  Cdash_ = pruned(K_.matrix(), cdash_);
+  has_cdash_ = true;
+  assemble_s_ += seconds_since(t0);
+}
+
+void Stepper::factorize_held(Held what) {
+  if (held_ == what) return;
+  held_ = Held::None;
+  Eigen::Map<Eigen::VectorXd> values(A_.valuePtr(), A_.nonZeros());
+  values = what == Held::Stiffness ? kfull_ : mcons_;
+  solver_.factorize(A_);
+  held_ = what;
+}
+
+void Stepper::multiply_add(const Eigen::VectorXd& values, const Eigen::VectorXd& x, Eigen::VectorXd& y,
+                           double s) const {
+  const int* outer = A_.outerIndexPtr();
+  const int* inner = A_.innerIndexPtr();
+  const double* v = values.data();
+  const Eigen::Index n = A_.cols();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double xj = s * x[j];
+    if (xj == 0) continue;
+    for (int p = outer[j]; p < outer[j + 1]; ++p) y[inner[p]] += v[p] * xj;
+  }
+}
+
+void Stepper::mass_times_add(bool lumped, const Eigen::VectorXd& x, Eigen::VectorXd& y, double s) const {
+  if (lumped) {
+    y.array() += s * mlump_.array() * x.array();
+    return;
+  }
+  const int* outer = Mcover_.outerIndexPtr();
+  const int* inner = Mcover_.innerIndexPtr();
+  const double* v = Mcover_.valuePtr();
+  for (Eigen::Index j = 0; j < Mcover_.outerSize(); ++j) {
+    const double xj = s * x[2 * j], yj = s * x[2 * j + 1];
+    for (int p = outer[j]; p < outer[j + 1]; ++p) {
+      y[2 * inner[p]] += v[p] * xj;
+      y[2 * inner[p] + 1] += v[p] * yj;
+    }
+  }
+}
+
+void Stepper::damping_times_add(bool lumped, double alpha, double beta, const Eigen::VectorXd& x,
+                                Eigen::VectorXd& y, double s) const {
+  if (alpha != 0) mass_times_add(lumped, x, y, s * alpha);
+  if (beta != 0) multiply_add(kfull_, x, y, s * beta);
+  if (has_cdash_) sparse_add(Cdash_, x, y, s);
+}
+
+// ---------------------------------------------------------------------------------------
+// Forces and state
+
+void Stepper::internal_force(Eigen::VectorXd& f) const {
   const double thick = m_.scene->thickness;
   const auto& space = *m_.space;
-  Eigen::VectorXd R = m_.locked_penalty_force;
-  // Internal force −∫ Bᵀ σ dA·t and constant body forces (gravity).
-  for (Id e = 0; e < m_.n_elements(); ++e) {
-    scatter(R, space.dofs(e), nmm::initial_stress_force(space, e, m_.stress[e], thick));
-    const Eigen::Vector3d& g = m_.element_body_force[e];
-    if (g.x() != 0 || g.y() != 0) scatter(R, space.dofs(e), nmm::body_force(space, e, Vec2(g.x(), g.y()), thick));
+  f.setZero();
+  for (Id e = 0; e < m_.n_elements(); ++e)
+    scatter(f, edofs_[e], -nmm::initial_stress_force(space, e, m_.stress[e], thick));
+}
+
+void Stepper::residual(double t, Eigen::VectorXd& R) const {
+  const double thick = m_.scene->thickness;
+  const auto& space = *m_.space;
+  // Internal force −∫ Bᵀ σ dA·t: kept up to date by apply_increment.
+  if (fint_valid_) {
+    R = m_.locked_penalty_force - fint_;
+  } else {
+    R = m_.locked_penalty_force;
+    for (Id e = 0; e < m_.n_elements(); ++e)
+      scatter(R, edofs_[e], nmm::initial_stress_force(space, e, m_.stress[e], thick));
   }
-  // load.body, evaluated at each element's centroid.
-  for (size_t i = 0; i < m_.body_force_elements.size(); ++i) {
-    const auto& b = m_.scene->body_forces[i];
-    for (Id e : m_.body_force_elements[i]) {
-      const Vec2 c = m_.element_centroid(e);
-      scatter(R, space.dofs(e), nmm::body_force(space, e, Vec2(b.bx(t, c.x(), c.y()), b.by(t, c.x(), c.y())), thick));
-    }
-  }
-  for (const auto& load : m_.loads)
-    for (const auto& piece : load.pieces) {
-      const Vec2 n = outward_normal(piece);
-      scatter(R, space.dofs(piece.element),
-              nmm::segment_load(space, piece.element, piece.a, piece.b,
-                                [&](const Vec2& x) { return traction_at(load, t, x, n); }, thick));
-    }
-  // Penalty springs pull toward the prescribed displacement: k ∫ w (ū − u) ds.
-  for (const auto& p : m_.penalties)
-    for (size_t i = 0; i < p.pieces.size(); ++i) {
-      const auto& piece = p.pieces[i];
-      const Id e = piece.element;
-      const auto dofs = space.dofs(e);
-      if (p.ux || p.uy) {
-        auto u_bar = [&](const Vec2& x) {
-          return Vec2(p.ux ? (*p.ux)(t, x.x(), x.y()) : 0.0, p.uy ? (*p.uy)(t, x.x(), x.y()) : 0.0);
-        };
-        scatter(R, dofs, nmm::segment_penalty_rhs(space, e, piece.a, piece.b, p.stiffness[i], p.x, p.y, u_bar, thick));
+  force_.add(t, R);
+  // Penalty springs: −K_pen d (their pull toward ū is in force_).
+  if (assembled_) {
+    sparse_add(Kpen_, m_.displacement, R, -1);
+  } else {
+    for (const auto& p : m_.penalties)
+      for (size_t i = 0; i < p.pieces.size(); ++i) {
+        const auto& piece = p.pieces[i];
+        const nmm::Matrix6d Kp =
+            nmm::segment_penalty(space, piece.element, piece.a, piece.b, p.stiffness[i], p.x, p.y, thick);
+        scatter(R, edofs_[piece.element], -(Kp * space.gather(piece.element, m_.displacement)));
       }
-      const nmm::Matrix6d Kp = nmm::segment_penalty(space, e, piece.a, piece.b, p.stiffness[i], p.x, p.y, thick);
-      scatter(R, dofs, -(Kp * space.gather(e, m_.displacement)));
-    }
+  }
+  add_interface_forces(R);
+}
+
+Eigen::VectorXd Stepper::out_of_balance(double t) const {
+  Eigen::VectorXd R(m_.n_dofs());
+  residual(t, R);
   return R;
 }
 
+void Stepper::apply_increment(const Eigen::VectorXd& dd) {
+  m_.displacement += dd;
+  fint_.setZero();
+  // σ_e += D_e B_e dd_e and f_int,e = t A B_eᵀ σ_e with B from the weight gradients:
+  // ε = (Σ gx u, Σ gy v, Σ gy u + gx v), f_k = tA (gx σxx + gy σxy, gy σyy + gx σxy).
+  const double* x = dd.data();
+  double* f = fint_.data();
+  for (Id e = 0; e < m_.n_elements(); ++e) {
+    const ElementPack& p = pack_[e];
+    const Id* dofs = edofs_[e].data();
+    double exx = 0, eyy = 0, gxy = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double u = x[dofs[2 * k]], v = x[dofs[2 * k + 1]];
+      exx += p.g[2 * k] * u;
+      eyy += p.g[2 * k + 1] * v;
+      gxy += p.g[2 * k + 1] * u + p.g[2 * k] * v;
+    }
+    Eigen::Vector3d& sigma = m_.stress[e];
+    sigma += pack_D_[p.d] * Eigen::Vector3d(exx, eyy, gxy);
+    const double sxx = p.tA * sigma[0], syy = p.tA * sigma[1], sxy = p.tA * sigma[2];
+    for (int k = 0; k < 3; ++k) {
+      const double gx = p.g[2 * k], gy = p.g[2 * k + 1];
+      f[dofs[2 * k]] += gx * sxx + gy * sxy;
+      f[dofs[2 * k + 1]] += gy * syy + gx * sxy;
+    }
+  }
+  fint_valid_ = true;
+}
+
+void Stepper::update_internal_force() {
+  internal_force(fint_);
+  fint_valid_ = true;
+}
+
+// ---------------------------------------------------------------------------------------
+// Static stages
+
 void Stepper::prepare() {
-  if (factorized_) return;
-  assemble_stiffness();
+  if (held_ == Held::Stiffness) return;
+  ensure_assembled();
   try {
-    solver_.factorize(K_.matrix());
+    factorize_held(Held::Stiffness);
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(std::string(e.what()) +
                              " (a static stage needs every block held by bc.fix or bc.displacement)");
   }
-  factorized_ = true;
 }
 
 StageReport Stepper::static_stage() {
   StageReport report;
   report.kind = Stage::Kind::Static;
   prepare();
+  update_internal_force();  // the stress may have been set from outside since
   Eigen::VectorXd R = out_of_balance(m_.time);
   const double scale = std::max(R.norm(), 1e-300);
   solver_.solve_in_place(R);  // R now holds the increment Δd
   const auto t0 = Clock::now();
-  m_.displacement += R;
-  for (Id e = 0; e < m_.n_elements(); ++e) {
-    const Eigen::Vector3d deps = m_.space->B(e) * m_.space->gather(e, R);
-    m_.stress[e] += m_.element_D[e] * deps;
-  }
+  apply_increment(R);
   report.stress_s = seconds_since(t0);
+  m_.velocity.setZero();  // equilibrium: at rest
+  m_.acceleration.setZero();
   report.residual_ratio = out_of_balance(m_.time).norm() / scale;
   report.time = m_.time;
   report.assemble_s = assemble_s_;
@@ -150,8 +389,382 @@ void Stepper::reset_displacement() {
           nmm::segment_penalty(space, piece.element, piece.a, piece.b, p.stiffness[i], p.x, p.y, thick);
       scatter(m_.locked_penalty_force, space.dofs(piece.element), -(Kp * space.gather(piece.element, m_.displacement)));
     }
+  reset_offset_ += m_.displacement;
   m_.displacement.setZero();
+  m_.velocity.setZero();
+  m_.acceleration.setZero();
 }
+
+// ---------------------------------------------------------------------------------------
+// Dynamic stages: checks and the critical step
+
+CriticalStep Stepper::critical_time_step(double damping_beta) {
+  ensure_assembled();
+  ensure_lumped_mass();
+  const auto& space = *m_.space;
+  if (critical_omega_ < 0) {
+    // Gershgorin on D⁻¹ (M⁻¹K) D for D = M^(−p): every eigenvalue of M⁻¹K (ω²) lies in
+    // a disc of radius Σ_{j≠i} |K_ij| m_i^(p−1) m_j^(−p) about K_ii/m_i, so
+    //   ω² ≤ max_i m_i^(p−1) Σ_j |K_ij| m_j^(−p)   for every p.
+    // p = 0 is the plain row sum; p = 1/2 the symmetric scaling, much tighter next to
+    // covers cut to a small piece (small m_i). The least of p = 0, ¼, ½, ¾, 1 is kept:
+    // each is a rigorous bound, so their minimum is one too.
+    const int* outer = A_.outerIndexPtr();
+    const int* inner = A_.innerIndexPtr();
+    critical_omega_ = -1;
+    for (const double p : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+      const Eigen::VectorXd mp = mlump_.array().pow(-p);  // m_j^(−p)
+      double worst = 0;
+      Id worst_dof = 0;
+      for (Id j = 0; j < m_.n_dofs(); ++j) {  // column j = row j (symmetric)
+        double s = 0;
+        for (int q = outer[j]; q < outer[j + 1]; ++q) s += std::abs(kel_[q]) * mp[inner[q]];
+        const double r = s / (mlump_[j] * mp[j]);  // m_j^(p−1) = 1 / (m_j · m_j^(−p))
+        if (r > worst) worst = r, worst_dof = j;
+      }
+      if (critical_omega_ < 0 || std::sqrt(worst) < critical_omega_) {
+        critical_omega_ = std::sqrt(worst);
+        critical_dof_ = worst_dof;
+      }
+    }
+  }
+  CriticalStep c;
+  c.omega_max = critical_omega_;
+  // Rayleigh stiffness damping acts explicitly (at v_{n+½}): Δt = 2/ω (√(1+ξ²) − ξ).
+  const double xi = damping_beta * c.omega_max / 2;
+  c.dt = c.omega_max > 0 ? 2 / c.omega_max * (std::sqrt(1 + xi * xi) - xi) : 1e300;
+  // The limiting element: of the elements on that dof, the one adding most to its row.
+  double best = -1;
+  const double thick = m_.scene->thickness;
+  for (Id e = 0; e < m_.n_elements(); ++e) {
+    const auto dofs = space.dofs(e);
+    for (int l = 0; l < 6; ++l)
+      if (dofs[l] == critical_dof_) {
+        const nmm::Matrix6d Ke = nmm::stiffness(space, e, m_.element_D[e], thick);
+        const double s = Ke.row(l).cwiseAbs().sum();
+        if (s > best) best = s, c.element = e;
+      }
+  }
+  if (c.element >= 0) c.centroid = m_.element_centroid(c.element);
+  // For comparison: the usual CST rule h_min / c_p with h_min the smallest altitude.
+  c.h_over_cp = 1e300;
+  const auto& mesh = m_.cut.mesh;
+  for (Id e = 0; e < m_.n_elements(); ++e) {
+    const auto& tri = mesh.triangles[space.triangle(e)];
+    const Vec2 &p0 = mesh.nodes[tri[0]], &p1 = mesh.nodes[tri[1]], &p2 = mesh.nodes[tri[2]];
+    const Vec2 a = p1 - p0, b = p2 - p0;
+    const double area2 = std::abs(a.x() * b.y() - a.y() * b.x());
+    const double longest = std::max({(p1 - p0).norm(), (p2 - p1).norm(), (p0 - p2).norm()});
+    const double cp = p_wave_speed(*m_.element_material[e], m_.scene->plane);
+    if (cp > 0) c.h_over_cp = std::min(c.h_over_cp, area2 / longest / cp);
+  }
+  return c;
+}
+
+void Stepper::check_stage(const Stage& stage) {
+  if (stage.kind != Stage::Kind::Dynamic) return;
+  for (Id e = 0; e < m_.n_elements(); ++e) {
+    const Material& mat = *m_.element_material[e];
+    if (!(mat.rho > 0))
+      throw InputError("material '" + mat.name + "' has rho = 0, but the dynamic stage at line " +
+                           std::to_string(stage.line) + " needs a density: give it rho (kg/m^3)",
+                       mat.line);
+  }
+  if (!is_explicit(stage)) return;
+  const CriticalStep c = critical_time_step(stage.damping_beta);
+  if (stage.dt > c.dt)
+    throw InputError("dt = " + fmt_g(stage.dt) + " s is above the critical time step " + fmt_g(c.dt) +
+                         " s of the explicit scheme (element at " + fmt_point(c.centroid) +
+                         "); use dt <= " + fmt_g(c.dt * (1 - 5e-4)) + " or scheme = \"newmark\"",
+                     stage.line);
+}
+
+void Stepper::prepare_stage(const Stage& stage) {
+  if (stage.kind == Stage::Kind::Static) {
+    prepare();
+    return;
+  }
+  if (stage.kind != Stage::Kind::Dynamic) return;
+  check_stage(stage);
+  ensure_assembled();
+  // The effective matrix M/(βΔt²) + ... is positive definite whenever M is (rho > 0), so
+  // nothing can fail later; it is factorised by dynamic_stage, after a possible
+  // factorisation of M for the initial acceleration.
+}
+
+void Stepper::setup_dynamic(const Stage& stage, StageReport* report) {
+  ensure_assembled();
+  const double dt = stage.time / static_cast<double>(step_count(stage));
+  const Effective key = Effective::of(stage, dt);
+  if (key.lumped)
+    ensure_lumped_mass();
+  else
+    ensure_consistent_mass();
+  ensure_dashpots();
+  const double alpha = stage.damping_alpha, beta_r = stage.damping_beta;
+
+  if (!key.expl) {
+    if (held_ == Held::Effective && effective_ && *effective_ == key) {
+      report->factor_reused = true;
+      return;
+    }
+    // K_eff = (1 + c1 β) K + (c0 + c1 α) M + c1 C_dashpot, c0 = 1/(βΔt²), c1 = γ/(βΔt).
+    const double c0 = 1 / (key.beta * dt * dt), c1 = key.gamma / (key.beta * dt);
+    Eigen::Map<Eigen::VectorXd> values(A_.valuePtr(), A_.nonZeros());
+    held_ = Held::None;
+    values = (1 + c1 * beta_r) * kfull_;
+    if (has_cdash_) values += c1 * cdash_;
+    if (key.lumped)
+      for (Id i = 0; i < m_.n_dofs(); ++i) values[diagonal_[i]] += (c0 + c1 * alpha) * mlump_[i];
+    else
+      values += (c0 + c1 * alpha) * mcons_;
+    const int before = solver_.stats().factorizations;
+    solver_.factorize(A_);
+    report->factorizations += solver_.stats().factorizations - before;
+    held_ = Held::Effective;
+    effective_ = std::make_unique<Effective>(key);
+    return;
+  }
+
+  if (explicit_key_ && *explicit_key_ == key) {
+    report->factor_reused = true;
+    return;
+  }
+  // A* = M (1 + α Δt/2) + Δt/2 (C_dashpot + β K_pen) + Δt²/4 K_pen: diagonal except on the
+  // dofs the springs and dashpots couple.
+  const Id n = m_.n_dofs();
+  inv_diag_ = ((1 + alpha * dt / 2) * mlump_).cwiseInverse();
+  std::vector<Eigen::Triplet<double>> trip;
+  const double ck = dt * dt / 4 + dt / 2 * beta_r;
+  for (Eigen::Index j = 0; j < Kpen_.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(Kpen_, j); it; ++it)
+      trip.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), ck * it.value());
+  const double thick = m_.scene->thickness;
+  for (const auto& v : m_.viscous)
+    for (size_t i = 0; i < v.pieces.size(); ++i) {
+      const auto& p = v.pieces[i];
+      const nmm::Matrix6d C = nmm::segment_dashpot(*m_.space, p.element, p.a, p.b, v.normal_impedance[i],
+                                                   v.shear_impedance[i], thick);
+      const auto dofs = m_.space->dofs(p.element);
+      for (int c = 0; c < 6; ++c)
+        for (int r = 0; r < 6; ++r)
+          if (C(r, c) != 0) trip.emplace_back(dofs[r], dofs[c], dt / 2 * C(r, c));
+    }
+  std::vector<Id> local(n, -1);
+  coupled_.clear();
+  for (const auto& t : trip)
+    for (Id d : {static_cast<Id>(t.row()), static_cast<Id>(t.col())})
+      if (local[d] < 0) {
+        local[d] = static_cast<Id>(coupled_.size());
+        coupled_.push_back(d);
+      }
+  for (auto& t : trip) t = Eigen::Triplet<double>(local[t.row()], local[t.col()], t.value());
+  for (size_t l = 0; l < coupled_.size(); ++l) {
+    const Id d = coupled_[l];
+    trip.emplace_back(static_cast<int>(l), static_cast<int>(l), (1 + alpha * dt / 2) * mlump_[d]);
+  }
+  xb_.setZero(static_cast<Eigen::Index>(coupled_.size()));
+  if (!coupled_.empty()) {
+    Eigen::SparseMatrix<double> B(static_cast<Eigen::Index>(coupled_.size()),
+                                  static_cast<Eigen::Index>(coupled_.size()));
+    B.setFromTriplets(trip.begin(), trip.end());
+    B.makeCompressed();
+    const int before = boundary_solver_.stats().factorizations;
+    boundary_solver_.factorize(B);
+    report->factorizations += boundary_solver_.stats().factorizations - before;
+  }
+  explicit_key_ = std::make_unique<Effective>(key);
+}
+
+void Stepper::explicit_solve(const Eigen::VectorXd& r, Eigen::VectorXd& a) {
+  a.array() = r.array() * inv_diag_.array();
+  if (coupled_.empty()) return;
+  for (size_t l = 0; l < coupled_.size(); ++l) xb_[static_cast<Eigen::Index>(l)] = r[coupled_[l]];
+  boundary_solver_.solve_in_place(xb_);
+  for (size_t l = 0; l < coupled_.size(); ++l) a[coupled_[l]] = xb_[static_cast<Eigen::Index>(l)];
+}
+
+StageReport Stepper::dynamic_stage(const Stage& stage, const StepObserver& observe) {
+  if (stage.kind != Stage::Kind::Dynamic) throw std::logic_error("dynamic_stage: not a dynamic stage");
+  check_stage(stage);
+  return is_explicit(stage) ? explicit_central(stage, observe) : newmark(stage, observe);
+}
+
+StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
+  const auto t_stage = Clock::now();
+  StageReport report;
+  report.kind = Stage::Kind::Dynamic;
+  report.scheme = "newmark";
+  report.mass = stage.mass;
+  const long n = step_count(stage);
+  const double dt = stage.time / static_cast<double>(n);
+  report.steps = n;
+  report.dt = dt;
+  const bool lumped = stage.mass == "lumped";
+  const double alpha = stage.damping_alpha, beta_r = stage.damping_beta;
+  ensure_assembled();
+  if (lumped)
+    ensure_lumped_mass();
+  else
+    ensure_consistent_mass();
+  ensure_dashpots();
+  last_mass_lumped_ = lumped;
+  const bool damped = alpha != 0 || beta_r != 0 || has_cdash_;
+  const int solves0 = solver_.stats().solves;
+  const double t0 = m_.time;
+  Eigen::VectorXd& d_v = m_.velocity;
+  Eigen::VectorXd& d_a = m_.acceleration;
+  update_internal_force();
+
+  // Initial acceleration: M a0 = R(t0) − C v0, unless the state already satisfies it (at
+  // rest in equilibrium, or continuing a stage with the same mass).
+  residual(t0, R_);
+  if (damped) damping_times_add(lumped, alpha, beta_r, d_v, R_, -1);
+  w_ = R_;
+  mass_times_add(lumped, d_a, w_, -1);
+  double scale = fint_.norm();
+  tmp_.setZero();
+  force_.add(t0, tmp_);
+  scale += tmp_.norm() + R_.norm();
+  if (w_.norm() <= 1e-9 * scale) {
+    report.initial_acceleration = d_v.isZero(0) && d_a.isZero(0) ? "at rest" : "kept";
+  } else {
+    report.initial_acceleration = "solved";
+    if (lumped) {
+      d_a.array() = R_.array() / mlump_.array();
+    } else {
+      const int before = solver_.stats().factorizations;
+      factorize_held(Held::Mass);
+      report.factorizations += solver_.stats().factorizations - before;
+      d_a = R_;
+      solver_.solve_in_place(d_a);
+    }
+  }
+  setup_dynamic(stage, &report);
+  report.energy_start = total_energy();
+
+  const double b = stage.beta, g = stage.gamma;
+  if (2 * b < g && log_) {  // conditionally stable: ω Δt ≤ (γ/2 − β)^(−1/2)
+    const double omega = critical_time_step().omega_max;
+    const double limit = 1 / (omega * std::sqrt(g / 2 - b));
+    if (dt > limit)
+      log_(LogLevel::Warn, "newmark stage (line " + std::to_string(stage.line) + "): beta = " + fmt_g(b) +
+                               " < gamma/2 is stable only for dt <= " + fmt_g(limit) + " s here, and dt = " +
+                               fmt_g(dt) + " s; use beta >= gamma/2 (e.g. the default 0.25, 0.5)");
+  }
+  const double c0 = 1 / (b * dt * dt), a1 = 1 / (b * dt), a2 = 1 / (2 * b) - 1;
+  const double a3 = 1 - g / b, a4 = dt * (1 - g / (2 * b));
+  ProgressMeter meter(log_, "newmark", n);
+  for (long s = 1; s <= n; ++s) {
+    const double t1 = t0 + static_cast<double>(s) * dt;
+    auto tc = Clock::now();
+    residual(t1, R_);  // state n, loads at t_{n+1}
+    w_.noalias() = a1 * d_v + a2 * d_a;
+    mass_times_add(lumped, w_, R_, 1);
+    if (damped) {
+      u_.noalias() = a3 * d_v + a4 * d_a;
+      damping_times_add(lumped, alpha, beta_r, u_, R_, -1);
+    }
+    report.rhs_s += seconds_since(tc);
+    tc = Clock::now();
+    solver_.solve_in_place(R_);  // R_ = Δd
+    report.solve_s += seconds_since(tc);
+    tc = Clock::now();
+    bool changed = false;
+    const int open_close = update_interface_states(changed);  // joints: re-solve on a state change
+    report.max_open_close = std::max(report.max_open_close, open_close);
+    // a_{n+1} = c0 Δd − a1 v_n − a2 a_n;  v_{n+1} = v_n + Δt ((1−γ) a_n + γ a_{n+1}).
+    w_ = c0 * R_ - w_;
+    d_v += dt * ((1 - g) * d_a + g * w_);
+    d_a.swap(w_);
+    apply_increment(R_);
+    m_.time = t1;
+    report.update_s += seconds_since(tc);
+    tc = Clock::now();
+    if (observe) observe({s, n, t1, dt, open_close, s == n});
+    if (meter.due()) meter.report(s, t1, dt, open_close, total_energy());
+    report.observe_s += seconds_since(tc);
+  }
+  report.solves = solver_.stats().solves - solves0;
+  report.energy_end = total_energy();
+  report.time = m_.time;
+  report.assemble_s = assemble_s_;
+  report.wall_s = seconds_since(t_stage);
+  return report;
+}
+
+StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& observe) {
+  const auto t_stage = Clock::now();
+  StageReport report;
+  report.kind = Stage::Kind::Dynamic;
+  report.scheme = "explicit";
+  report.mass = "lumped";
+  const long n = step_count(stage);
+  const double dt = stage.time / static_cast<double>(n);
+  report.steps = n;
+  report.dt = dt;
+  const double alpha = stage.damping_alpha, beta_r = stage.damping_beta;
+  const CriticalStep crit = critical_time_step(beta_r);
+  report.critical_dt = crit.dt;
+  if (log_) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "explicit stage (line %d): dt = %.3g s, critical %.3g s (Gershgorin bound, limited at (%.4g, "
+                  "%.4g)); h_min/c_p = %.3g s",
+                  stage.line, dt, crit.dt, crit.centroid.x(), crit.centroid.y(), crit.h_over_cp);
+    log_(LogLevel::Info, buf);
+  }
+  setup_dynamic(stage, &report);
+  last_mass_lumped_ = true;
+  const bool damped = alpha != 0 || beta_r != 0 || has_cdash_;
+  const int solves0 = boundary_solver_.stats().solves;
+  const double t0 = m_.time;
+  Eigen::VectorXd& d_v = m_.velocity;
+  Eigen::VectorXd& d_a = m_.acceleration;
+  update_internal_force();
+
+  // Initial acceleration from the scheme's own equation: A* a0 = R(t0) − C v0.
+  residual(t0, R_);
+  if (damped) damping_times_add(true, alpha, beta_r, d_v, R_, -1);
+  explicit_solve(R_, d_a);
+  report.initial_acceleration = "solved";
+  report.energy_start = total_energy();
+
+  ProgressMeter meter(log_, "explicit", n);
+  for (long s = 1; s <= n; ++s) {
+    const double t1 = t0 + static_cast<double>(s) * dt;
+    auto tc = Clock::now();
+    u_.noalias() = d_v + (dt / 2) * d_a;  // v_{n+½}
+    dd_.noalias() = dt * u_;
+    apply_increment(dd_);
+    m_.time = t1;
+    report.update_s += seconds_since(tc);
+    tc = Clock::now();
+    residual(t1, R_);
+    if (damped) damping_times_add(true, alpha, beta_r, u_, R_, -1);
+    report.rhs_s += seconds_since(tc);
+    tc = Clock::now();
+    explicit_solve(R_, d_a);
+    d_v.noalias() = u_ + (dt / 2) * d_a;
+    report.solve_s += seconds_since(tc);
+    tc = Clock::now();
+    bool changed = false;
+    const int open_close = update_interface_states(changed);
+    report.max_open_close = std::max(report.max_open_close, open_close);
+    if (observe) observe({s, n, t1, dt, open_close, s == n});
+    if (meter.due()) meter.report(s, t1, dt, open_close, total_energy());
+    report.observe_s += seconds_since(tc);
+  }
+  report.solves = boundary_solver_.stats().solves - solves0;
+  report.energy_end = total_energy();
+  report.time = m_.time;
+  report.assemble_s = assemble_s_;
+  report.wall_s = seconds_since(t_stage);
+  return report;
+}
+
+// ---------------------------------------------------------------------------------------
+// Quantities
 
 double Stepper::strain_energy() const {
   double energy = 0;
@@ -162,20 +775,52 @@ double Stepper::strain_energy() const {
   return energy;
 }
 
+double Stepper::kinetic_energy() const {
+  const Eigen::VectorXd& v = m_.velocity;
+  if (v.size() == 0 || v.isZero(0)) return 0;
+  if (last_mass_lumped_ || !has_mcons_) {
+    if (!has_mlump_) return 0;
+    return 0.5 * (mlump_.array() * v.array().square()).sum();
+  }
+  const int* outer = Mcover_.outerIndexPtr();
+  const int* inner = Mcover_.innerIndexPtr();
+  const double* m = Mcover_.valuePtr();
+  double e = 0;
+  for (Eigen::Index j = 0; j < Mcover_.outerSize(); ++j) {
+    double sx = 0, sy = 0;
+    for (int p = outer[j]; p < outer[j + 1]; ++p) sx += m[p] * v[2 * inner[p]], sy += m[p] * v[2 * inner[p] + 1];
+    e += v[2 * j] * sx + v[2 * j + 1] * sy;
+  }
+  return 0.5 * e;
+}
+
+double Stepper::spring_energy() const {
+  if (!assembled_) return 0;
+  const Eigen::VectorXd& d = m_.displacement;
+  double e = 0;
+  for (Eigen::Index j = 0; j < Kpen_.outerSize(); ++j)
+    for (int p = Kpen_.outerIndexPtr()[j]; p < Kpen_.outerIndexPtr()[j + 1]; ++p)
+      e += d[Kpen_.innerIndexPtr()[p]] * Kpen_.valuePtr()[p] * d[j];
+  return 0.5 * e;
+}
+
 double Stepper::probe(const HistoryProbe& p) const {
   const std::string& q = p.quantity;
   if (p.element >= 0) {
-    if (q == "displacement_x" || q == "displacement_y") {
-      const Vec2 u = m_.space->displacement(p.element, p.point, m_.displacement);
+    auto component = [&](const Eigen::VectorXd& field) {
+      const Vec2 u = m_.space->displacement(p.element, p.point, field);
       return q.back() == 'x' ? u.x() : u.y();
-    }
+    };
+    if (q == "displacement_x" || q == "displacement_y") return component(m_.displacement);
+    if (q == "velocity_x" || q == "velocity_y") return component(m_.velocity);
+    if (q == "acceleration_x" || q == "acceleration_y") return component(m_.acceleration);
     if (q == "stress_xx") return m_.stress[p.element][0];
     if (q == "stress_yy") return m_.stress[p.element][1];
     if (q == "stress_xy") return m_.stress[p.element][2];
-    if (q.rfind("velocity_", 0) == 0 || q.rfind("acceleration_", 0) == 0) return 0.0;  // static stages
   }
   if (q == "strain_energy") return strain_energy();
-  if (q == "kinetic_energy" || q == "broken_links") return 0.0;
+  if (q == "kinetic_energy") return kinetic_energy();
+  if (q == "broken_links") return 0.0;
   throw std::invalid_argument("history quantity '" + q + "' is not available in this version");
 }
 

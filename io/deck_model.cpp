@@ -48,11 +48,11 @@ const char* const kSolveUsage =
 
 int model_solve(lua_State* L, Builder& b) {
   check_arg_count(L, 1, 1, kSolveUsage);
-  TableArg t(L, 1, "argument 1", {"static", "time", "dt", "scheme", "beta", "gamma", "mass"});
+  TableArg t(L, 1, "argument 1", {"static", "time", "dt", "scheme", "beta", "gamma", "mass", "damping"});
   Stage stage;
   stage.line = b.line;
   if (t.boolean_or("static", false)) {
-    for (const char* key : {"time", "dt", "scheme", "beta", "gamma", "mass"})
+    for (const char* key : {"time", "dt", "scheme", "beta", "gamma", "mass", "damping"})
       if (t.has(key))
         fail(
             fmt::format("a static stage takes no '{}': remove it, or drop static = true for "
@@ -84,6 +84,15 @@ int model_solve(lua_State* L, Builder& b) {
                         {"consistent", "lumped"});
     if (!newmark && stage.mass != "lumped")
       fail("the explicit scheme needs mass = \"lumped\" (or leave mass out)");
+    if (t.has("damping")) {  // Rayleigh: C = alpha M + beta K
+      const int at = t.push("damping");
+      TableArg d(L, at, "damping", {"alpha", "beta"}, "damping.");
+      stage.damping_alpha = d.number_or("alpha", 0);
+      check_non_negative(stage.damping_alpha, "damping.alpha", " (1/s, C = alpha M + beta K)");
+      stage.damping_beta = d.number_or("beta", 0);
+      check_non_negative(stage.damping_beta, "damping.beta", " (s, C = alpha M + beta K)");
+      lua_pop(L, 1);
+    }
   }
   b.scene.stages.push_back(stage);
   return 0;

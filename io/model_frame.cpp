@@ -16,7 +16,8 @@ ElementFrame element_frame(const coupling::Model& m) {
       for (const Vec2& p : cut.atoms[a].ring) {
         f.points.push_back(p);
         f.displacement.push_back(m.space->displacement(e, p, m.displacement));
-        f.velocity.push_back(Vec2::Zero());
+        f.velocity.push_back(m.velocity.size() == m.n_dofs() ? m.space->displacement(e, p, m.velocity)
+                                                             : Vec2::Zero());
       }
       f.cell_offsets.push_back(static_cast<Id>(f.points.size()));
       f.stress.push_back({s[0], s[1], szz, s[2]});

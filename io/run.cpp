@@ -33,14 +33,31 @@ DeckError located(const std::string& deck_path, const InputError& e) {
   return DeckError(fmt::format("{}: {}", deck_path, e.what()));
 }
 
-/// Everything a run must refuse before it writes anything.
-void check_stages(const coupling::Scene& scene) {
-  for (const auto& s : scene.stages)
-    if (s.kind == coupling::Stage::Kind::Dynamic)
-      throw InputError("dynamic stages (model.solve{time = ..., dt = ...}) are not available in this version; "
-                       "use model.solve{static = true}",
-                       s.line);
-}
+/// When a dynamic stage writes a VTK frame (output.vtk): every `every` steps, or each
+/// time model time passes a multiple of `interval`; output.vtk() without either gives
+/// 50 frames per stage; without output.vtk only the last step of each stage is written.
+/// The last step of a dynamic stage is always written.
+class VtkSchedule {
+ public:
+  VtkSchedule(const coupling::VtkOutput& v, const coupling::Stage& stage, double t0) : v_(v) {
+    interval_ = v.interval > 0 ? v.interval : (v.enabled && v.every == 0 ? stage.time / 50 : 0);
+    next_ = t0 + interval_;
+  }
+  bool due(const coupling::StepInfo& s) {
+    if (s.last) return true;
+    if (!v_.enabled) return false;
+    if (v_.every > 0) return s.step % v_.every == 0;
+    if (interval_ > 0 && s.time >= next_ - 1e-9 * interval_) {
+      while (next_ <= s.time + 1e-9 * interval_) next_ += interval_;
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  const coupling::VtkOutput& v_;
+  double interval_ = 0, next_ = 0;
+};
 
 Json counts_json(const coupling::Model& m) {
   const auto& c = m.cut;
@@ -75,7 +92,6 @@ RunSummary run(const RunOptions& options, const Logger& log) {
 
   std::unique_ptr<coupling::Model> owner;
   try {
-    check_stages(scene);
     owner = coupling::build_model(scene, log);
   } catch (const InputError& e) {
     throw located(options.deck_path, e);
@@ -97,14 +113,32 @@ RunSummary run(const RunOptions& options, const Logger& log) {
     return summary;
   }
 
-  // Factorise before anything is written: an unsupported model fails here, cleanly.
+  // Check every stage and factorise before anything is written: a bad time step or an
+  // unsupported model fails here, cleanly.
   coupling::Stepper stepper(model, log);
-  const int first_solve_line = scene.stages.empty() ? 0 : scene.stages.front().line;
   try {
-    stepper.prepare();
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error(fmt::format("{}:{}: model.solve: {}", options.deck_path, first_solve_line, e.what()));
+    for (const auto& stage : scene.stages) stepper.check_stage(stage);
+  } catch (const InputError& e) {
+    throw located(options.deck_path, e);
   }
+  for (const auto& stage : scene.stages) {
+    if (stage.kind == coupling::Stage::Kind::ResetDisplacement) continue;
+    try {
+      stepper.prepare_stage(stage);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(fmt::format("{}:{}: model.solve: {}", options.deck_path, stage.line, e.what()));
+    }
+    break;
+  }
+  for (const auto& stage : scene.stages)  // a later static stage must not fail half-way
+    if (stage.kind == coupling::Stage::Kind::Static) {
+      try {
+        stepper.prepare();
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error(fmt::format("{}:{}: model.solve: {}", options.deck_path, stage.line, e.what()));
+      }
+      break;
+    }
 
   std::filesystem::create_directories(summary.out_dir / "vtk");
   std::vector<std::string> names;
@@ -114,38 +148,130 @@ RunSummary run(const RunOptions& options, const Logger& log) {
 
   Json stages = Json::array();
   double output_s = 0;
-  auto record = [&]() {
+  std::vector<double> row;
+  row.reserve(model.probes.size());
+  auto record_history = [&]() {
     const auto t_out = Clock::now();
-    std::vector<double> row;
+    row.clear();
     for (const auto& p : model.probes) row.push_back(stepper.probe(p));
     history.append(model.time, row);
+    output_s += seconds_since(t_out);
+  };
+  auto record_vtk = [&]() {
+    const auto t_out = Clock::now();
     vtk.write(model.time, element_frame(model));
     output_s += seconds_since(t_out);
   };
-  double stress_s = 0;
+  std::vector<std::string> table;  // the final table, one line per stage
+  auto table_line = [&](int index, const coupling::Stage& st, const std::string& kind, const std::string& scheme,
+                        long steps, double dt, double t_end, double wall, int factorizations, int solves) {
+    table.push_back(fmt::format("{:>5} {:>5}  {:<8} {:<20} {:>8} {:>10} {:>11} {:>9.3f} {:>7} {:>8}", index, st.line,
+                                kind, scheme, steps > 0 ? std::to_string(steps) : "-",
+                                dt > 0 ? fmt::format("{:.3g}", dt) : "-", fmt::format("{:.6g}", t_end), wall,
+                                factorizations, solves));
+  };
+  double stress_s = 0, step_rhs_s = 0, step_solve_s = 0, step_update_s = 0;
+  bool vtk_written = false;
+  int index = 0;
+  // The table counts each stage's factorisations and solves, the checks before the first
+  // stage (its factorisation) included in that stage.
+  int factor0 = 0, solves0 = 0;
+  auto counted = [&](int& factorizations, int& solves) {
+    const int f = stepper.solver_stats().factorizations + stepper.boundary_solver_stats().factorizations;
+    const int n = stepper.solver_stats().solves + stepper.boundary_solver_stats().solves;
+    factorizations = f - factor0;
+    solves = n - solves0;
+    factor0 = f;
+    solves0 = n;
+  };
   for (const auto& stage : scene.stages) {
+    ++index;
     if (stage.kind == coupling::Stage::Kind::ResetDisplacement) {
       stepper.reset_displacement();
       info("reset displacement");
       stages.push(Json::object().set("kind", "reset_displacement").set("line", stage.line));
+      table_line(index, stage, "reset", "-", 0, 0, model.time, 0, 0, 0);
       continue;
     }
     const auto t_stage = Clock::now();
-    const coupling::StageReport r = stepper.static_stage();
-    stress_s += r.stress_s;
-    const auto& s = stepper.solver_stats();
-    info(fmt::format("static stage (line {}): {:.3f} s; assemble {:.3f} s, analyse {:.3f} s, factorise {:.3f} s, "
-                     "solve {:.3f} s; residual {:.2e}",
-                     stage.line, seconds_since(t_stage), stepper.assemble_seconds(), s.analyse_s, s.factorize_s,
-                     s.solve_s, r.residual_ratio));
-    stages.push(Json::object()
-                    .set("kind", "static")
-                    .set("line", stage.line)
-                    .set("time", r.time)
-                    .set("residual_ratio", r.residual_ratio));
-    record();
+    if (stage.kind == coupling::Stage::Kind::Static) {
+      const coupling::StageReport r = stepper.static_stage();
+      stress_s += r.stress_s;
+      const auto& s = stepper.solver_stats();
+      info(fmt::format("static stage (line {}): {:.3f} s; assemble {:.3f} s, analyse {:.3f} s, factorise {:.3f} s, "
+                       "solve {:.3f} s; residual {:.2e}",
+                       stage.line, seconds_since(t_stage), stepper.assemble_seconds(), s.analyse_s, s.factorize_s,
+                       s.solve_s, r.residual_ratio));
+      stages.push(Json::object()
+                      .set("kind", "static")
+                      .set("line", stage.line)
+                      .set("time", r.time)
+                      .set("residual_ratio", r.residual_ratio));
+      record_history();
+      record_vtk();
+      vtk_written = true;
+      int nf = 0, ns = 0;
+      counted(nf, ns);
+      table_line(index, stage, "static", "-", 0, 0, model.time, seconds_since(t_stage), nf, ns);
+      continue;
+    }
+
+    // A dynamic stage: a history row every step, VTK frames as output.vtk says.
+    if (scene.vtk.enabled && !vtk_written) {
+      record_vtk();  // the initial state
+      vtk_written = true;
+    }
+    VtkSchedule schedule(scene.vtk, stage, model.time);
+    const coupling::StageReport r = stepper.dynamic_stage(stage, [&](const coupling::StepInfo& step) {
+      record_history();
+      if (schedule.due(step)) record_vtk();
+    });
+    vtk_written = true;
+    step_rhs_s += r.rhs_s;
+    step_solve_s += r.solve_s;
+    step_update_s += r.update_s;
+    const double per_step_ms = 1e3 / static_cast<double>(r.steps);
+    const std::string scheme = r.scheme == "explicit" ? "explicit" : fmt::format("newmark {}", r.mass);
+    info(fmt::format("dynamic stage (line {}): {}, {} steps of {:.3g} s to t = {:.6g} s in {:.2f} s; factorisations "
+                     "{}{}, solves {}; per step: rhs {:.3f} ms, solve {:.3f} ms, update {:.3f} ms, output {:.3f} "
+                     "ms; energy {:.6g} -> {:.6g} J",
+                     stage.line, scheme, r.steps, r.dt, r.time, r.wall_s, r.factorizations,
+                     r.factor_reused ? " (factor reused)" : "", r.solves, r.rhs_s * per_step_ms,
+                     r.solve_s * per_step_ms, r.update_s * per_step_ms, r.observe_s * per_step_ms, r.energy_start,
+                     r.energy_end));
+    Json st = Json::object();
+    st.set("kind", "dynamic")
+        .set("line", stage.line)
+        .set("scheme", r.scheme)
+        .set("mass", r.mass)
+        .set("steps", r.steps)
+        .set("dt", r.dt)
+        .set("time", r.time)
+        .set("damping", Json::object().set("alpha", stage.damping_alpha).set("beta", stage.damping_beta));
+    if (r.scheme == "newmark") st.set("beta", stage.beta).set("gamma", stage.gamma);
+    if (r.scheme == "explicit") st.set("critical_dt", r.critical_dt);
+    st.set("factorizations", r.factorizations)
+        .set("factor_reused", r.factor_reused)
+        .set("solves", r.solves)
+        .set("initial_acceleration", r.initial_acceleration)
+        .set("max_open_close", r.max_open_close)
+        .set("energy_start", r.energy_start)
+        .set("energy_end", r.energy_end)
+        .set("timings_s", Json::object()
+                              .set("rhs", r.rhs_s)
+                              .set("solve", r.solve_s)
+                              .set("update", r.update_s)
+                              .set("output", r.observe_s)
+                              .set("total", r.wall_s));
+    stages.push(st);
+    int nf = 0, ns = 0;
+    counted(nf, ns);
+    table_line(index, stage, "dynamic", scheme, r.steps, r.dt, model.time, seconds_since(t_stage), nf, ns);
   }
   history.commit();
+  info(fmt::format("{:>5} {:>5}  {:<8} {:<20} {:>8} {:>10} {:>11} {:>9} {:>7} {:>8}", "stage", "line", "kind",
+                   "scheme", "steps", "dt_s", "t_end_s", "wall_s", "factor", "solves"));
+  for (const auto& l : table) info(l);
 
   const auto& s = stepper.solver_stats();
   summary.total_s = seconds_since(t_start);
@@ -165,15 +291,23 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                             .set("assemble", stepper.assemble_seconds())
                             .set("analyse", s.analyse_s)
                             .set("factorize", s.factorize_s)
-                            .set("solve", s.solve_s)
+                            .set("solve", s.solve_s + stepper.boundary_solver_stats().solve_s)
                             .set("stress", stress_s)
+                            .set("step_rhs", step_rhs_s)
+                            .set("step_solve", step_solve_s)
+                            .set("step_update", step_update_s)
                             .set("output", output_s)
                             .set("total", summary.total_s))
       .set("solver", Json::object()
                          .set("kind", "cholmod")
                          .set("analyses", s.analyses)
                          .set("factorizations", s.factorizations)
-                         .set("solves", s.solves))
+                         .set("solves", s.solves)
+                         .set("explicit_system", Json::object()
+                                                     .set("analyses", stepper.boundary_solver_stats().analyses)
+                                                     .set("factorizations",
+                                                          stepper.boundary_solver_stats().factorizations)
+                                                     .set("solves", stepper.boundary_solver_stats().solves)))
       .set("penalty_factor", scene.penalty_factor)
       .set("stages", stages)
       .set("deck_text", scene.deck_text);

@@ -12,7 +12,7 @@ set(cases
   "bc_selects_nothing|1|6|selects no boundary segment"
   "bc_area_range|1|6|must be a boundary range"
   "material_not_everywhere|1|5|has no material"
-  "dynamic_stage|1|7|not available in this version"
+  "explicit_dt_too_large|1|7|is above the critical time step"
   "pnmm_zone|1|6|not available in this version"
   "no_support|2|7|rigid-body mode")
 foreach(c ${cases})

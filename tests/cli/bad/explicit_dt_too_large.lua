@@ -1,7 +1,7 @@
 model.new{ plane = "strain" }
 geom.domain{ polygon = {{0, 0}, {4, 0}, {4, 2}, {0, 2}}, edges = {"bottom", "right", "top", "left"} }
 cover.mesh{ size = 0.5 }
-material.define("rock", { E = 10e9, nu = 0.25 })
+material.define("rock", { E = 10e9, nu = 0.25, rho = 2500 })
 material.assign(range.all(), "rock")
 bc.fix(range.boundary("bottom"), "xy")
-model.solve{ time = 1e-3, dt = 1e-5 }
+model.solve{ time = 1e-3, dt = 1e-4, scheme = "explicit" }

@@ -1,0 +1,148 @@
+#include "coupling/external_force.hpp"
+
+#include "nmm/boundary_integrals.hpp"
+#include "nmm/element_integrals.hpp"
+
+namespace nmmkit::coupling {
+namespace {
+
+Vec2 outward_normal(const BoundaryPiece& p) {
+  const Vec2 d = p.b - p.a;
+  return Vec2(d.y(), -d.x()).normalized();
+}
+
+/// Traction (Pa) of a boundary load at point x of a piece with outward normal n.
+Vec2 traction_at(const LoadCondition& load, double t, const Vec2& x, const Vec2& n) {
+  const auto& v = load.values;
+  switch (load.kind) {
+    case LoadCondition::Kind::Traction:
+      return {v[0](t, x.x(), x.y()), v[1](t, x.x(), x.y())};
+    case LoadCondition::Kind::Stress: {  // t = σ · n
+      const double sxx = v[0](t, x.x(), x.y()), syy = v[1](t, x.x(), x.y()), sxy = v[2](t, x.x(), x.y());
+      return {sxx * n.x() + sxy * n.y(), sxy * n.x() + syy * n.y()};
+    }
+    case LoadCondition::Kind::Pressure:  // p > 0 pushes on the surface: t = −p n
+      return -v[0](t, x.x(), x.y()) * n;
+  }
+  return {0, 0};
+}
+
+void scatter(Eigen::VectorXd& F, const std::array<Id, 6>& dofs, const nmm::Vector6d& f) {
+  for (int i = 0; i < 6; ++i) F[dofs[i]] += f[i];
+}
+
+}  // namespace
+
+ExternalForce::ExternalForce(const Model& model) : m_(model) {
+  const auto& space = *m_.space;
+  const double thick = m_.scene->thickness;
+  constant_ = Eigen::VectorXd::Zero(m_.n_dofs());
+  for (Id e = 0; e < m_.n_elements(); ++e) {
+    const Eigen::Vector3d& g = m_.element_body_force[e];
+    if (g.x() != 0 || g.y() != 0) scatter(constant_, space.dofs(e), nmm::body_force(space, e, Vec2(g.x(), g.y()), thick));
+  }
+
+  // The unit vectors of one condition, element by element: g[c] is the force of value c = 1.
+  auto push = [](TimeCondition& c, const std::array<Id, 6>& dofs, const std::array<nmm::Vector6d, 3>& g) {
+    for (int i = 0; i < 6; ++i) c.terms.push_back({dofs[i], {g[0][i], g[1][i], g[2][i]}});
+  };
+  const nmm::Vector6d zero = nmm::Vector6d::Zero();
+
+  // load.body: time only (the deck refuses position), so two unit vectors per element.
+  for (size_t i = 0; i < m_.body_force_elements.size(); ++i) {
+    const auto& b = m_.scene->body_forces[i];
+    TimeCondition c;
+    c.values = {&b.bx, &b.by, nullptr};
+    for (Id e : m_.body_force_elements[i])
+      push(c, space.dofs(e),
+           {nmm::body_force(space, e, Vec2(1, 0), thick), nmm::body_force(space, e, Vec2(0, 1), thick), zero});
+    time_conditions_.push_back(std::move(c));
+  }
+
+  for (const auto& load : m_.loads) {
+    bool by_position = false;
+    for (const auto& v : load.values) by_position = by_position || v.depends_on_position();
+    if (by_position) {
+      position_loads_.push_back(&load);
+      continue;
+    }
+    TimeCondition c;
+    const int n_values = load.kind == LoadCondition::Kind::Stress ? 3
+                         : load.kind == LoadCondition::Kind::Traction ? 2
+                                                                      : 1;
+    for (int k = 0; k < n_values; ++k) c.values[k] = &load.values[k];
+    for (const auto& piece : load.pieces) {
+      const Vec2 n = outward_normal(piece);
+      auto unit = [&](const Vec2& traction) {
+        return nmm::segment_load(space, piece.element, piece.a, piece.b, [&](const Vec2&) { return traction; },
+                                 thick);
+      };
+      std::array<nmm::Vector6d, 3> g{zero, zero, zero};
+      switch (load.kind) {
+        case LoadCondition::Kind::Traction:
+          g = {unit(Vec2(1, 0)), unit(Vec2(0, 1)), zero};
+          break;
+        case LoadCondition::Kind::Stress:  // σ·n = sxx (nx, 0) + syy (0, ny) + sxy (ny, nx)
+          g = {unit(Vec2(n.x(), 0)), unit(Vec2(0, n.y())), unit(Vec2(n.y(), n.x()))};
+          break;
+        case LoadCondition::Kind::Pressure:
+          g = {unit(-n), zero, zero};
+          break;
+      }
+      push(c, space.dofs(piece.element), g);
+    }
+    time_conditions_.push_back(std::move(c));
+  }
+
+  // Penalty pull toward prescribed displacements: k ∫ w ū ds.
+  for (const auto& p : m_.penalties) {
+    if (!p.ux && !p.uy) continue;
+    if ((p.ux && p.ux->depends_on_position()) || (p.uy && p.uy->depends_on_position())) {
+      position_penalties_.push_back(&p);
+      continue;
+    }
+    TimeCondition c;
+    c.values = {p.x && p.ux ? &*p.ux : nullptr, p.y && p.uy ? &*p.uy : nullptr, nullptr};
+    for (size_t i = 0; i < p.pieces.size(); ++i) {
+      const auto& piece = p.pieces[i];
+      auto unit = [&](bool x, const Vec2& u) {
+        if (!(x ? c.values[0] : c.values[1])) return zero;
+        return nmm::segment_penalty_rhs(space, piece.element, piece.a, piece.b, p.stiffness[i], x, !x,
+                                        [&](const Vec2&) { return u; }, thick);
+      };
+      push(c, space.dofs(piece.element), {unit(true, Vec2(1, 0)), unit(false, Vec2(0, 1)), zero});
+    }
+    time_conditions_.push_back(std::move(c));
+  }
+}
+
+void ExternalForce::add(double t, Eigen::VectorXd& F) const {
+  F += constant_;
+  for (const auto& c : time_conditions_) {
+    double v[3];
+    for (int k = 0; k < 3; ++k) v[k] = c.values[k] ? (*c.values[k])(t) : 0.0;  // once per step
+    for (const auto& term : c.terms)
+      F[term.dof] += term.coef[0] * v[0] + term.coef[1] * v[1] + term.coef[2] * v[2];
+  }
+  const auto& space = *m_.space;
+  const double thick = m_.scene->thickness;
+  for (const LoadCondition* load : position_loads_)
+    for (const auto& piece : load->pieces) {
+      const Vec2 n = outward_normal(piece);
+      scatter(F, space.dofs(piece.element),
+              nmm::segment_load(space, piece.element, piece.a, piece.b,
+                                [&](const Vec2& x) { return traction_at(*load, t, x, n); }, thick));
+    }
+  for (const PenaltyCondition* p : position_penalties_)
+    for (size_t i = 0; i < p->pieces.size(); ++i) {
+      const auto& piece = p->pieces[i];
+      auto u_bar = [&](const Vec2& x) {
+        return Vec2(p->ux ? (*p->ux)(t, x.x(), x.y()) : 0.0, p->uy ? (*p->uy)(t, x.x(), x.y()) : 0.0);
+      };
+      scatter(F, space.dofs(piece.element),
+              nmm::segment_penalty_rhs(space, piece.element, piece.a, piece.b, p->stiffness[i], p->x, p->y, u_bar,
+                                       thick));
+    }
+}
+
+}  // namespace nmmkit::coupling

@@ -1,0 +1,43 @@
+#pragma once
+// The external force vector F_ext(t) of a model, prepared once so that a step only
+// evaluates each condition's values and adds precomputed vectors (DESIGN.md
+// "Performance principles"): gravity, load.body, bc.traction, bc.stress, bc.pressure and
+// the penalty pull k ∫ w ū ds toward bc.displacement values.
+//
+// A condition whose values depend on time only (numbers, function(t), tables) is
+// evaluated ONCE per call, not per element or Gauss point: its force is linear in its
+// values, F = Σ_c v_c(t) G_c, with the unit vectors G_c integrated once here. A
+// condition with a value of (t, x, y) is integrated per call by 3-point Gauss, as before.
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+#include "coupling/model.hpp"
+
+namespace nmmkit::coupling {
+
+class ExternalForce {
+ public:
+  explicit ExternalForce(const Model& model);
+
+  /// F += F_ext(t) (N). Allocates nothing for time-only conditions.
+  void add(double t, Eigen::VectorXd& F) const;
+
+ private:
+  /// F[dof] += Σ_c coef[c] v_c(t).
+  struct Term {
+    Id dof;
+    std::array<double, 3> coef;
+  };
+  struct TimeCondition {
+    std::array<const Value*, 3> values{nullptr, nullptr, nullptr};  // null: absent (0)
+    std::vector<Term> terms;
+  };
+  const Model& m_;
+  Eigen::VectorXd constant_;  // gravity (ρ g), N
+  std::vector<TimeCondition> time_conditions_;
+  std::vector<const LoadCondition*> position_loads_;        // integrated per call
+  std::vector<const PenaltyCondition*> position_penalties_;  // integrated per call
+};
+
+}  // namespace nmmkit::coupling

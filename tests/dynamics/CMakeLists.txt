@@ -1,0 +1,1 @@
+nmmkit_test(test_dynamics test_dynamics.cpp LIBS nmmkit_io)
