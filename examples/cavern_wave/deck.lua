@@ -30,6 +30,7 @@ history.add("vy_20m", "velocity_y", {0, 20})
 history.add("vy_top", "velocity_y", {0, 30})
 output.vtk{ interval = 1e-3 }
 
-local dt = param.dt or (scheme == "explicit" and 2e-5 or 5e-5)
+-- The explicit scheme is limited to about 1e-5 s at h = 0.5 (the program says the limit).
+local dt = param.dt or (scheme == "explicit" and 9e-6 or 5e-5)
 model.solve{ time = param.time or 0.02, dt = dt, scheme = scheme,
              mass = scheme == "explicit" and "lumped" or "consistent" }
