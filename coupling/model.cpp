@@ -1,5 +1,6 @@
 #include "coupling/model.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -242,10 +243,44 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log) {
     c.line = v.line;
     m.viscous.push_back(std::move(c));
   }
-  for (const auto& j : m.domain.joints)
-    if (!j.material.empty() && log)
-      log(LogLevel::Warn, "joint '" + j.name + "' (line " + std::to_string(j.line) +
-                              "): interface springs are not modelled yet; its faces are traction-free");
+  // Joint interfaces: pair the faces of each joint and give its curve a law.
+  m.interfaces = nmm::pair_joint_faces(m.cut);
+  m.interface_laws.assign(m.cut.curves.size(), nmm::crack_law(1.0));  // placeholder for non-joint curves
+  {
+    std::vector<double> crack_kn(m.cut.curves.size(), 0.0);  // default penalty: max over pieces
+    for (const auto& p : m.interfaces)
+      for (Id e : {p.element_a, p.element_b})
+        crack_kn[p.curve] = std::max(crack_kn[p.curve], scene.penalty_factor * m.element_material[e]->E /
+                                                             m.space->size(e));
+    for (size_t c = 0; c < m.cut.curves.size(); ++c) {
+      const auto& curve = m.cut.curves[c];
+      if (curve.kind != geometry::CurveKind::Joint) continue;
+      const geometry::Joint* joint = &m.domain.joints.at(static_cast<size_t>(curve.index));
+      if (!joint->material.empty()) {
+        const auto it = scene.joint_materials.find(joint->material);
+        if (it == scene.joint_materials.end())
+          throw InputError("joint '" + joint->name + "': joint material '" + joint->material +
+                               "' is not defined: add joint.define(\"" + joint->material + "\", {...})",
+                           joint->line);
+        const JointMaterial& jm = it->second;
+        if (!(jm.kn > 0))
+          throw InputError("joint material '" + jm.name + "': kn must be > 0 for an interface", jm.line);
+        nmm::InterfaceLaw law;
+        law.kn = jm.kn;
+        law.ks = jm.ks;
+        law.friction_deg = jm.friction;
+        law.cohesion = jm.cohesion;
+        law.tensile = jm.tensile;
+        m.interface_laws[c] = law;
+      } else {
+        double kn = scene.contact.kn.value_or(crack_kn[c]);
+        if (!(kn > 0)) kn = 1.0;  // a crack without paired faces: unused
+        m.interface_laws[c] = nmm::crack_law(kn);
+      }
+    }
+  }
+  if (log && !m.interfaces.empty())
+    log(LogLevel::Info, "joint interfaces: " + std::to_string(m.interfaces.size()) + " pieces");
 
   for (const auto& h : scene.histories) {
     HistoryProbe probe{h.name, h.quantity, Vec2(0, 0), -1};

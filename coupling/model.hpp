@@ -11,6 +11,7 @@
 #include "geometry/cut.hpp"
 #include "geometry/point_locator.hpp"
 #include "nmm/cover_space.hpp"
+#include "nmm/interface.hpp"
 
 namespace nmmkit::coupling {
 
@@ -80,6 +81,16 @@ struct Model {
   std::vector<LoadCondition> loads;
   std::vector<ViscousCondition> viscous;
   std::vector<HistoryProbe> probes;
+  /// Joint interfaces (nmm/interface.hpp): the paired faces of every joint and a law per
+  /// cut curve (index = CutResult::curves; curves that are not joints get a placeholder
+  /// that no piece uses). A joint with a material gets joint.define's law; one without
+  /// (a traction-free crack) gets normal contact only: crack_law(kn), kn from
+  /// contact.params{kn} or else penalty_factor · E / h (the fixity penalty, default
+  /// 1e4), the largest over the elements on the crack. A closed crack then overlaps by
+  /// σ h / (1e4 E), about 1e-4 of the elastic displacement across one cover: contact is
+  /// as stiff as a fixity and conditions the system no worse.
+  std::vector<nmm::InterfacePiece> interfaces;
+  std::vector<nmm::InterfaceLaw> interface_laws;
   PhaseTimes times;
 
   // State. Stress is total (initial + increments), Pa, Voigt (xx, yy, xy). Velocity
@@ -93,6 +104,7 @@ struct Model {
   Id n_elements() const { return static_cast<Id>(cut.elements.size()); }
   Vec2 element_centroid(Id e) const;
 };
+
 
 /// Builds the model. Throws InputError naming the deck line of the offending item.
 /// On the heap because parts of it (the point locator) point into other parts.

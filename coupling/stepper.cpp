@@ -111,8 +111,12 @@ Stepper::Stepper(Model& model, const Logger& log, nmm::SolverParams solver)
       pack_D_.push_back(m_.element_D[e]);
     }
   }
-  // Joint interfaces will add here one set per interface piece: the dofs of the two
-  // elements on either face, so their coupling terms have a place in the pattern.
+  // Joint interfaces: one 12-dof set per piece (the dofs of the elements on both faces).
+  if (has_interfaces()) {
+    iface_slot_ = nmm::add_interface_dof_sets(*m_.space, m_.interfaces, sets);
+    committed_.assign(m_.interfaces.size(), nmm::InterfaceState{});
+    trial_ = committed_;
+  }
   K_ = nmm::SparseAssembler(m_.n_dofs(), sets);
   A_ = K_.matrix();
   const Id n = m_.n_dofs();
@@ -122,7 +126,7 @@ Stepper::Stepper(Model& model, const Logger& log, nmm::SolverParams solver)
     const int* last = A_.innerIndexPtr() + A_.outerIndexPtr()[j + 1];
     diagonal_[j] = static_cast<int>(std::lower_bound(first, last, j) - A_.innerIndexPtr());
   }
-  for (auto* v : {&R_, &w_, &u_, &dd_, &tmp_, &fint_, &reset_offset_}) v->setZero(n);
+  for (auto* v : {&R_, &w_, &u_, &dd_, &tmp_, &fint_, &reset_offset_, &dtot_, &dtrial_, &prev_dd_}) v->setZero(n);
   if (m_.velocity.size() != n) m_.velocity = Eigen::VectorXd::Zero(n);
   if (m_.acceleration.size() != n) m_.acceleration = Eigen::VectorXd::Zero(n);
 }
@@ -132,11 +136,55 @@ Stepper::~Stepper() = default;
 // ---------------------------------------------------------------------------------------
 // Matrices
 
-void Stepper::add_interface_stiffness(nmm::SparseAssembler&) {}
-void Stepper::add_interface_forces(Eigen::VectorXd&) const {}
-int Stepper::update_interface_states(bool& stiffness_changed) {
-  stiffness_changed = false;
-  return 0;
+void Stepper::add_interface_stiffness(nmm::SparseAssembler& K) {
+  if (!has_interfaces()) return;
+  dtot_ = m_.displacement + reset_offset_;
+  const double thick = m_.scene->thickness;
+  for (size_t i = 0; i < m_.interfaces.size(); ++i) {
+    const auto& p = m_.interfaces[i];
+    const nmm::InterfaceTangent t =
+        nmm::interface_terms(*m_.space, p, m_.interface_laws[p.curve], trial_[i], dtot_, thick);
+    K.add(iface_slot_ + static_cast<Id>(i), t.stiffness);
+  }
+}
+
+void Stepper::add_interface_forces(Eigen::VectorXd& R) const {
+  if (!has_interfaces()) return;
+  dtot_ = m_.displacement + reset_offset_;
+  const double thick = m_.scene->thickness;
+  for (size_t i = 0; i < m_.interfaces.size(); ++i) {
+    const auto& p = m_.interfaces[i];
+    const nmm::InterfaceTangent t =
+        nmm::interface_terms(*m_.space, p, m_.interface_laws[p.curve], trial_[i], dtot_, thick);
+    const auto dofs = nmm::interface_dofs(*m_.space, p);
+    for (int k = 0; k < 12; ++k) R[dofs[k]] -= t.force[k];
+  }
+}
+
+void Stepper::refresh_interface_stiffness() {
+  const auto t0 = Clock::now();
+  K_.zero();
+  add_interface_stiffness(K_);
+  const Eigen::Map<const Eigen::VectorXd> kif(K_.matrix().valuePtr(), K_.matrix().nonZeros());
+  kel_ = kel0_ + kif;
+  kfull_ = kfull0_ + kif;
+  held_ = Held::None;
+  critical_omega_ = -1;
+  assemble_s_ += seconds_since(t0);
+}
+
+int Stepper::update_interface_states(const Eigen::VectorXd& dd) {
+  dtrial_ = m_.displacement + reset_offset_ + dd;
+  return nmm::update_states(*m_.space, m_.interfaces, m_.interface_laws, committed_, dtrial_, trial_);
+}
+
+bool Stepper::same_solution(const Eigen::VectorXd& dd) const {
+  return (dd - prev_dd_).norm() <= 1e-8 * std::max(dd.norm(), dtrial_.norm());
+}
+
+int Stepper::interface_iteration_limit(bool static_stage) const {
+  const int n = std::max(1, m_.scene->contact.max_open_close);
+  return static_stage ? std::max(n, 32) : n;
 }
 
 void Stepper::assemble_stiffness() {
@@ -145,6 +193,7 @@ void Stepper::assemble_stiffness() {
   const auto nnz = static_cast<Eigen::Index>(K_.matrix().nonZeros());
   K_.zero();
   for (Id e = 0; e < m_.n_elements(); ++e) K_.add(e, nmm::stiffness(*m_.space, e, m_.element_D[e], thick));
+  kel0_ = Eigen::Map<const Eigen::VectorXd>(K_.matrix().valuePtr(), nnz);
   add_interface_stiffness(K_);
   kel_ = Eigen::Map<const Eigen::VectorXd>(K_.matrix().valuePtr(), nnz);
   std::vector<Eigen::Triplet<double>> pen;
@@ -160,6 +209,7 @@ void Stepper::assemble_stiffness() {
           if (Kp(r, c) != 0) pen.emplace_back(dofs[r], dofs[c], Kp(r, c));
     }
   kfull_ = Eigen::Map<const Eigen::VectorXd>(K_.matrix().valuePtr(), nnz);
+  kfull0_ = kfull_ - (kel_ - kel0_);
   Kpen_.resize(m_.n_dofs(), m_.n_dofs());
   Kpen_.setFromTriplets(pen.begin(), pen.end());
   Kpen_.makeCompressed();
@@ -367,6 +417,32 @@ StageReport Stepper::static_stage() {
   Eigen::VectorXd R = out_of_balance(m_.time);
   const double scale = std::max(R.norm(), 1e-300);
   solver_.solve_in_place(R);  // R now holds the increment Δd
+  if (has_interfaces()) {
+    // Open-close: re-solve with the new trial modes until none changes.
+    const int limit = interface_iteration_limit(true);
+    int iterations = 1;
+    for (;; ++iterations) {
+      const int changed = update_interface_states(R);
+      if (changed == 0) break;
+      if (iterations > 1 && same_solution(R)) {  // flips on rounding only: settled
+        refresh_interface_stiffness();            // K for the latest states (next prepare)
+        break;
+      }
+      if (iterations >= limit)
+        throw std::runtime_error("static stage at t = " + fmt_g(m_.time) + " s: the joint states did not settle in " +
+                                 std::to_string(limit) + " open-close iterations (" + std::to_string(changed) +
+                                 " interface points still changing between open, stick and slide); the load may "
+                                 "exceed what the joints can carry, or apply it in smaller stages");
+      prev_dd_ = R;
+      refresh_interface_stiffness();
+      prepare();
+      R = out_of_balance(m_.time);
+      solver_.solve_in_place(R);
+    }
+    committed_ = trial_;
+    report.max_open_close = iterations;
+    report.total_open_close = iterations;
+  }
   const auto t0 = Clock::now();
   apply_increment(R);
   report.stress_s = seconds_since(t0);
@@ -471,6 +547,11 @@ void Stepper::check_stage(const Stage& stage) {
                        mat.line);
   }
   if (!is_explicit(stage)) return;
+  if (has_interfaces())
+    throw InputError("the explicit stage at line " + std::to_string(stage.line) +
+                         " cannot run a model with joints (interface springs and crack contact need the "
+                         "open-close iteration of an implicit step): use scheme = \"newmark\"",
+                     stage.line);
   const CriticalStep c = critical_time_step(stage.damping_beta);
   if (stage.dt > c.dt)
     throw InputError("dt = " + fmt_g(stage.dt) + " s is above the critical time step " + fmt_g(c.dt) +
@@ -654,25 +735,50 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
   }
   const double c0 = 1 / (b * dt * dt), a1 = 1 / (b * dt), a2 = 1 / (2 * b) - 1;
   const double a3 = 1 - g / b, a4 = dt * (1 - g / (2 * b));
+  const int oc_limit = interface_iteration_limit(false);
   ProgressMeter meter(log_, "newmark", n);
   for (long s = 1; s <= n; ++s) {
     const double t1 = t0 + static_cast<double>(s) * dt;
     auto tc = Clock::now();
-    residual(t1, R_);  // state n, loads at t_{n+1}
-    w_.noalias() = a1 * d_v + a2 * d_a;
-    mass_times_add(lumped, w_, R_, 1);
-    if (damped) {
-      u_.noalias() = a3 * d_v + a4 * d_a;
-      damping_times_add(lumped, alpha, beta_r, u_, R_, -1);
+    int open_close = 0;  // open-close iterations of the step (0 without joints)
+    for (;;) {
+      residual(t1, R_);  // state n, loads at t_{n+1}
+      w_.noalias() = a1 * d_v + a2 * d_a;
+      mass_times_add(lumped, w_, R_, 1);
+      if (damped) {
+        u_.noalias() = a3 * d_v + a4 * d_a;
+        damping_times_add(lumped, alpha, beta_r, u_, R_, -1);
+      }
+      report.rhs_s += seconds_since(tc);
+      tc = Clock::now();
+      solver_.solve_in_place(R_);  // R_ = Δd
+      report.solve_s += seconds_since(tc);
+      tc = Clock::now();
+      if (!has_interfaces()) break;
+      ++open_close;
+      const int changed = update_interface_states(R_);
+      if (changed == 0) break;
+      if (open_close > 1 && same_solution(R_)) {  // flips on rounding only: settled
+        refresh_interface_stiffness();             // K_eff for the latest states
+        setup_dynamic(stage, &report);
+        break;
+      }
+      if (open_close >= oc_limit)
+        throw std::runtime_error("newmark stage (line " + std::to_string(stage.line) + "): step " +
+                                 std::to_string(s) + " at t = " + fmt_g(t1) +
+                                 " s: the joint states did not settle in " + std::to_string(oc_limit) +
+                                 " open-close iterations (" + std::to_string(changed) +
+                                 " interface points still changing); use a smaller dt or raise "
+                                 "contact.params{ max_open_close = ... }");
+      prev_dd_ = R_;
+      refresh_interface_stiffness();  // a mode changed: new K_eff values, same pattern
+      setup_dynamic(stage, &report);
+      report.update_s += seconds_since(tc);
+      tc = Clock::now();
     }
-    report.rhs_s += seconds_since(tc);
-    tc = Clock::now();
-    solver_.solve_in_place(R_);  // R_ = Δd
-    report.solve_s += seconds_since(tc);
-    tc = Clock::now();
-    bool changed = false;
-    const int open_close = update_interface_states(changed);  // joints: re-solve on a state change
+    if (has_interfaces()) committed_ = trial_;
     report.max_open_close = std::max(report.max_open_close, open_close);
+    report.total_open_close += open_close;
     // a_{n+1} = c0 Δd − a1 v_n − a2 a_n;  v_{n+1} = v_n + Δt ((1−γ) a_n + γ a_{n+1}).
     w_ = c0 * R_ - w_;
     d_v += dt * ((1 - g) * d_a + g * w_);
@@ -748,11 +854,8 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
     d_v.noalias() = u_ + (dt / 2) * d_a;
     report.solve_s += seconds_since(tc);
     tc = Clock::now();
-    bool changed = false;
-    const int open_close = update_interface_states(changed);
-    report.max_open_close = std::max(report.max_open_close, open_close);
-    if (observe) observe({s, n, t1, dt, open_close, s == n});
-    if (meter.due()) meter.report(s, t1, dt, open_close, total_energy());
+    if (observe) observe({s, n, t1, dt, 0, s == n});
+    if (meter.due()) meter.report(s, t1, dt, 0, total_energy());
     report.observe_s += seconds_since(tc);
   }
   report.solves = boundary_solver_.stats().solves - solves0;

@@ -1,8 +1,12 @@
 #pragma once
 // Runs the stages of a model. Incremental form (DESIGN.md "Time integration"): each
 // solve finds the displacement increment from the out-of-balance force
-//   R = F_ext(t) − ∫ Bᵀ σ dA·t + F_penalty(t) − K_penalty d + F_locked,
+//   R = F_ext(t) − ∫ Bᵀ σ dA·t + F_penalty(t) − K_penalty d + F_locked − f_joint(d_total),
 // so an initial stress, a previous stage's stress and reset displacements all chain.
+// f_joint is the interface force of the joints (nmm/interface.hpp) at the total
+// displacement for the trial open / stick / slide states; K and K_eff carry their
+// stiffness, and each static stage and Newmark step iterates open-close (see the
+// private section). The explicit scheme refuses models with joints.
 //
 // Dynamic stages (model.solve{time, dt, scheme}) integrate M a + C v + (internal and
 // spring forces) = F_ext(t) from the state the previous stage left (stress, displacement,
@@ -61,7 +65,8 @@ struct StageReport {
   std::string initial_acceleration;  // "at rest", "kept", "solved"
   double rhs_s = 0, solve_s = 0, update_s = 0, observe_s = 0, wall_s = 0;
   double energy_start = 0, energy_end = 0;  // kinetic + strain + spring energy, J
-  int max_open_close = 0;
+  int max_open_close = 0;         // most open-close iterations of one step (static: of the stage)
+  long total_open_close = 0;      // summed over the steps (0 without joints)
 };
 
 /// What a dynamic stage tells its observer after every step.
@@ -117,6 +122,9 @@ class Stepper {
   /// The small system of the explicit scheme's implicit boundary terms (0 when unused).
   const nmm::SolverStats& boundary_solver_stats() const { return boundary_solver_.stats(); }
   double assemble_seconds() const { return assemble_s_; }
+  /// The committed open / stick / slide states of the joint interfaces, one per
+  /// Model::interfaces piece (empty without joints).
+  const std::vector<nmm::InterfaceState>& interface_states() const { return committed_; }
 
   /// Whole-model and point quantities for history.add.
   double probe(const HistoryProbe& p) const;
@@ -203,22 +211,39 @@ class Stepper {
   StageReport newmark(const Stage& stage, const StepObserver& observe);
   StageReport explicit_central(const Stage& stage, const StepObserver& observe);
 
-  // --- Joint interfaces (nmm/interface, written separately). ---
-  // The place where the interface springs of joint.define enter the system: their dof
-  // sets join the pattern in the constructor, their stiffness (for the current open /
-  // stick / slide states) is added to K in assemble_stiffness, their forces to R in
-  // residual(), and a dynamic step iterates open-close on them, re-factorising only when
-  // a state changes. None exist yet: these add nothing and report 0 iterations.
-  // Interfaces need the TOTAL displacement since they were made (nmm/interface.hpp), not
-  // the one since the last reset: total_displacement() gives it (no per-step cost).
-  // A step with joints becomes: assemble K_eff with the trial states, solve, update the
-  // states from the total displacement; while a state changed, refactorise and re-solve
-  // the step (bounded, the count reported per step through StepInfo::open_close).
+  // --- Joint interfaces (nmm/interface.hpp; Model::interfaces, Model::interface_laws). ---
+  // Their dof sets join the pattern in the constructor (slot iface_slot_ + i for piece
+  // i); their stiffness for the trial modes is part of kel_ / kfull_ (so of K and K_eff);
+  // their internal force at the TOTAL displacement (total_displacement()) enters R in
+  // residual(). Each static stage and each Newmark step iterates open-close: solve,
+  // update the trial states from the committed ones and the trial total displacement;
+  // while a mode changed, refresh the interface part of the values, refactorise
+  // (numerically: the pattern is fixed) and re-solve; then commit. The count is bounded
+  // (interface_iteration_limit) and a step that does not settle throws. While no mode
+  // changes, nothing is refactorised. The explicit scheme refuses joints (check_stage).
+  Id iface_slot_ = -1;
+  std::vector<nmm::InterfaceState> committed_, trial_;
+  Eigen::VectorXd kel0_, kfull0_;  // kel_ / kfull_ without the interface terms
+  mutable Eigen::VectorXd dtot_;   // total displacement scratch
+  Eigen::VectorXd dtrial_, prev_dd_;
+
+  bool has_interfaces() const { return !m_.interfaces.empty(); }
   void add_interface_stiffness(nmm::SparseAssembler& K);
   void add_interface_forces(Eigen::VectorXd& R) const;
-  /// Updates the interface states after a trial step; returns the number of open-close
-  /// iterations it took (0: no interfaces) and whether K changed.
-  int update_interface_states(bool& stiffness_changed);
+  /// Re-assembles the interface part of kel_ / kfull_ for the trial modes and drops the
+  /// held factor (the next prepare() / setup_dynamic refactorises).
+  void refresh_interface_stiffness();
+  /// Trial states from the committed ones at total displacement (current + dd); returns
+  /// the number of points whose mode changed.
+  int update_interface_states(const Eigen::VectorXd& dd);
+  /// Open-close iterations allowed per step: contact.params max_open_close for dynamic
+  /// steps, at least 32 for a static stage (which may start far from its final states).
+  int interface_iteration_limit(bool static_stage) const;
+  /// Whether the increment dd of a re-solve equals the previous one prev_dd_ to rounding
+  /// (1e-8 of max(|dd|, |total trial displacement|)): then points flip only on rounding
+  /// (δn ≈ 0 on a closed crack that carries nothing) and the iteration is settled. The
+  /// caller refreshes K for the latest states so that the next step starts consistent.
+  bool same_solution(const Eigen::VectorXd& dd) const;
 };
 
 }  // namespace nmmkit::coupling

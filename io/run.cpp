@@ -206,7 +206,8 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                       .set("kind", "static")
                       .set("line", stage.line)
                       .set("time", r.time)
-                      .set("residual_ratio", r.residual_ratio));
+                      .set("residual_ratio", r.residual_ratio)
+                      .set("open_close", r.total_open_close));
       record_history();
       record_vtk();
       vtk_written = true;
@@ -255,6 +256,7 @@ RunSummary run(const RunOptions& options, const Logger& log) {
         .set("solves", r.solves)
         .set("initial_acceleration", r.initial_acceleration)
         .set("max_open_close", r.max_open_close)
+        .set("total_open_close", r.total_open_close)
         .set("energy_start", r.energy_start)
         .set("energy_end", r.energy_end)
         .set("timings_s", Json::object()

@@ -1,0 +1,1 @@
+nmmkit_test(test_joints test_joints.cpp LIBS nmmkit_io)
