@@ -38,7 +38,7 @@ if(NMMKIT_SANITIZE)
 endif()
 
 # One library per layer; each links only the layers below it:
-#   app -> io -> coupling -> nmm -> geometry
+#   app -> io -> coupling -> pnmm -> nmm -> geometry
 function(nmmkit_layer name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
   add_library(nmmkit_${name} STATIC ${srcs})
@@ -54,8 +54,11 @@ target_include_directories(nmmkit_nmm SYSTEM PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(nmmkit_nmm PUBLIC nmmkit_geometry
   PRIVATE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 
+nmmkit_layer(pnmm)
+target_link_libraries(nmmkit_pnmm PUBLIC nmmkit_nmm)
+
 nmmkit_layer(coupling)
-target_link_libraries(nmmkit_coupling PUBLIC nmmkit_nmm)
+target_link_libraries(nmmkit_coupling PUBLIC nmmkit_pnmm)
 
 nmmkit_layer(io)
 target_include_directories(nmmkit_io SYSTEM PRIVATE ${LUA_INCLUDE_DIR})

@@ -1,0 +1,1 @@
+nmmkit_test(test_pnmm test_particles.cpp LIBS nmmkit_pnmm)
