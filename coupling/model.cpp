@@ -6,6 +6,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "coupling/groups.hpp"
+#include "coupling/pnmm_build.hpp"
 #include "geometry/error.hpp"
 #include "geometry/polygon.hpp"
 #include "nmm/elasticity.hpp"
@@ -23,26 +25,6 @@ std::string fmt_point(const Vec2& p) {
   std::snprintf(buf, sizeof buf, "(%g, %g)", p.x(), p.y());
   return buf;
 }
-
-/// Answers range.group(name) for a site by evaluating the group's own range there.
-class GroupResolver {
- public:
-  explicit GroupResolver(const Scene& scene) : scene_(scene) {}
-  Range::GroupTest at(const Vec2& p) const {
-    return [this, p](const std::string& name) { return contains(name, p, 0); };
-  }
-
- private:
-  const Scene& scene_;
-  bool contains(const std::string& name, const Vec2& p, int depth) const {
-    for (const auto& g : scene_.groups) {
-      if (g.name != name) continue;
-      if (depth > 32) throw InputError("group '" + name + "' refers to itself", g.line);
-      return g.range.contains(p, [&](const std::string& n) { return contains(n, p, depth + 1); });
-    }
-    return false;  // the deck checked that every group referred to exists
-  }
-};
 
 void require_kind(const Range& r, Range::Kind kind, const std::string& what, int line) {
   if (r.kind() == kind) return;
@@ -183,9 +165,6 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log) {
       log(LogLevel::Warn, "material.assign at line " + std::to_string(scene.material_assigns[i].line) +
                               " selects no element");
 
-  for (const auto& z : scene.zone_methods)
-    if (z.method != "nmm")
-      throw InputError("zone.method '" + z.method + "' is not available in this version (only \"nmm\")", z.line);
 
   // Initial stress: the last stress.initial whose range holds the centroid wins.
   for (const auto& s : scene.initial_stresses) {
@@ -195,6 +174,9 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log) {
       if (s.range.contains(c, groups.at(c))) m.stress[e] = Eigen::Vector3d(s.sxx, s.syy, s.sxy);
     }
   }
+
+  // PNMM zones: particles, their materials and stresses, links (coupling/pnmm_build.hpp).
+  build_pnmm(m, groups, log);
 
   // Fixities and prescribed displacements: penalty springs k = factor · E / h (Pa/m).
   auto add_penalty = [&](const Range& range, bool x, bool y, std::optional<Value> ux, std::optional<Value> uy,
@@ -279,11 +261,26 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log) {
       }
     }
   }
+  m.n_joint_interfaces = static_cast<Id>(m.interfaces.size());
+  m.interface_link.assign(m.interfaces.size(), -1);
+  if (!m.pnmm.empty()) {
+    // Broken facets: the particle contact stiffness (10 E / particle size unless
+    // contact.params gives kn): a closed crack overlaps a tenth of a particle's elastic
+    // strain times its size. The fixity-like 1e4 E / h of joint cracks is too stiff
+    // here: against the small mass of a fragment of a few particles it drove pivots of
+    // K_eff below 1e-10 of their diagonal (a tension bar, dt = 0.01 s).
+    const double kn = particle_contact_kn(m);
+    const double ks = scene.contact.friction > 0 ? scene.contact.ks.value_or(kn) : 0.0;
+    m.crack_curve = static_cast<Id>(m.interface_laws.size());
+    m.interface_laws.push_back(nmm::crack_law(kn, ks, scene.contact.friction));
+  }
   if (log && !m.interfaces.empty())
     log(LogLevel::Info, "joint interfaces: " + std::to_string(m.interfaces.size()) + " pieces");
 
   for (const auto& h : scene.histories) {
-    HistoryProbe probe{h.name, h.quantity, Vec2(0, 0), -1};
+    HistoryProbe probe{h.name, h.quantity, Vec2(0, 0), -1, -1};
+    for (size_t w = 0; w < scene.walls.size(); ++w)
+      if (!h.target.empty() && scene.walls[w].name == h.target) probe.wall = static_cast<Id>(w);
     if (h.point) {
       probe.point = *h.point;
       probe.element = m.locator->locate(*h.point);

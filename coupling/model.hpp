@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "coupling/log.hpp"
+#include "coupling/pnmm_state.hpp"
 #include "coupling/scene.hpp"
 #include "geometry/cut.hpp"
 #include "geometry/point_locator.hpp"
@@ -54,6 +55,7 @@ struct HistoryProbe {
   std::string name, quantity;
   Vec2 point{0, 0};
   Id element = -1;  // for point quantities
+  Id wall = -1;     // for wall_force_x|y: index into Scene::walls
 };
 
 struct PhaseTimes {
@@ -73,7 +75,7 @@ struct Model {
 
   std::vector<const Material*> element_material;
   std::vector<Eigen::Matrix3d> element_D;  // σ = D ε, Pa
-  std::vector<Id> element_method;          // 0 = NMM
+  std::vector<Id> element_method;          // 0 = NMM, 1 = PNMM (particles)
   std::vector<Eigen::Vector3d> element_body_force;  // N/m³ constant part (gravity)
 
   std::vector<std::vector<Id>> body_force_elements;  // per scene.body_forces entry
@@ -91,6 +93,17 @@ struct Model {
   /// as stiff as a fixity and conditions the system no worse.
   std::vector<nmm::InterfacePiece> interfaces;
   std::vector<nmm::InterfaceLaw> interface_laws;
+  /// The first n_joint_interfaces pieces are the joints'; the rest are broken PNMM
+  /// facets between elements that fracture separated (coupling/fracture.hpp), piece i
+  /// on link interface_link[i] (-1 for a joint piece). Their law is
+  /// interface_laws[crack_curve] (crack_law: normal contact, Coulomb friction with
+  /// contact.params friction).
+  Id n_joint_interfaces = 0;
+  std::vector<Id> interface_link;
+  Id crack_curve = -1;
+
+  /// Particles, links, fracture topology and walls of the PNMM zone (empty without one).
+  PnmmState pnmm;
   PhaseTimes times;
 
   // State. Stress is total (initial + increments), Pa, Voigt (xx, yy, xy). Velocity

@@ -4,9 +4,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <stdexcept>
+#include <tuple>
 
+#include "coupling/fracture.hpp"
+#include "coupling/pnmm_build.hpp"
 #include "coupling/progress.hpp"
+#include "pnmm/particle_integrals.hpp"
 #include "geometry/error.hpp"
 #include "nmm/boundary_integrals.hpp"
 #include "nmm/element_integrals.hpp"
@@ -91,11 +96,23 @@ struct Stepper::Effective {
 };
 
 Stepper::Stepper(Model& model, const Logger& log, nmm::SolverParams solver)
-    : m_(model), log_(log), force_(model), solver_(solver), boundary_solver_(solver) {
+    : m_(model), log_(log), solver_(solver), boundary_solver_(solver) {
+  reset_offset_.setZero(m_.n_dofs());
+  if (has_pnmm()) {
+    contact_kn_ = particle_contact_kn(m_);
+    contact_law_ = nmm::crack_law(contact_kn_, m_.scene->contact.ks.value_or(contact_kn_), m_.scene->contact.friction);
+  }
+  setup_system();
+}
+
+void Stepper::setup_system() {
+  const Id n = m_.n_dofs();
+  force_ = std::make_unique<ExternalForce>(m_);
   nmm::DofSets sets;
   sets.reserve(m_.n_elements(), 6 * static_cast<size_t>(m_.n_elements()));
   edofs_.resize(m_.n_elements());
   pack_.resize(m_.n_elements());
+  pack_D_.clear();
   for (Id e = 0; e < m_.n_elements(); ++e) {
     edofs_[e] = m_.space->dofs(e);
     sets.add(edofs_[e]);
@@ -104,31 +121,47 @@ Stepper::Stepper(Model& model, const Logger& log, nmm::SolverParams solver)
     for (int k = 0; k < 3; ++k) p.g[2 * k] = g(k, 0), p.g[2 * k + 1] = g(k, 1);
     p.tA = m_.scene->thickness * m_.space->area(e);
     p.d = -1;
-    for (size_t i = 0; i < pack_D_.size() && p.d < 0; ++i)
-      if (pack_D_[i] == m_.element_D[e]) p.d = static_cast<int>(i);
+    // NMM elements share the few distinct material matrices; a PNMM element has its
+    // own particle mean D̄ (Weibull makes each different), so no search for those.
+    if (m_.element_method[e] == 0)
+      for (size_t i = 0; i < pack_D_.size() && p.d < 0; ++i)
+        if (pack_D_[i] == m_.element_D[e]) p.d = static_cast<int>(i);
     if (p.d < 0) {
       p.d = static_cast<int>(pack_D_.size());
       pack_D_.push_back(m_.element_D[e]);
     }
   }
-  // Joint interfaces: one 12-dof set per piece (the dofs of the elements on both faces).
-  if (has_interfaces()) {
-    iface_slot_ = nmm::add_interface_dof_sets(*m_.space, m_.interfaces, sets);
-    committed_.assign(m_.interfaces.size(), nmm::InterfaceState{});
+  // Joint and crack interfaces: one 12-dof set per piece (the dofs of both elements).
+  iface_slot_ = nmm::add_interface_dof_sets(*m_.space, m_.interfaces, sets);
+  {
+    // Keep the states of the pieces that existed (joints and older cracks).
+    std::vector<nmm::InterfaceState> keep = committed_;
+    keep.resize(m_.interfaces.size());
+    committed_ = keep;
     trial_ = committed_;
   }
-  K_ = nmm::SparseAssembler(m_.n_dofs(), sets);
+  // Particle pairs in contact: a 12-dof set each.
+  contact_slot_ = sets.count();
+  for (const auto& c : contacts_)
+    if (c.element_b >= 0) sets.add(pnmm::contact_dofs(*m_.space, c));
+  K_ = nmm::SparseAssembler(n, sets);
   A_ = K_.matrix();
-  const Id n = m_.n_dofs();
   diagonal_.resize(n);
   for (Id j = 0; j < n; ++j) {
     const int* first = A_.innerIndexPtr() + A_.outerIndexPtr()[j];
     const int* last = A_.innerIndexPtr() + A_.outerIndexPtr()[j + 1];
     diagonal_[j] = static_cast<int>(std::lower_bound(first, last, j) - A_.innerIndexPtr());
   }
-  for (auto* v : {&R_, &w_, &u_, &dd_, &tmp_, &fint_, &reset_offset_, &dtot_, &dtrial_, &prev_dd_}) v->setZero(n);
+  for (auto* v : {&R_, &w_, &u_, &dd_, &tmp_, &fint_, &dtot_, &dtrial_, &prev_dd_}) v->setZero(n);
+  if (reset_offset_.size() != n) reset_offset_.conservativeResize(n);  // grown by fracture_after_step
   if (m_.velocity.size() != n) m_.velocity = Eigen::VectorXd::Zero(n);
   if (m_.acceleration.size() != n) m_.acceleration = Eigen::VectorXd::Zero(n);
+  assembled_ = has_mcons_ = has_mlump_ = has_cdash_ = false;
+  fint_valid_ = false;
+  held_ = Held::None;
+  effective_.reset();
+  explicit_key_.reset();
+  critical_omega_ = -1;
 }
 
 Stepper::~Stepper() = default;
@@ -146,6 +179,16 @@ void Stepper::add_interface_stiffness(nmm::SparseAssembler& K) {
         nmm::interface_terms(*m_.space, p, m_.interface_laws[p.curve], trial_[i], dtot_, thick);
     K.add(iface_slot_ + static_cast<Id>(i), t.stiffness);
   }
+  Id pair = 0;
+  for (size_t i = 0; i < contacts_.size(); ++i) {
+    const auto& c = contacts_[i];
+    const pnmm::ContactTerms t =
+        pnmm::contact_terms(*m_.space, c, contact_law_, contact_trial_[i], dtot_, m_.pnmm.walls, contact_time_);
+    if (c.element_b < 0)
+      K.add(c.element_a, nmm::Matrix6d(t.stiffness.topLeftCorner<6, 6>()));
+    else
+      K.add(contact_slot_ + pair++, t.stiffness);
+  }
 }
 
 void Stepper::add_interface_forces(Eigen::VectorXd& R) const {
@@ -158,6 +201,14 @@ void Stepper::add_interface_forces(Eigen::VectorXd& R) const {
         nmm::interface_terms(*m_.space, p, m_.interface_laws[p.curve], trial_[i], dtot_, thick);
     const auto dofs = nmm::interface_dofs(*m_.space, p);
     for (int k = 0; k < 12; ++k) R[dofs[k]] -= t.force[k];
+  }
+  for (size_t i = 0; i < contacts_.size(); ++i) {
+    const auto& c = contacts_[i];
+    const pnmm::ContactTerms t =
+        pnmm::contact_terms(*m_.space, c, contact_law_, contact_trial_[i], dtot_, m_.pnmm.walls, contact_time_);
+    const auto dofs = pnmm::contact_dofs(*m_.space, c);
+    const int nk = c.element_b < 0 ? 6 : 12;
+    for (int k = 0; k < nk; ++k) R[dofs[k]] -= t.force[k];
   }
 }
 
@@ -175,7 +226,11 @@ void Stepper::refresh_interface_stiffness() {
 
 int Stepper::update_interface_states(const Eigen::VectorXd& dd) {
   dtrial_ = m_.displacement + reset_offset_ + dd;
-  return nmm::update_states(*m_.space, m_.interfaces, m_.interface_laws, committed_, dtrial_, trial_);
+  int changed = nmm::update_states(*m_.space, m_.interfaces, m_.interface_laws, committed_, dtrial_, trial_);
+  for (size_t i = 0; i < contacts_.size(); ++i)
+    changed += pnmm::update_contact(*m_.space, contacts_[i], contact_law_, contact_committed_[i], dtrial_,
+                                    m_.pnmm.walls, contact_time_, contact_trial_[i]);
+  return changed;
 }
 
 bool Stepper::same_solution(const Eigen::VectorXd& dd) const {
@@ -227,8 +282,13 @@ void Stepper::ensure_consistent_mass() {
   const auto t0 = Clock::now();
   const double thick = m_.scene->thickness;
   K_.zero();
-  for (Id e = 0; e < m_.n_elements(); ++e)
-    K_.add(e, nmm::consistent_mass(*m_.space, e, m_.element_material[e]->rho, thick));
+  const auto& z = m_.pnmm;
+  for (Id e = 0; e < m_.n_elements(); ++e) {
+    if (m_.element_method[e] == 1)  // particle sum (not exact: see particle_integrals.hpp)
+      K_.add(e, pnmm::particle_consistent_mass(*m_.space, e, z.topology.element_particles[e], z.particles, z.rho, thick));
+    else
+      K_.add(e, nmm::consistent_mass(*m_.space, e, m_.element_material[e]->rho, thick));
+  }
   mcons_ = Eigen::Map<const Eigen::VectorXd>(K_.matrix().valuePtr(), K_.matrix().nonZeros());
   // M = W ⊗ I₂ (the same weight products in x and y): keep W over covers for products.
   std::vector<Eigen::Triplet<double>> t;
@@ -249,8 +309,12 @@ void Stepper::ensure_lumped_mass() {
   if (has_mlump_) return;
   const double thick = m_.scene->thickness;
   mlump_ = Eigen::VectorXd::Zero(m_.n_dofs());
+  const auto& z = m_.pnmm;
   for (Id e = 0; e < m_.n_elements(); ++e)
-    scatter(mlump_, m_.space->dofs(e), nmm::lumped_mass(*m_.space, e, m_.element_material[e]->rho, thick));
+    scatter(mlump_, m_.space->dofs(e),
+            m_.element_method[e] == 1
+                ? pnmm::particle_lumped_mass(*m_.space, e, z.topology.element_particles[e], z.particles, z.rho, thick)
+                : nmm::lumped_mass(*m_.space, e, m_.element_material[e]->rho, thick));
   has_mlump_ = true;
 }
 
@@ -339,7 +403,7 @@ void Stepper::residual(double t, Eigen::VectorXd& R) const {
     for (Id e = 0; e < m_.n_elements(); ++e)
       scatter(R, edofs_[e], nmm::initial_stress_force(space, e, m_.stress[e], thick));
   }
-  force_.add(t, R);
+  force_->add(t, R);
   // Penalty springs: −K_pen d (their pull toward ū is in force_).
   if (assembled_) {
     sparse_add(Kpen_, m_.displacement, R, -1);
@@ -412,46 +476,190 @@ void Stepper::prepare() {
 StageReport Stepper::static_stage() {
   StageReport report;
   report.kind = Stage::Kind::Static;
-  prepare();
-  update_internal_force();  // the stress may have been set from outside since
-  Eigen::VectorXd R = out_of_balance(m_.time);
-  const double scale = std::max(R.norm(), 1e-300);
-  solver_.solve_in_place(R);  // R now holds the increment Δd
-  if (has_interfaces()) {
-    // Open-close: re-solve with the new trial modes until none changes.
-    const int limit = interface_iteration_limit(true);
-    int iterations = 1;
-    for (;; ++iterations) {
-      const int changed = update_interface_states(R);
-      if (changed == 0) break;
-      if (iterations > 1 && same_solution(R)) {  // flips on rounding only: settled
-        refresh_interface_stiffness();            // K for the latest states (next prepare)
-        break;
+  contact_time_ = m_.time;
+  if (has_pnmm() && find_contacts(m_.time)) setup_system();
+  double scale = 0;
+  // A static stage with fracture is a quasi-static cascade: solve, break the links the
+  // new state overloads, split, and solve again with the new topology until no link
+  // fails (bounded; each pass is a full solve).
+  constexpr int kMaxFracturePasses = 200;
+  for (int pass = 0;; ++pass) {
+    prepare();
+    update_internal_force();  // the stress may have been set from outside since
+    Eigen::VectorXd R = out_of_balance(m_.time);
+    if (pass == 0) scale = std::max(R.norm(), 1e-300);
+    solver_.solve_in_place(R);  // R now holds the increment Δd
+    if (has_interfaces()) {
+      // Open-close: re-solve with the new trial modes until none changes.
+      const int limit = interface_iteration_limit(true);
+      int iterations = 1;
+      for (;; ++iterations) {
+        const int changed = update_interface_states(R);
+        if (changed == 0) break;
+        if (iterations > 1 && same_solution(R)) {  // flips on rounding only: settled
+          refresh_interface_stiffness();            // K for the latest states (next prepare)
+          break;
+        }
+        if (iterations >= limit)
+          throw std::runtime_error("static stage at t = " + fmt_g(m_.time) + " s: the joint states did not settle in " +
+                                   std::to_string(limit) + " open-close iterations (" + std::to_string(changed) +
+                                   " interface points still changing between open, stick and slide); the load may "
+                                   "exceed what the joints can carry, or apply it in smaller stages");
+        prev_dd_ = R;
+        refresh_interface_stiffness();
+        prepare();
+        R = out_of_balance(m_.time);
+        solver_.solve_in_place(R);
       }
-      if (iterations >= limit)
-        throw std::runtime_error("static stage at t = " + fmt_g(m_.time) + " s: the joint states did not settle in " +
-                                 std::to_string(limit) + " open-close iterations (" + std::to_string(changed) +
-                                 " interface points still changing between open, stick and slide); the load may "
-                                 "exceed what the joints can carry, or apply it in smaller stages");
-      prev_dd_ = R;
-      refresh_interface_stiffness();
-      prepare();
-      R = out_of_balance(m_.time);
-      solver_.solve_in_place(R);
+      committed_ = trial_;
+      contact_committed_ = contact_trial_;
+      report.max_open_close = std::max(report.max_open_close, iterations);
+      report.total_open_close += iterations;
     }
-    committed_ = trial_;
-    report.max_open_close = iterations;
-    report.total_open_close = iterations;
+    const auto t0 = Clock::now();
+    apply_increment(R);
+    report.stress_s += seconds_since(t0);
+    if (!has_pnmm()) break;
+    record_wall_forces();
+    if (!fracture_after_step(0)) break;
+    if (pass + 1 >= kMaxFracturePasses) {
+      if (log_)
+        log_(LogLevel::Warn, "static stage: fracture still spreading after " + std::to_string(kMaxFracturePasses) +
+                                 " passes; the stage ends with the last state (apply the load in smaller stages)");
+      break;
+    }
+    if (find_contacts(m_.time)) setup_system();
   }
-  const auto t0 = Clock::now();
-  apply_increment(R);
-  report.stress_s = seconds_since(t0);
   m_.velocity.setZero();  // equilibrium: at rest
   m_.acceleration.setZero();
   report.residual_ratio = out_of_balance(m_.time).norm() / scale;
   report.time = m_.time;
   report.assemble_s = assemble_s_;
   return report;
+}
+
+// ---------------------------------------------------------------------------------------
+// PNMM: contacts and fracture
+
+bool Stepper::find_contacts(double t) {
+  if (!has_pnmm()) return false;
+  const auto& z = m_.pnmm;
+  const double thick = m_.scene->thickness;
+  const double margin = 0.5 * z.particle_size;
+  dtot_ = m_.displacement + reset_offset_;
+  // Old states by key: wall contacts by (particle, wall, point), pairs by particles.
+  std::map<std::tuple<Id, Id, double, double>, pnmm::ContactState> old;
+  for (size_t i = 0; i < contacts_.size(); ++i) {
+    const auto& c = contacts_[i];
+    old[{c.particle_a, c.element_b < 0 ? -1 - c.wall : c.particle_b, c.element_b < 0 ? c.xa.x() : 0.0,
+         c.element_b < 0 ? c.xa.y() : 0.0}] = contact_committed_[i];
+  }
+  std::vector<pnmm::ContactPoint> next;
+  if (!z.walls.empty()) next = pnmm::wall_contacts(*m_.space, z.particles, z.links, z.walls, dtot_, t, margin, thick);
+  bool pattern = false;
+  std::vector<pnmm::ContactPoint> pairs;
+  if (z.n_blocks > 1) {
+    const bool search =
+        !pairs_searched_ || d_at_pairs_.size() != dtot_.size() || (dtot_ - d_at_pairs_).cwiseAbs().maxCoeff() > margin / 4;
+    if (search) {
+      pairs = pnmm::particle_contacts(*m_.space, z.particles, z.links, dtot_, margin, thick);
+      // Discs of particles that were neighbours before a crack separated them overlap
+      // (a disc is a rough stand-in for a triangle): a pair's overlap when it is first
+      // found is its reference, so contact pushes only against further approach. Blocks
+      // that meet from apart are first found at a positive gap (within the margin), so
+      // their offset is zero.
+      for (auto& c : pairs) {
+        const auto key = std::make_pair(c.particle_a, c.particle_b);
+        auto it = pair_offset_.find(key);
+        if (it == pair_offset_.end()) {
+          const Vec2 du = m_.space->displacement(c.element_b, c.xb, dtot_) - m_.space->displacement(c.element_a, c.xa, dtot_);
+          it = pair_offset_.emplace(key, std::max(0.0, -(c.gap0 + c.n.dot(du)))).first;
+        }
+        c.gap0 += it->second;
+      }
+      d_at_pairs_ = dtot_;
+      pairs_searched_ = true;
+      std::vector<Id> ka, kb;
+      for (const auto& c : pairs) ka.push_back(c.particle_a), kb.push_back(c.particle_b);
+      pattern = ka != pair_keys_a_ || kb != pair_keys_b_;
+      pair_keys_a_ = std::move(ka);
+      pair_keys_b_ = std::move(kb);
+    } else {
+      for (const auto& c : contacts_)
+        if (c.element_b >= 0) pairs.push_back(c);
+    }
+  } else if (!pair_keys_a_.empty()) {
+    pair_keys_a_.clear();
+    pair_keys_b_.clear();
+    pattern = true;
+  }
+  next.insert(next.end(), pairs.begin(), pairs.end());
+  contacts_ = std::move(next);
+  contact_committed_.assign(contacts_.size(), pnmm::ContactState{});
+  for (size_t i = 0; i < contacts_.size(); ++i) {
+    const auto& c = contacts_[i];
+    const auto it = old.find({c.particle_a, c.element_b < 0 ? -1 - c.wall : c.particle_b,
+                              c.element_b < 0 ? c.xa.x() : 0.0, c.element_b < 0 ? c.xa.y() : 0.0});
+    contact_committed_[i] = it != old.end() ? it->second
+                                            : pnmm::new_contact_state(*m_.space, c, dtot_, z.walls, t);
+  }
+  contact_trial_ = contact_committed_;
+  // Wall contacts add to element dof sets, so only pairs change the pattern; but the
+  // stiffness values change with the set of points (not when the same points and states
+  // carry over, the usual case from one step to the next).
+  bool same = contacts_.size() == old.size();
+  for (size_t i = 0; same && i < contacts_.size(); ++i) {
+    const auto& c = contacts_[i];
+    same = old.count({c.particle_a, c.element_b < 0 ? -1 - c.wall : c.particle_b, c.element_b < 0 ? c.xa.x() : 0.0,
+                      c.element_b < 0 ? c.xa.y() : 0.0}) == 1;
+  }
+  if (!pattern && assembled_ && !same) refresh_interface_stiffness();
+  return pattern;
+}
+
+void Stepper::record_wall_forces() {
+  auto& z = m_.pnmm;
+  std::fill(z.wall_force.begin(), z.wall_force.end(), Vec2(0, 0));
+  dtot_ = m_.displacement + reset_offset_;
+  for (size_t i = 0; i < contacts_.size(); ++i) {
+    const auto& c = contacts_[i];
+    if (c.element_b >= 0 || c.wall < 0) continue;
+    const pnmm::ContactTerms t =
+        pnmm::contact_terms(*m_.space, c, contact_law_, contact_committed_[i], dtot_, z.walls, contact_time_);
+    z.wall_force[c.wall] += pnmm::force_on_model(t, c);
+  }
+}
+
+bool Stepper::fracture_after_step(double dt) {
+  if (!has_pnmm()) return false;
+  dtot_ = m_.displacement + reset_offset_;
+  update_particles(m_, dtot_, dt);
+  const std::vector<Id> broken = fail_links(m_, m_.time);
+  if (broken.empty()) return false;
+  ++fracture_events_;
+  const FractureChange change = apply_fracture(m_, broken);
+  if (!change.pattern_changed()) return false;
+  const Id n = m_.n_dofs();
+  const Eigen::Index old = reset_offset_.size();
+  reset_offset_.conservativeResize(n);
+  reset_offset_.tail(n - old).setZero();
+  for (const auto& c : change.new_covers) reset_offset_.segment<2>(2 * c.cover) = reset_offset_.segment<2>(2 * c.parent);
+  // Contact points name elements that may have split: found again at the next step.
+  contacts_.clear();
+  contact_committed_.clear();
+  contact_trial_.clear();
+  pair_keys_a_.clear();
+  pair_keys_b_.clear();
+  pairs_searched_ = false;
+  setup_system();
+  if (log_ && change.new_covers.size() + change.new_elements > 0) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "t = %.4g s: %zu links broke; %d elements and %zu covers split (%d dofs)",
+                  m_.time, broken.size(), static_cast<int>(change.new_elements), change.new_covers.size(),
+                  static_cast<int>(n));
+    log_(LogLevel::Debug, buf);
+  }
+  return true;
 }
 
 void Stepper::reset_displacement() {
@@ -547,6 +755,11 @@ void Stepper::check_stage(const Stage& stage) {
                        mat.line);
   }
   if (!is_explicit(stage)) return;
+  if (has_pnmm())
+    throw InputError("the explicit stage at line " + std::to_string(stage.line) +
+                         " cannot run a model with a PNMM zone yet (fracture adds crack contact, which needs the "
+                         "open-close iteration of an implicit step): use scheme = \"newmark\"",
+                     stage.line);
   if (has_interfaces())
     throw InputError("the explicit stage at line " + std::to_string(stage.line) +
                          " cannot run a model with joints (interface springs and crack contact need the "
@@ -683,12 +896,15 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
   report.dt = dt;
   const bool lumped = stage.mass == "lumped";
   const double alpha = stage.damping_alpha, beta_r = stage.damping_beta;
-  ensure_assembled();
-  if (lumped)
-    ensure_lumped_mass();
-  else
-    ensure_consistent_mass();
-  ensure_dashpots();
+  auto ensure_matrices = [&] {
+    ensure_assembled();
+    if (lumped)
+      ensure_lumped_mass();
+    else
+      ensure_consistent_mass();
+    ensure_dashpots();
+  };
+  ensure_matrices();
   last_mass_lumped_ = lumped;
   const bool damped = alpha != 0 || beta_r != 0 || has_cdash_;
   const int solves0 = solver_.stats().solves;
@@ -705,7 +921,7 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
   mass_times_add(lumped, d_a, w_, -1);
   double scale = fint_.norm();
   tmp_.setZero();
-  force_.add(t0, tmp_);
+  force_->add(t0, tmp_);
   scale += tmp_.norm() + R_.norm();
   if (w_.norm() <= 1e-9 * scale) {
     report.initial_acceleration = d_v.isZero(0) && d_a.isZero(0) ? "at rest" : "kept";
@@ -737,9 +953,19 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
   const double a3 = 1 - g / b, a4 = dt * (1 - g / (2 * b));
   const int oc_limit = interface_iteration_limit(false);
   ProgressMeter meter(log_, "newmark", n);
+  // After fracture or a new set of particle pairs the system is set up again.
+  auto reprepare = [&] {
+    ensure_matrices();
+    setup_dynamic(stage, &report);
+  };
   for (long s = 1; s <= n; ++s) {
     const double t1 = t0 + static_cast<double>(s) * dt;
     auto tc = Clock::now();
+    contact_time_ = t1;
+    if (has_pnmm()) {
+      if (find_contacts(t1)) setup_system();
+      if (held_ != Held::Effective) reprepare();
+    }
     int open_close = 0;  // open-close iterations of the step (0 without joints)
     for (;;) {
       residual(t1, R_);  // state n, loads at t_{n+1}
@@ -763,6 +989,19 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
         setup_dynamic(stage, &report);
         break;
       }
+      if (open_close >= oc_limit && has_pnmm()) {
+        // Fragments rattling in contact: accept the step with the last states (as
+        // discrete-element codes do) and report it, rather than stop a fracture run.
+        if (unsettled_steps_++ == 0 && log_)
+          log_(LogLevel::Warn, "newmark stage (line " + std::to_string(stage.line) + "): step " + std::to_string(s) +
+                                   " at t = " + fmt_g(t1) + " s: contact states did not settle in " +
+                                   std::to_string(oc_limit) + " open-close iterations (" + std::to_string(changed) +
+                                   " points still changing); the step is accepted with the last states. Further "
+                                   "such steps are counted in summary.json (unsettled_contact_steps)");
+        refresh_interface_stiffness();
+        setup_dynamic(stage, &report);
+        break;
+      }
       if (open_close >= oc_limit)
         throw std::runtime_error("newmark stage (line " + std::to_string(stage.line) + "): step " +
                                  std::to_string(s) + " at t = " + fmt_g(t1) +
@@ -776,7 +1015,7 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
       report.update_s += seconds_since(tc);
       tc = Clock::now();
     }
-    if (has_interfaces()) committed_ = trial_;
+    if (has_interfaces()) committed_ = trial_, contact_committed_ = contact_trial_;
     report.max_open_close = std::max(report.max_open_close, open_close);
     report.total_open_close += open_close;
     // a_{n+1} = c0 Δd − a1 v_n − a2 a_n;  v_{n+1} = v_n + Δt ((1−γ) a_n + γ a_{n+1}).
@@ -785,6 +1024,10 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
     d_a.swap(w_);
     apply_increment(R_);
     m_.time = t1;
+    if (has_pnmm()) {
+      record_wall_forces();
+      if (fracture_after_step(dt)) reprepare();
+    }
     report.update_s += seconds_since(tc);
     tc = Clock::now();
     if (observe) observe({s, n, t1, dt, open_close, s == n});
@@ -917,13 +1160,23 @@ double Stepper::probe(const HistoryProbe& p) const {
     if (q == "displacement_x" || q == "displacement_y") return component(m_.displacement);
     if (q == "velocity_x" || q == "velocity_y") return component(m_.velocity);
     if (q == "acceleration_x" || q == "acceleration_y") return component(m_.acceleration);
-    if (q == "stress_xx") return m_.stress[p.element][0];
-    if (q == "stress_yy") return m_.stress[p.element][1];
-    if (q == "stress_xy") return m_.stress[p.element][2];
+    if (q.rfind("stress_", 0) == 0) {
+      // A PNMM element: the stress of the particle holding the point (the nearest).
+      const Id particle = m_.element_method[p.element] == 1 ? nearest_particle(m_, p.element, p.point) : -1;
+      const Eigen::Vector3d& sigma = particle >= 0 ? m_.pnmm.stress[particle] : m_.stress[p.element];
+      if (q == "stress_xx") return sigma[0];
+      if (q == "stress_yy") return sigma[1];
+      if (q == "stress_xy") return sigma[2];
+    }
+  }
+  if (p.wall >= 0 && p.wall < static_cast<Id>(m_.pnmm.wall_force.size())) {
+    if (q == "wall_force_x") return m_.pnmm.wall_force[p.wall].x();
+    if (q == "wall_force_y") return m_.pnmm.wall_force[p.wall].y();
   }
   if (q == "strain_energy") return strain_energy();
   if (q == "kinetic_energy") return kinetic_energy();
-  if (q == "broken_links") return 0.0;
+  if (q == "broken_links")
+    return m_.pnmm.empty() ? 0.0 : static_cast<double>(m_.pnmm.links.size() - m_.pnmm.links.count(pnmm::LinkState::Intact));
   throw std::invalid_argument("history quantity '" + q + "' is not available in this version");
 }
 

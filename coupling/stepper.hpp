@@ -38,6 +38,7 @@
 #include <Eigen/Core>
 #include <Eigen/Sparse>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -125,6 +126,13 @@ class Stepper {
   /// The committed open / stick / slide states of the joint interfaces, one per
   /// Model::interfaces piece (empty without joints).
   const std::vector<nmm::InterfaceState>& interface_states() const { return committed_; }
+  /// Particle contacts of the last step and their committed states.
+  const std::vector<pnmm::ContactPoint>& contacts() const { return contacts_; }
+  const std::vector<pnmm::ContactState>& contact_states() const { return contact_committed_; }
+  /// Fracture events (steps in which links broke) so far.
+  long fracture_events() const { return fracture_events_; }
+  /// PNMM steps accepted although the open-close iteration had not settled.
+  long unsettled_contact_steps() const { return unsettled_steps_; }
 
   /// Whole-model and point quantities for history.add.
   double probe(const HistoryProbe& p) const;
@@ -142,7 +150,7 @@ class Stepper {
 
   Model& m_;
   Logger log_;
-  ExternalForce force_;
+  std::unique_ptr<ExternalForce> force_;  // remade when fracture adds covers
   nmm::SparseAssembler K_;         // assembly scratch; its pattern is the global one
   Eigen::SparseMatrix<double> A_;  // the matrix handed to the solver (same pattern)
   std::vector<int> diagonal_;      // value index of (i, i) in the pattern
@@ -181,6 +189,11 @@ class Stepper {
   // Work vectors of the step loops, sized once.
   Eigen::VectorXd R_, w_, u_, dd_, tmp_;
 
+  /// Dof sets, pattern, packed element data and work vectors for the current elements,
+  /// covers, interface pieces and particle contacts (constructor, and after fracture or
+  /// a new set of particle-contact pairs changed the pattern: then the symbolic analysis
+  /// is redone and every matrix reassembled).
+  void setup_system();
   void ensure_assembled();
   void assemble_stiffness();
   void ensure_consistent_mass();
@@ -227,7 +240,37 @@ class Stepper {
   mutable Eigen::VectorXd dtot_;   // total displacement scratch
   Eigen::VectorXd dtrial_, prev_dd_;
 
-  bool has_interfaces() const { return !m_.interfaces.empty(); }
+  bool has_interfaces() const { return !m_.interfaces.empty() || !contacts_.empty(); }
+
+  // --- PNMM (coupling/fracture.hpp, pnmm/contact.hpp). ---------------------------------
+  // After each accepted step (and static stage) the particles' stresses are updated, the
+  // links checked and the topology changed; a changed pattern re-runs setup_system.
+  // Particle contacts (walls; particles of other blocks) are contact points found at the
+  // start of each step and iterated open-close together with the interfaces: a wall
+  // contact adds to its element's dof set, a particle pair has a 12-dof set of its own
+  // (contact_slot_ + i), so a new set of pairs changes the pattern.
+  std::vector<pnmm::ContactPoint> contacts_;
+  std::vector<pnmm::ContactState> contact_committed_, contact_trial_;
+  std::vector<Id> pair_keys_a_, pair_keys_b_;  // particle pairs in the pattern
+  Id contact_slot_ = -1;
+  double contact_time_ = 0;  // time at which walls are placed in the current iteration
+  double contact_kn_ = 0;
+  nmm::InterfaceLaw contact_law_;
+  Eigen::VectorXd d_at_pairs_;  // displacement when the pair candidates were last searched
+  bool pairs_searched_ = false;
+  std::map<std::pair<Id, Id>, double> pair_offset_;  // initial disc overlap of a pair (m)
+  long fracture_events_ = 0;
+  long unsettled_steps_ = 0;  // PNMM steps accepted with contact states still changing
+
+  bool has_pnmm() const { return !m_.pnmm.empty(); }
+  /// Finds the contact points for the state at the start of a step at time t (walls
+  /// every step; particle pairs when some cover moved by more than a quarter of the
+  /// search margin since the last search). Returns true if the pattern must change.
+  bool find_contacts(double t);
+  /// Step 1–3 of coupling/fracture.hpp after a step of length dt (0: static) at the
+  /// model time; returns true if the system was rebuilt.
+  bool fracture_after_step(double dt);
+  void record_wall_forces();
   void add_interface_stiffness(nmm::SparseAssembler& K);
   void add_interface_forces(Eigen::VectorXd& R) const;
   /// Re-assembles the interface part of kel_ / kfull_ for the trial modes and drops the

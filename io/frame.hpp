@@ -22,4 +22,28 @@ struct ElementFrame {
   std::vector<std::array<Id, 3>> cover_ids;
 };
 
+/// One output step of the PNMM particles: one triangle per particle (its own three
+/// points, not shared, since cracks make the field discontinuous between particles).
+struct ParticleFrame {
+  std::vector<Vec2> points;          // 3 per particle, counter-clockwise
+  std::vector<Vec2> displacement;    // per point, m
+  std::vector<Vec2> velocity;        // per point, m/s
+  // Per particle (cell).
+  std::vector<std::array<double, 4>> stress;  // Pa: XX YY ZZ XY
+  std::vector<double> damage;                 // fraction of the particle's links broken
+  std::vector<double> tensile_strength;       // Pa (after Weibull scaling)
+  std::vector<double> modulus;                // E, Pa (after Weibull scaling)
+  std::vector<Id> particle_id, element_id, block_id, material_id;
+};
+
+/// One output step of the cracks: one line (two points) per broken link facet.
+struct CrackFrame {
+  std::vector<Vec2> points;        // 2 per crack segment (at the facet's current position)
+  std::vector<Vec2> opening;       // per point: the displacement jump across the facet, m
+  // Per segment (cell).
+  std::vector<Id> mode;            // 1 = tension, 2 = shear
+  std::vector<double> time;        // model time of failure, s
+  std::vector<Id> link_id;
+};
+
 }  // namespace nmmkit::io

@@ -12,6 +12,27 @@ ElementFrame element_frame(const coupling::Model& m) {
     const auto& el = cut.elements[e];
     const Eigen::Vector3d& s = m.stress[e];
     const double szz = nmm::out_of_plane_stress(s[0], s[1], m.element_material[e]->nu, m.scene->plane);
+    if (m.element_method[e] == 1 && !m.pnmm.empty()) {
+      // A PNMM element is drawn as its particles (after a split, its atoms would be the
+      // parent's whole polygon).
+      const auto& P = m.pnmm.particles;
+      for (Id p : m.pnmm.topology.element_particles[e]) {
+        for (Id v : P.nodes[p]) {
+          const Vec2& x = P.vertices[v];
+          f.points.push_back(x);
+          f.displacement.push_back(m.space->displacement(e, x, m.displacement));
+          f.velocity.push_back(m.velocity.size() == m.n_dofs() ? m.space->displacement(e, x, m.velocity)
+                                                               : Vec2::Zero());
+        }
+        f.cell_offsets.push_back(static_cast<Id>(f.points.size()));
+        f.stress.push_back({s[0], s[1], szz, s[2]});
+        f.element_id.push_back(e);
+        f.block_id.push_back(cut.element_block[e]);
+        f.method.push_back(1);
+        f.cover_ids.push_back(el.covers);
+      }
+      continue;
+    }
     for (Id a : el.atoms) {
       for (const Vec2& p : cut.atoms[a].ring) {
         f.points.push_back(p);
@@ -26,6 +47,55 @@ ElementFrame element_frame(const coupling::Model& m) {
       f.method.push_back(m.element_method[e]);
       f.cover_ids.push_back(el.covers);
     }
+  }
+  return f;
+}
+
+ParticleFrame particle_frame(const coupling::Model& m) {
+  ParticleFrame f;
+  if (m.pnmm.empty()) return f;
+  const auto& z = m.pnmm;
+  const auto& P = z.particles;
+  const bool moving = m.velocity.size() == m.n_dofs();
+  for (Id p = 0; p < P.size(); ++p) {
+    const Id e = P.element[p];
+    for (Id v : P.nodes[p]) {
+      const Vec2& x = P.vertices[v];
+      f.points.push_back(x);
+      f.displacement.push_back(m.space->displacement(e, x, m.displacement));
+      f.velocity.push_back(moving ? m.space->displacement(e, x, m.velocity) : Vec2::Zero());
+    }
+    const Eigen::Vector3d& s = z.stress[p];
+    const double szz = nmm::out_of_plane_stress(s[0], s[1], z.material[p]->nu, m.scene->plane);
+    f.stress.push_back({s[0], s[1], szz, s[2]});
+    f.damage.push_back(pnmm::damage(z.links, p));
+    f.tensile_strength.push_back(z.strength[p].tensile);
+    f.modulus.push_back(z.E[p]);
+    f.particle_id.push_back(p);
+    f.element_id.push_back(e);
+    f.block_id.push_back(P.block[p]);
+    f.material_id.push_back(P.material[p]);
+  }
+  return f;
+}
+
+CrackFrame crack_frame(const coupling::Model& m) {
+  CrackFrame f;
+  if (m.pnmm.empty()) return f;
+  const auto& z = m.pnmm;
+  const auto& L = z.links;
+  for (Id l = 0; l < L.size(); ++l) {
+    if (L.intact(l)) continue;
+    const Id ea = z.particles.element[L.a[l]], eb = z.particles.element[L.b[l]];
+    for (const Vec2& x : {L.p[l], L.q[l]}) {
+      const Vec2 ua = m.space->displacement(ea, x, m.displacement);
+      const Vec2 ub = m.space->displacement(eb, x, m.displacement);
+      f.points.push_back(x + ua);
+      f.opening.push_back(ub - ua);
+    }
+    f.mode.push_back(static_cast<Id>(L.state[l]));
+    f.time.push_back(L.failure_time[l]);
+    f.link_id.push_back(l);
   }
   return f;
 }

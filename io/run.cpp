@@ -71,8 +71,14 @@ Json counts_json(const coupling::Model& m) {
       .set("elements", static_cast<long>(c.elements.size()))
       .set("blocks", static_cast<long>(c.n_blocks))
       .set("dofs", static_cast<long>(m.n_dofs()))
-      .set("particles", 0L)
-      .set("links", 0L);
+      .set("particles", static_cast<long>(m.pnmm.particles.size()))
+      .set("links", static_cast<long>(m.pnmm.links.size()))
+      .set("broken_links_tension", static_cast<long>(m.pnmm.empty() ? 0 : m.pnmm.n_broken(pnmm::LinkState::Tension)))
+      .set("broken_links_shear", static_cast<long>(m.pnmm.empty() ? 0 : m.pnmm.n_broken(pnmm::LinkState::Shear)))
+      .set("pnmm_elements_split", m.pnmm.splits_elements)
+      .set("pnmm_covers_split", m.pnmm.splits_covers)
+      .set("pnmm_blocks", static_cast<long>(m.pnmm.n_blocks))
+      .set("crack_reached_zone_boundary", m.pnmm.crack_reached_zone_boundary);
 }
 
 }  // namespace
@@ -160,6 +166,10 @@ RunSummary run(const RunOptions& options, const Logger& log) {
   auto record_vtk = [&]() {
     const auto t_out = Clock::now();
     vtk.write(model.time, element_frame(model));
+    if (!model.pnmm.empty()) {
+      vtk.write(model.time, particle_frame(model));
+      vtk.write(model.time, crack_frame(model));
+    }
     output_s += seconds_since(t_out);
   };
   std::vector<std::string> table;  // the final table, one line per stage
@@ -276,13 +286,22 @@ RunSummary run(const RunOptions& options, const Logger& log) {
   for (const auto& l : table) info(l);
 
   const auto& s = stepper.solver_stats();
+  if (!model.pnmm.empty()) {
+    const auto& z = model.pnmm;
+    info(fmt::format("PNMM: {} particles, {} links, broken {} in tension and {} in shear; {} elements and {} covers "
+                     "split; {} blocks{}",
+                     z.particles.size(), z.links.size(), z.n_broken(pnmm::LinkState::Tension),
+                     z.n_broken(pnmm::LinkState::Shear), z.splits_elements, z.splits_covers, z.n_blocks,
+                     z.crack_reached_zone_boundary ? "; a crack reached the PNMM zone boundary (it stops there)" : ""));
+  }
   summary.total_s = seconds_since(t_start);
   Json summary_json = Json::object();
   summary_json.set("nmmkit_version", version())
       .set("deck", scene.deck_path)
       .set("title", scene.title)
       .set("plane", scene.plane == coupling::Plane::Strain ? "strain" : "stress")
-      .set("counts", counts_json(model))
+      .set("counts", counts_json(model).set("fracture_events", stepper.fracture_events())
+                                        .set("unsettled_contact_steps", stepper.unsettled_contact_steps()))
       .set("timings_s", Json::object()
                             .set("deck", deck_s)
                             .set("validate", t.validate)

@@ -11,8 +11,10 @@
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
+#include <vtkPolyData.h>
 #include <vtkTypeInt32Array.h>
 #include <vtkUnstructuredGrid.h>
+#include <vtkXMLPolyDataWriter.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include <array>
@@ -59,6 +61,79 @@ void check_frame(const ElementFrame& f) {
                      "block_id {}, method {}, cover_ids {}",
                      nc, f.stress.size(), f.element_id.size(), f.block_id.size(),
                      f.method.size(), f.cover_ids.size()));
+}
+
+void check_frame(const ParticleFrame& f) {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("ParticleFrame: " + what); };
+  const std::size_t np = f.points.size();
+  if (np % 3 != 0)
+    fail(fmt::format("{} points, not 3 per particle", np));
+  const std::size_t nc = np / 3;
+  if (f.displacement.size() != np || f.velocity.size() != np)
+    fail(fmt::format("{} points but {} displacements and {} velocities", np,
+                     f.displacement.size(), f.velocity.size()));
+  if (f.stress.size() != nc || f.damage.size() != nc || f.tensile_strength.size() != nc ||
+      f.modulus.size() != nc || f.particle_id.size() != nc || f.element_id.size() != nc ||
+      f.block_id.size() != nc || f.material_id.size() != nc)
+    fail(fmt::format("{} particles ({} points) but per-particle arrays of sizes stress {}, "
+                     "damage {}, tensile_strength {}, modulus {}, particle_id {}, "
+                     "element_id {}, block_id {}, material_id {}",
+                     nc, np, f.stress.size(), f.damage.size(), f.tensile_strength.size(),
+                     f.modulus.size(), f.particle_id.size(), f.element_id.size(),
+                     f.block_id.size(), f.material_id.size()));
+}
+
+void check_frame(const CrackFrame& f) {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("CrackFrame: " + what); };
+  const std::size_t np = f.points.size();
+  if (np % 2 != 0)
+    fail(fmt::format("{} points, not 2 per crack segment", np));
+  const std::size_t nc = np / 2;
+  if (f.opening.size() != np)
+    fail(fmt::format("{} points but {} openings", np, f.opening.size()));
+  if (f.mode.size() != nc || f.time.size() != nc || f.link_id.size() != nc)
+    fail(fmt::format("{} segments ({} points) but per-segment arrays of sizes mode {}, "
+                     "time {}, link_id {}",
+                     nc, np, f.mode.size(), f.time.size(), f.link_id.size()));
+}
+
+// In-plane points at z = 0, in double precision.
+vtkNew<vtkPoints> plane_points(const std::vector<Vec2>& p) {
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(p.size()));
+  for (std::size_t i = 0; i < p.size(); ++i)
+    points->SetPoint(static_cast<vtkIdType>(i), p[i].x(), p[i].y(), 0.0);
+  return points;
+}
+
+// Cells of `n` own points each: offsets 0, n, 2n, ..., connectivity 0, 1, 2, ...
+vtkNew<vtkCellArray> fixed_size_cells(vtkIdType points, vtkIdType n) {
+  const vtkIdType nc = points / n;
+  vtkNew<vtkIdTypeArray> offsets, connectivity;
+  offsets->SetNumberOfValues(nc + 1);
+  for (vtkIdType c = 0; c <= nc; ++c) offsets->SetValue(c, c * n);
+  connectivity->SetNumberOfValues(points);
+  for (vtkIdType i = 0; i < points; ++i) connectivity->SetValue(i, i);
+  vtkNew<vtkCellArray> cells;
+  cells->SetData(offsets, connectivity);
+  return cells;
+}
+
+vtkNew<vtkDoubleArray> scalars(const char* name, const std::vector<double>& v) {
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->SetNumberOfValues(static_cast<vtkIdType>(v.size()));
+  for (std::size_t i = 0; i < v.size(); ++i) a->SetValue(static_cast<vtkIdType>(i), v[i]);
+  return a;
+}
+
+// The time also inside each file, for when one file is opened without the .pvd.
+void add_time_value(vtkDataObject& data, double time) {
+  vtkNew<vtkDoubleArray> t;
+  t->SetName("TimeValue");
+  t->InsertNextValue(time);
+  data.GetFieldData()->AddArray(t);
 }
 
 // 2D vectors as 3-component arrays: ParaView's Warp By Vector and glyphs expect 3.
@@ -113,12 +188,7 @@ vtkNew<vtkUnstructuredGrid> element_grid(double time, const ElementFrame& f) {
   const auto np = static_cast<vtkIdType>(f.points.size());
   const auto nc = static_cast<vtkIdType>(f.cell_offsets.empty() ? 0 : f.cell_offsets.size() - 1);
 
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(np);
-  for (vtkIdType i = 0; i < np; ++i)
-    points->SetPoint(i, f.points[static_cast<std::size_t>(i)].x(),
-                     f.points[static_cast<std::size_t>(i)].y(), 0.0);
+  vtkNew<vtkPoints> points = plane_points(f.points);
 
   // Points are not shared between cells, so the connectivity is simply 0, 1, 2, ...
   vtkNew<vtkIdTypeArray> offsets, connectivity;
@@ -143,12 +213,44 @@ vtkNew<vtkUnstructuredGrid> element_grid(double time, const ElementFrame& f) {
   cd->AddArray(ids("method", f.method));
   cd->AddArray(ids("cover_ids", f.cover_ids));
 
-  // The time also inside the file, for when a single .vtu is opened without the .pvd.
-  vtkNew<vtkDoubleArray> t;
-  t->SetName("TimeValue");
-  t->InsertNextValue(time);
-  grid->GetFieldData()->AddArray(t);
+  add_time_value(*grid, time);
   return grid;
+}
+
+vtkNew<vtkPolyData> particle_polys(double time, const ParticleFrame& f) {
+  const auto np = static_cast<vtkIdType>(f.points.size());
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(plane_points(f.points));
+  poly->SetPolys(fixed_size_cells(np, 3));
+
+  poly->GetPointData()->AddArray(vectors("displacement", f.displacement));
+  poly->GetPointData()->AddArray(vectors("velocity", f.velocity));
+  vtkCellData* cd = poly->GetCellData();
+  cd->AddArray(stresses(f.stress));
+  cd->AddArray(scalars("damage", f.damage));
+  cd->AddArray(scalars("tensile_strength", f.tensile_strength));
+  cd->AddArray(scalars("modulus", f.modulus));
+  cd->AddArray(ids("particle_id", f.particle_id));
+  cd->AddArray(ids("element_id", f.element_id));
+  cd->AddArray(ids("block_id", f.block_id));
+  cd->AddArray(ids("material_id", f.material_id));
+  add_time_value(*poly, time);
+  return poly;
+}
+
+vtkNew<vtkPolyData> crack_lines(double time, const CrackFrame& f) {
+  const auto np = static_cast<vtkIdType>(f.points.size());
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(plane_points(f.points));
+  poly->SetLines(fixed_size_cells(np, 2));
+
+  poly->GetPointData()->AddArray(vectors("opening", f.opening));
+  vtkCellData* cd = poly->GetCellData();
+  cd->AddArray(ids("mode", f.mode));
+  cd->AddArray(scalars("time", f.time));
+  cd->AddArray(ids("link_id", f.link_id));
+  add_time_value(*poly, time);
+  return poly;
 }
 
 // Keeps VTK's error text for our exception instead of letting VTK print it: an observed
@@ -162,12 +264,15 @@ class ErrorCatcher : public vtkCommand {
   std::string message;
 };
 
-void write_vtu(const fs::path& path, const vtkNew<vtkUnstructuredGrid>& grid) {
+// Writes `data` with a VTK XML writer of type Writer (.vtu or .vtp) to a temporary
+// beside `path`, then renames it into place.
+template <class Writer, class Data>
+void write_xml(const fs::path& path, const vtkNew<Data>& data) {
   const fs::path temp = temp_path_for(path);
   vtkNew<ErrorCatcher> errors;
-  vtkNew<vtkXMLUnstructuredGridWriter> writer;
+  vtkNew<Writer> writer;
   writer->AddObserver(vtkCommand::ErrorEvent, errors);
-  writer->SetInputData(grid);
+  writer->SetInputData(data);
   writer->SetFileName(temp.c_str());
   writer->SetDataModeToAppended();
   writer->EncodeAppendedDataOff();   // raw bytes: base64 would add a third to the size
@@ -218,8 +323,24 @@ void VtkSeries::write(double time, const ElementFrame& frame) {
   check_frame(frame);
   const std::size_t step = step_for(time, Part::elements);
   std::string file = file_name(step, Part::elements);
-  write_vtu(dir_ / file, element_grid(time, frame));
+  write_xml<vtkXMLUnstructuredGridWriter>(dir_ / file, element_grid(time, frame));
   record(step, time, Part::elements, std::move(file));
+}
+
+void VtkSeries::write(double time, const ParticleFrame& frame) {
+  check_frame(frame);
+  const std::size_t step = step_for(time, Part::particles);
+  std::string file = file_name(step, Part::particles);
+  write_xml<vtkXMLPolyDataWriter>(dir_ / file, particle_polys(time, frame));
+  record(step, time, Part::particles, std::move(file));
+}
+
+void VtkSeries::write(double time, const CrackFrame& frame) {
+  check_frame(frame);
+  const std::size_t step = step_for(time, Part::cracks);
+  std::string file = file_name(step, Part::cracks);
+  write_xml<vtkXMLPolyDataWriter>(dir_ / file, crack_lines(time, frame));
+  record(step, time, Part::cracks, std::move(file));
 }
 
 std::size_t VtkSeries::step_for(double time, Part part) const {

@@ -1,7 +1,8 @@
 #pragma once
 // The VTK output of a run: one ParaView collection (<name>.pvd) listing, per output
-// step, the files of that step. Today a step holds the elements (<name>_elements_<k>.vtu,
-// polygons); particles and cracks (.vtp) join the same steps later as further parts.
+// step, the files of that step: the elements (<name>_elements_<k>.vtu, polygons, part 0),
+// the particles (<name>_particles_<k>.vtp, triangles, part 1) and the cracks
+// (<name>_cracks_<k>.vtp, lines, part 2), each part optional.
 //
 // Every file is written to a temporary name and renamed, and the .pvd is rewritten
 // atomically after each file, so a run stopped at any moment leaves a series ParaView
@@ -28,7 +29,8 @@ class VtkSeries {
   /// Writes <vtk_dir>/<name>_elements_<k>.vtu (unstructured grid of polygons, binary
   /// appended, zlib) and rewrites <name>.pvd to list it at `time`. k is the step index:
   /// a write at the time of the last step that has no elements yet joins that step
-  /// (so particles written first at the same time share it), any other starts a new one.
+  /// (so particles or cracks written first at the same time share it), any other starts
+  /// a new one.
   /// Throws std::invalid_argument if the frame's arrays disagree in size,
   /// std::runtime_error if a file cannot be written.
   ///
@@ -36,8 +38,27 @@ class VtkSeries {
   /// "stress" (6 components XX YY ZZ XY YZ XZ, YZ = XZ = 0), Int32 "element_id",
   /// "block_id", "method", "cover_ids" (3 components); field data "TimeValue".
   void write(double time, const ElementFrame& frame);
-  // Later: void write(double time, const ParticleFrame&) and CrackFrame, each writing
-  // <name>_<part>_<k>.vtp through step_for() / file_name() / record() like write() above.
+
+  /// Writes <vtk_dir>/<name>_particles_<k>.vtp (poly data, one triangle of its own three
+  /// points per particle, binary appended, zlib) and lists it in <name>.pvd as part 1 at
+  /// `time`; k follows the same rule as for the elements, whichever part comes first.
+  /// Throws std::invalid_argument (before writing anything) if points is not 3 per
+  /// particle or an array disagrees in size, std::runtime_error if a file cannot be written.
+  ///
+  /// Arrays: point data "displacement", "velocity" (3 components, z = 0); cell data
+  /// "stress" (6 components XX YY ZZ XY YZ XZ), Float64 "damage", "tensile_strength",
+  /// "modulus", Int32 "particle_id", "element_id", "block_id", "material_id"; field data
+  /// "TimeValue". A frame without particles gives a valid file without cells.
+  void write(double time, const ParticleFrame& frame);
+
+  /// Writes <vtk_dir>/<name>_cracks_<k>.vtp (poly data, one line of its own two points
+  /// per crack segment) and lists it in <name>.pvd as part 2 at `time`, with the same
+  /// step rule and exceptions as above.
+  ///
+  /// Arrays: point data "opening" (3 components, z = 0); cell data Int32 "mode", Float64
+  /// "time", Int32 "link_id"; field data "TimeValue". A frame without cracks gives a
+  /// valid file without cells.
+  void write(double time, const CrackFrame& frame);
 
   const std::filesystem::path& pvd_path() const { return pvd_; }
   /// Number of time steps listed so far.

@@ -84,6 +84,27 @@ CoverSpace::CoverSpace(const geometry::CutResult& cut)
   }
 }
 
+Id CoverSpace::add_element(Id parent, const std::array<Id, 3>& covers, const geometry::Moments& local) {
+  Element el = elements_.at(static_cast<std::size_t>(parent));
+  el.covers = covers;
+  el.local = local;
+  el.global = shift(local, el.origin);
+  elements_.push_back(el);
+  return static_cast<Id>(elements_.size()) - 1;
+}
+
+void CoverSpace::set_covers(Id e, const std::array<Id, 3>& covers) {
+  for (Id c : covers)
+    if (c < 0 || c >= n_covers_) throw std::invalid_argument("CoverSpace::set_covers: cover out of range");
+  elements_.at(static_cast<std::size_t>(e)).covers = covers;
+}
+
+void CoverSpace::set_local_moments(Id e, const geometry::Moments& local) {
+  Element& el = elements_.at(static_cast<std::size_t>(e));
+  el.local = local;
+  el.global = shift(local, el.origin);
+}
+
 std::array<Id, 6> CoverSpace::dofs(Id e) const {
   const auto& c = elements_[e].covers;
   return {2 * c[0], 2 * c[0] + 1, 2 * c[1], 2 * c[1] + 1, 2 * c[2], 2 * c[2] + 1};

@@ -6,7 +6,8 @@
 // constant displacement of cover c (m). Cover c owns dofs 2c (x) and 2c+1 (y).
 //
 // Everything per element is precomputed by the constructor; the accessors are cheap and
-// never allocate. The space does not keep a reference to the CutResult.
+// never allocate. The space does not keep a reference to the CutResult. PNMM fracture
+// adds elements and covers (add_element, add_cover); nothing is ever removed.
 #include <Eigen/Core>
 #include <array>
 #include <vector>
@@ -61,6 +62,17 @@ class CoverSpace {
   /// Local cover size h = sqrt(2 · triangle area) (m): the leg of an isosceles right
   /// triangle of the same area. The whole triangle, not the cut element.
   double size(Id e) const { return elements_[e].size; }
+
+  // --- Fracture (PNMM): elements and covers split, so the space grows. ---------------
+  /// A new cover id (its dofs are 2c, 2c + 1 at the end of the dof vector).
+  Id add_cover() { return n_covers_++; }
+  /// A new element on the same triangle as `parent` (same weights and B) with its own
+  /// covers and the moments `local` of its part of the triangle, about origin(parent).
+  /// Returns its id (appended).
+  Id add_element(Id parent, const std::array<Id, 3>& covers, const geometry::Moments& local);
+  /// Replaces the covers of element e (a cover split), and optionally its moments.
+  void set_covers(Id e, const std::array<Id, 3>& covers);
+  void set_local_moments(Id e, const geometry::Moments& local);
 
  private:
   struct Element {

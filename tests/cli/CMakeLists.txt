@@ -13,7 +13,7 @@ set(cases
   "bc_area_range|1|6|must be a boundary range"
   "material_not_everywhere|1|5|has no material"
   "explicit_dt_too_large|1|7|is above the critical time step"
-  "pnmm_zone|1|6|not available in this version"
+  "pnmm_no_strength|1|4|links need a strength: add cohesion"
   "no_support|2|7|rigid-body mode")
 foreach(c ${cases})
   string(REPLACE "|" ";" f "${c}")

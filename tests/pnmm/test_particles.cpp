@@ -241,12 +241,28 @@ TEST(ParticleIntegrals, HomogeneousMaterialGivesTheExactNmmMatrices) {
   const std::vector<double> rho(p.size(), 2700.0);
   const double t = 0.7;
   for (Id e = 0; e < space.n_elements(); ++e) {
-    EXPECT_LE(relative(particle_stiffness(space, e, p, Dp, t), nmm::stiffness(space, e, D, t)), 1e-12) << e;
-    EXPECT_LE(relative(particle_body_force(space, e, p, bp, t), nmm::body_force(space, e, g, t)), 1e-12) << e;
-    EXPECT_LE(relative(particle_body_force(space, e, p, g, t), nmm::body_force(space, e, g, t)), 1e-12) << e;
-    EXPECT_LE(relative(particle_initial_stress_force(space, e, p, s0p, t),
+    EXPECT_LE(relative(particle_stiffness(space, e, element_particle_range(p, e), p, Dp, t), nmm::stiffness(space, e, D, t)), 1e-12) << e;
+    EXPECT_LE(relative(particle_body_force(space, e, element_particle_range(p, e), p, bp, t), nmm::body_force(space, e, g, t)), 1e-12) << e;
+    EXPECT_LE(relative(particle_body_force(space, e, element_particle_range(p, e), p, g, t), nmm::body_force(space, e, g, t)), 1e-12) << e;
+    EXPECT_LE(relative(particle_initial_stress_force(space, e, element_particle_range(p, e), p, s0p, t),
                        nmm::initial_stress_force(space, e, s0, t)), 1e-12) << e;
-    EXPECT_LE(relative(particle_lumped_mass(space, e, p, rho, t), nmm::lumped_mass(space, e, 2700.0, t)), 1e-12) << e;
+    EXPECT_LE(relative(particle_lumped_mass(space, e, element_particle_range(p, e), p, rho, t), nmm::lumped_mass(space, e, 2700.0, t)), 1e-12) << e;
+  }
+}
+
+// The consistent mass integrates each particle triangle exactly (particle_integrals.hpp),
+// so for one density it is the exact NMM element mass; its rows sum to the lumped mass.
+TEST(ParticleIntegrals, ConsistentMassIsExactForHomogeneousDensity) {
+  const CutResult& cut = model().cut;
+  const Particles p = full_particles();
+  const nmm::CoverSpace space(cut);
+  const std::vector<double> rho(p.size(), 2700.0);
+  for (Id e = 0; e < space.n_elements(); ++e) {
+    const auto ids = element_particle_range(p, e);
+    const nmm::Matrix6d M = particle_consistent_mass(space, e, ids, p, rho, 0.7);
+    EXPECT_LE(relative(M, nmm::consistent_mass(space, e, 2700.0, 0.7)), 1e-12) << e;
+    const nmm::Vector6d rows = M.rowwise().sum();
+    EXPECT_LE(relative(rows, particle_lumped_mass(space, e, ids, p, rho, 0.7)), 1e-12) << e;
   }
 }
 
@@ -260,7 +276,7 @@ TEST(ParticleIntegrals, PerParticleMaterialSumsOverParticles) {
   for (Id e = 0; e < space.n_elements(); ++e) {
     nmm::Matrix6d naive = nmm::Matrix6d::Zero();
     for (Id i = p.begin(e); i < p.end(e); ++i) naive += space.B(e).transpose() * Dp[i] * space.B(e) * p.area[i];
-    EXPECT_LE(relative(particle_stiffness(space, e, p, Dp, 1.0), naive), 1e-12) << e;
+    EXPECT_LE(relative(particle_stiffness(space, e, element_particle_range(p, e), p, Dp, 1.0), naive), 1e-12) << e;
   }
 }
 

@@ -1,0 +1,197 @@
+#include "coupling/pnmm_build.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "coupling/model.hpp"
+#include "geometry/error.hpp"
+#include "geometry/particle_mesh.hpp"
+#include "nmm/elasticity.hpp"
+#include "pnmm/weibull.hpp"
+
+namespace nmmkit::coupling {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// The mean of two strengths (a link's, from its particles').
+pnmm::Strength mean(const pnmm::Strength& a, const pnmm::Strength& b) {
+  pnmm::Strength s;
+  s.tensile = (a.tensile + b.tensile) / 2;
+  s.cohesion = (a.cohesion + b.cohesion) / 2;
+  s.tan_friction = (a.tan_friction + b.tan_friction) / 2;
+  s.jhb_C = (a.jhb_C + b.jhb_C) / 2;
+  s.ref_rate = std::sqrt(a.ref_rate * b.ref_rate);
+  return s;
+}
+
+void require_strength(const Material& mat) {
+  auto need = [&](const std::optional<double>& v, const char* key, const char* example) {
+    if (!v)
+      throw InputError("material '" + mat.name + "' is used in a PNMM zone, where links need a strength: add " +
+                           key + " = " + example + " to material.define",
+                       mat.line);
+  };
+  need(mat.tensile, "tensile", "10e6 (Pa)");
+  need(mat.cohesion, "cohesion", "30e6 (Pa)");
+  need(mat.friction, "friction", "35 (degrees)");
+  if (!(*mat.tensile >= 0) || !(*mat.cohesion >= 0))
+    throw InputError("material '" + mat.name + "': tensile and cohesion must be >= 0", mat.line);
+  if (!(mat.ref_rate > 0))
+    throw InputError("material '" + mat.name + "': ref_rate must be > 0 (1/s)", mat.line);
+  if (mat.weibull_m && !(*mat.weibull_m > 0))
+    throw InputError("material '" + mat.name + "': weibull_m must be > 0 (typical 2 to 20)", mat.line);
+}
+
+}  // namespace
+
+double particle_contact_kn(const Model& m) {
+  if (m.scene->contact.kn) return *m.scene->contact.kn;
+  double E = 0;
+  for (double e : m.pnmm.E) E = std::max(E, e);
+  return m.pnmm.particle_size > 0 ? 10 * E / m.pnmm.particle_size : 1.0;
+}
+
+void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log) {
+  const Scene& scene = *m.scene;
+  const Id ne = m.n_elements();
+  std::vector<Id> selected;
+  double size = 0;
+  for (const auto& z : scene.zone_methods)
+    if (z.range.kind() != Range::Kind::Area)
+      throw InputError("zone.method needs an area range (range.box, range.group, ...)", z.line);
+  std::vector<int> used(scene.zone_methods.size(), 0);
+  for (Id e = 0; e < ne; ++e) {
+    const Vec2 c = m.element_centroid(e);
+    const auto in_group = groups.at(c);
+    int method = 0;
+    double h = 0;
+    for (size_t i = 0; i < scene.zone_methods.size(); ++i) {
+      const auto& z = scene.zone_methods[i];
+      if (!z.range.contains(c, in_group)) continue;
+      method = z.method == "pnmm" ? 1 : 0;
+      h = z.particle_size;
+      used[i] = 1;
+    }
+    m.element_method[e] = method;
+    if (method == 1) {
+      selected.push_back(e);
+      size = size > 0 ? std::min(size, h) : h;
+    }
+  }
+  for (size_t i = 0; i < used.size(); ++i)
+    if (!used[i] && log)
+      log(LogLevel::Warn, "zone.method at line " + std::to_string(scene.zone_methods[i].line) + " selects no element");
+  if (selected.empty()) return;
+
+  PnmmState& z = m.pnmm;
+  z.particle_size = size;
+  // Materials by index for the particles: the last material.assign holding the centroid.
+  std::vector<const Material*> table;
+  std::map<const Material*, Id> index;
+  for (const auto& [name, mat] : scene.materials) {
+    index[&mat] = static_cast<Id>(table.size());
+    table.push_back(&mat);
+  }
+  auto material_at = [&](const Vec2& x) -> Id {
+    const Material* found = nullptr;
+    const auto in_group = groups.at(x);
+    for (const auto& a : scene.material_assigns)
+      if (a.range.contains(x, in_group)) found = &scene.materials.at(a.material);
+    if (!found)
+      throw InputError("a particle at (" + std::to_string(x.x()) + ", " + std::to_string(x.y()) +
+                           ") has no material: cover the PNMM zone with material.assign",
+                       scene.material_assigns.empty() ? 0 : scene.material_assigns.back().line);
+    return index.at(found);
+  };
+  const geometry::ParticleMesh mesh = geometry::mesh_elements(m.cut, selected, size);
+  z.particles = pnmm::make_particles(mesh, m.cut, material_at);
+  const Id np = z.particles.size();
+  if (log) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "PNMM zone: %zu elements, %d particles (size %.3g m)", selected.size(),
+                  static_cast<int>(np), size);
+    log(LogLevel::Info, buf);
+  }
+
+  // Per-particle material, Weibull-scaled modulus and strength.
+  z.material.resize(np);
+  z.D.resize(np);
+  z.E.resize(np);
+  z.rho.resize(np);
+  z.strength.resize(np);
+  z.stress.assign(np, Eigen::Vector3d::Zero());
+  z.strain.assign(np, Eigen::Vector3d::Zero());
+  z.strain_rate.assign(np, Eigen::Vector3d::Zero());
+  for (Id p = 0; p < np; ++p) {
+    const Material& mat = *table[z.particles.material[p]];
+    require_strength(mat);
+    z.material[p] = &mat;
+    double fE = 1, fs = 1;
+    if (mat.weibull_m) {
+      const auto seed = static_cast<std::uint64_t>(mat.seed);
+      fE = pnmm::weibull_factor(*mat.weibull_m, seed, 2 * static_cast<std::uint64_t>(p));
+      fs = pnmm::weibull_factor(*mat.weibull_m, seed, 2 * static_cast<std::uint64_t>(p) + 1);
+    }
+    z.E[p] = mat.E * fE;
+    z.rho[p] = mat.rho;
+    z.D[p] = nmm::elasticity_matrix(z.E[p], mat.nu, scene.plane);
+    pnmm::Strength& s = z.strength[p];
+    s.tensile = *mat.tensile * fs;
+    s.cohesion = *mat.cohesion * fs;
+    s.tan_friction = std::tan(*mat.friction * kPi / 180);
+    s.jhb_C = mat.jhb_C;
+    s.ref_rate = mat.ref_rate;
+    // Initial stress at the particle centroid (the last stress.initial holding it).
+    const Vec2 x = z.particles.centroid[p];
+    for (const auto& si : scene.initial_stresses)
+      if (si.range.contains(x, groups.at(x))) z.stress[p] = Eigen::Vector3d(si.sxx, si.syy, si.sxy);
+  }
+
+  z.links = pnmm::make_links(z.particles, m.cut);
+  z.link_strength.resize(z.links.size());
+  for (Id l = 0; l < z.links.size(); ++l)
+    z.link_strength[l] = mean(z.strength[z.links.a[l]], z.strength[z.links.b[l]]);
+  z.topology = pnmm::make_topology(m.cut, z.particles);
+  z.n_blocks = pnmm::relabel_blocks(z.particles, z.links);
+
+  // The PNMM elements' D̄ and σ̄ (header of pnmm_state.hpp), and ρ̄ for gravity.
+  for (Id e : selected) refresh_pnmm_element(m, e);
+
+  for (const auto& w : scene.walls) {
+    pnmm::WallLine line;
+    line.point = w.point;
+    line.normal = w.normal;
+    line.velocity = w.velocity;
+    line.friction_deg = w.friction;
+    z.walls.push_back(line);
+  }
+  z.wall_force.assign(z.walls.size(), Vec2(0, 0));
+  if (log) {
+    log(LogLevel::Info, "PNMM links: " + std::to_string(z.links.size()) + ", blocks: " + std::to_string(z.n_blocks));
+  }
+}
+
+void refresh_pnmm_element(Model& m, Id e) {
+  const PnmmState& z = m.pnmm;
+  const auto& ids = z.topology.element_particles[e];
+  if (ids.empty()) return;
+  Eigen::Matrix3d DA = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d SA = Eigen::Vector3d::Zero();
+  double A = 0, rhoA = 0;
+  for (Id p : ids) {
+    const double a = z.particles.area[p];
+    DA += z.D[p] * a;
+    SA += z.stress[p] * a;
+    rhoA += z.rho[p] * a;
+    A += a;
+  }
+  m.element_D[e] = DA / A;
+  m.stress[e] = SA / A;
+  const Vec2 g = (rhoA / A) * m.scene->gravity;
+  m.element_body_force[e] = Eigen::Vector3d(g.x(), g.y(), 0);
+}
+
+}  // namespace nmmkit::coupling

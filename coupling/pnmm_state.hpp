@@ -1,0 +1,57 @@
+#pragma once
+// The PNMM part of a model (DESIGN.md "PNMM", "Coupling"): the particles of the elements a
+// zone.method("pnmm", ...) selects, their material, stress and strength, the links between
+// them and the element / cover topology that fracture changes. Empty when no zone is PNMM:
+// the NMM-only model is the same model with no particles, not a separate code path.
+//
+// A PNMM element enters the global system like an NMM one, with its particle sums:
+// the strain is constant over an order-0 element, so
+//   K_e = Σ_p Bᵀ D_p B A_p t = Bᵀ D̄_e B A_e t,   f_int,e = Bᵀ σ̄_e A_e t,
+//   D̄_e = Σ_p D_p A_p / A_e,  σ̄_e = Σ_p σ_p A_p / A_e
+// are exact (Model::element_D and Model::stress hold D̄_e and σ̄_e). The mass and the
+// gravity load use the particle sums (pnmm/particle_integrals.hpp).
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "coupling/scene.hpp"
+#include "pnmm/contact.hpp"
+#include "pnmm/links.hpp"
+#include "pnmm/particles.hpp"
+#include "pnmm/strength.hpp"
+#include "pnmm/topology.hpp"
+
+namespace nmmkit::coupling {
+
+struct PnmmState {
+  pnmm::Particles particles;
+  pnmm::Links links;
+  pnmm::Topology topology;
+  double particle_size = 0;  // m (the smallest of the zones)
+
+  // Per particle.
+  std::vector<const Material*> material;
+  std::vector<Eigen::Matrix3d> D;          // Pa, after Weibull scaling of E
+  std::vector<double> E, rho;              // Pa, kg/m³
+  std::vector<pnmm::Strength> strength;    // after Weibull scaling
+  std::vector<Eigen::Vector3d> stress;     // total, Pa (xx, yy, xy)
+  std::vector<Eigen::Vector3d> strain;     // element strain at the last update (total displacement)
+  std::vector<Eigen::Vector3d> strain_rate;  // 1/s over the last step (0 in static stages)
+
+  // Per link: the strength of the link (mean of its particles').
+  std::vector<pnmm::Strength> link_strength;
+
+  // Counts and events.
+  Id n_blocks = 0;
+  long splits_elements = 0, splits_covers = 0;
+  bool crack_reached_zone_boundary = false;
+
+  // Walls and their reaction forces (N, the force each wall applies to the model).
+  std::vector<pnmm::WallLine> walls;
+  std::vector<Vec2> wall_force;
+
+  bool empty() const { return particles.size() == 0; }
+  Id n_broken(pnmm::LinkState s) const { return links.count(s); }
+};
+
+}  // namespace nmmkit::coupling

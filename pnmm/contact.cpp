@@ -1,0 +1,309 @@
+// Particle-wall and particle-particle point contacts (pnmm/contact.hpp): the one-point
+// analogue of nmm::interface_terms, with the same law (nmm::update_point) and signs.
+#include "pnmm/contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "pnmm/cell_grid.hpp"
+
+namespace nmmkit::pnmm {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void check_law(const nmm::InterfaceLaw& law) {
+  if (!(law.kn > 0)) throw std::invalid_argument("contact law: kn must be > 0, got " + std::to_string(law.kn));
+  if (!(law.ks >= 0)) throw std::invalid_argument("contact law: ks must be >= 0, got " + std::to_string(law.ks));
+}
+
+bool is_wall(const ContactPoint& c) { return c.element_b < 0; }
+
+const WallLine& wall_of(const ContactPoint& c, const std::vector<WallLine>& walls) {
+  if (c.wall < 0 || c.wall >= static_cast<Id>(walls.size()))
+    throw std::invalid_argument("contact: wall contact refers to wall " + std::to_string(c.wall) + " of " +
+                                std::to_string(walls.size()));
+  return walls[c.wall];
+}
+
+/// The law at this contact: a wall contact takes the wall's friction angle (the wall is
+/// the other surface), a pair the law's.
+nmm::InterfaceLaw law_at(const ContactPoint& c, const nmm::InterfaceLaw& law, const std::vector<WallLine>& walls) {
+  nmm::InterfaceLaw l = law;
+  if (is_wall(c)) l.friction_deg = wall_of(c, walls).friction_deg;
+  return l;
+}
+
+Vec2 tangent(const Vec2& n) { return {-n.y(), n.x()}; }
+
+/// δ = N d_e + δ0 at the contact: N (2 × 12), the gathered dofs d_e, the prescribed part
+/// δ0 (the wall's displacement v_W t; zero for a pair), and δn, δs.
+struct Kinematics {
+  nmm::Matrix2x12d N;
+  nmm::Vector12d de;
+  Vec2 delta0{0, 0};
+  double dn = 0, ds = 0;
+};
+
+Kinematics kinematics(const nmm::CoverSpace& space, const ContactPoint& c, const Eigen::VectorXd& d,
+                      const std::vector<WallLine>& walls, double t) {
+  Kinematics k;
+  k.N.setZero();
+  const auto wa = space.weights(c.element_a, c.xa);
+  for (int i = 0; i < 3; ++i) k.N(0, 2 * i) = k.N(1, 2 * i + 1) = -wa[i];
+  if (is_wall(c)) {
+    k.delta0 = wall_of(c, walls).velocity * t;
+  } else {
+    const auto wb = space.weights(c.element_b, c.xb);
+    for (int i = 0; i < 3; ++i) k.N(0, 6 + 2 * i) = k.N(1, 6 + 2 * i + 1) = wb[i];
+  }
+  const auto dofs = contact_dofs(space, c);
+  for (int i = 0; i < 12; ++i) k.de[i] = d[dofs[i]];
+  const Vec2 delta = k.N * k.de + k.delta0;
+  k.dn = c.gap0 + c.n.dot(delta);
+  k.ds = tangent(c.n).dot(delta);
+  return k;
+}
+
+}  // namespace
+
+std::array<Id, 12> contact_dofs(const nmm::CoverSpace& space, const ContactPoint& c) {
+  const auto a = space.dofs(c.element_a);
+  const auto b = is_wall(c) ? a : space.dofs(c.element_b);
+  std::array<Id, 12> out;
+  for (int i = 0; i < 6; ++i) {
+    out[i] = a[i];
+    out[6 + i] = b[i];
+  }
+  return out;
+}
+
+ContactTerms contact_terms(const nmm::CoverSpace& space, const ContactPoint& c, const nmm::InterfaceLaw& law,
+                           const ContactState& state, const Eigen::VectorXd& d, const std::vector<WallLine>& walls,
+                           double t) {
+  check_law(law);
+  const nmm::InterfaceLaw l = law_at(c, law, walls);
+  const Kinematics k = kinematics(space, c, d, walls, t);
+  const Vec2 s = tangent(c.n);
+  // Rows that give the jumps from the dofs: δn = gap0 + n·δ0 + Rn d_e, δs = s·δ0 + Rs d_e.
+  const Eigen::Matrix<double, 1, 12> Rn = c.n.transpose() * k.N;
+  const Eigen::Matrix<double, 1, 12> Rs = s.transpose() * k.N;
+  const double dn0 = c.gap0 + c.n.dot(k.delta0), ds0 = s.dot(k.delta0);  // the parts d_e does not carry (m)
+
+  ContactTerms out;
+  out.stiffness.setZero();
+  out.force.setZero();
+  out.load.setZero();
+  out.dn = k.dn;
+  out.ds = k.ds;
+  double sigma = 0, tau = 0;
+  switch (state.mode) {
+    case nmm::InterfaceState::Open:
+      break;  // no traction, no stiffness
+    case nmm::InterfaceState::Stick:
+      // σn = kn δn, τ = ks (δs − s_p): K = A (kn Rnᵀ Rn + ks Rsᵀ Rs),
+      // g = A (kn dn0 Rnᵀ + ks (ds0 − s_p) Rsᵀ).
+      sigma = l.kn * k.dn;
+      tau = l.ks * (k.ds - state.shear_slip);
+      out.stiffness.noalias() += (c.area * l.kn) * Rn.transpose() * Rn;
+      out.stiffness.noalias() += (c.area * l.ks) * Rs.transpose() * Rs;
+      out.load.noalias() += (c.area * l.kn * dn0) * Rn.transpose();
+      out.load.noalias() += (c.area * l.ks * (ds0 - state.shear_slip)) * Rs.transpose();
+      break;
+    case nmm::InterfaceState::Slide: {
+      // σn = kn δn, τ = sign(δs − s_p) τmax with the strength update_point slides with
+      // (the cohesion is lost on sliding if the law is bonded until failure; a crack law
+      // has none anyway): K = A kn Rnᵀ Rn, g = A (kn dn0 Rnᵀ + τ Rsᵀ).
+      sigma = l.kn * k.dn;
+      const double c0 = l.bonded_until_failure ? 0.0 : l.cohesion;
+      const double tmax = std::max(0.0, c0 - sigma * std::tan(l.friction_deg * kPi / 180));
+      const double trial = k.ds - state.shear_slip;
+      tau = trial > 0 ? tmax : trial < 0 ? -tmax : 0.0;
+      out.stiffness.noalias() += (c.area * l.kn) * Rn.transpose() * Rn;
+      out.load.noalias() += (c.area * l.kn * dn0) * Rn.transpose();
+      out.load.noalias() += (c.area * tau) * Rs.transpose();
+      break;
+    }
+  }
+  out.sigma_n = sigma;
+  out.tau = tau;
+  // f = A Nᵀ (σn n + τ s) = A (σn Rnᵀ + τ Rsᵀ).
+  out.force.noalias() += (c.area * sigma) * Rn.transpose() + (c.area * tau) * Rs.transpose();
+  const nmm::Matrix12d K = out.stiffness;
+  out.stiffness = 0.5 * (K + K.transpose());  // exactly symmetric
+  return out;
+}
+
+int update_contact(const nmm::CoverSpace& space, const ContactPoint& c, const nmm::InterfaceLaw& law,
+                   const ContactState& committed, const Eigen::VectorXd& d, const std::vector<WallLine>& walls,
+                   double t, ContactState& trial) {
+  check_law(law);
+  const nmm::InterfaceLaw l = law_at(c, law, walls);
+  const Kinematics k = kinematics(space, c, d, walls, t);
+  // A contact has no bond to lose: committed_failed = false (a crack law has no tensile
+  // strength or cohesion, so it makes no difference there).
+  const nmm::PointUpdate u = nmm::update_point(l, committed.shear_slip, false, k.dn, k.ds);
+  const int changed = u.mode != trial.mode ? 1 : 0;
+  trial.mode = u.mode;
+  trial.shear_slip = u.shear_slip;
+  return changed;
+}
+
+ContactState new_contact_state(const nmm::CoverSpace& space, const ContactPoint& c, const Eigen::VectorXd& d,
+                               const std::vector<WallLine>& walls, double t) {
+  return {nmm::InterfaceState::Open, kinematics(space, c, d, walls, t).ds};
+}
+
+Vec2 force_on_model(const ContactTerms& terms, const ContactPoint& c) {
+  // A's weights sum to one, so the internal forces on A's covers sum to −A (σn n + τ s);
+  // the force applied to A is the opposite.
+  return c.area * (terms.sigma_n * c.n + terms.tau * tangent(c.n));
+}
+
+namespace {
+
+void check_links(const Links& links, Id n_particles) {
+  if (links.size() == 0 && links.link_start.empty()) return;  // no links at all
+  if (links.link_start.size() != static_cast<std::size_t>(n_particles) + 1)
+    throw std::invalid_argument("contact: links.link_start has " + std::to_string(links.link_start.size()) +
+                                " entries for " + std::to_string(n_particles) + " particles");
+}
+
+/// The link joining particles i and j, or -1 (visits i's links only).
+Id link_between(const Links& links, Id i, Id j) {
+  if (links.link_start.empty()) return -1;
+  for (Id m = links.link_start[i]; m < links.link_start[i + 1]; ++m) {
+    const Id l = links.link_ids[m];
+    if (links.other(l, i) == j) return l;
+  }
+  return -1;
+}
+
+/// free[i][k]: edge k (vertices k → k+1) of particle i is a free surface, i.e. not
+/// bonded to a neighbour by an intact link: no other particle has it, or the two
+/// particles that share it are not joined by an intact link (the link broke, or there is
+/// none because a joint or a block boundary runs along it).
+std::vector<std::array<bool, 3>> free_edges(const Particles& particles, const Links& links) {
+  const Id n = particles.size();
+  struct Edge {
+    Id lo, hi, particle;
+    int k;
+  };
+  std::vector<Edge> edges;
+  edges.reserve(3 * static_cast<std::size_t>(n));
+  for (Id i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const Id a = particles.nodes[i][k], b = particles.nodes[i][(k + 1) % 3];
+      edges.push_back({std::min(a, b), std::max(a, b), i, k});
+    }
+  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
+    return x.lo != y.lo ? x.lo < y.lo : x.hi != y.hi ? x.hi < y.hi : x.particle < y.particle;
+  });
+  std::vector<std::array<bool, 3>> free(n, {true, true, true});
+  for (std::size_t e = 0; e + 1 < edges.size(); ++e) {
+    const Edge &x = edges[e], &y = edges[e + 1];
+    if (x.lo != y.lo || x.hi != y.hi) continue;
+    const Id l = link_between(links, x.particle, y.particle);
+    const bool bonded = l >= 0 && links.intact(l);
+    free[x.particle][x.k] = free[y.particle][y.k] = !bonded;
+  }
+  return free;
+}
+
+}  // namespace
+
+std::vector<ContactPoint> wall_contacts(const nmm::CoverSpace& space, const Particles& particles,
+                                        const Links& links, const std::vector<WallLine>& walls,
+                                        const Eigen::VectorXd& d, double t, double margin, double thickness) {
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    if (!(std::abs(walls[w].normal.norm() - 1) <= 1e-9))
+      throw std::invalid_argument("wall_contacts: wall " + std::to_string(w) + " normal is not a unit vector");
+  std::vector<ContactPoint> out;
+  if (walls.empty() || particles.size() == 0) return out;
+  check_links(links, particles.size());
+  const auto free = free_edges(particles, links);
+  for (Id w = 0; w < static_cast<Id>(walls.size()); ++w) {
+    const WallLine& wall = walls[w];
+    const Vec2& m = wall.normal;
+    const Vec2 p_now = wall.point + wall.velocity * t;
+    for (Id i = 0; i < particles.size(); ++i) {
+      const auto& nodes = particles.nodes[i];
+      // Tributary length of each vertex: half of each free edge at it, projected on the
+      // wall line, for edges that face the wall (outward normal o with o·m < 0). For an
+      // edge along the wall that is exactly half its length; an edge at right angles to
+      // the wall (a block's side at a corner) bears nothing, so a block on a wall gets
+      // exactly its bottom length in total.
+      std::array<double, 3> tributary{0, 0, 0};
+      for (int k = 0; k < 3; ++k) {
+        if (!free[i][k]) continue;
+        const Vec2 e = particles.vertices[nodes[(k + 1) % 3]] - particles.vertices[nodes[k]];
+        const Vec2 o_len(e.y(), -e.x());  // outward normal × length (counter-clockwise)
+        const double half = std::max(0.0, -o_len.dot(m)) / 2;
+        tributary[k] += half;
+        tributary[(k + 1) % 3] += half;
+      }
+      const Id e = particles.element[i];
+      for (int k = 0; k < 3; ++k) {
+        if (!(tributary[k] > 0)) continue;
+        const Vec2& x = particles.vertices[nodes[k]];
+        const Vec2 x_now = x + space.displacement(e, x, d);
+        if (!(m.dot(x_now - p_now) < margin)) continue;  // penetrating ones are kept too
+        ContactPoint c;
+        c.element_a = e;
+        c.particle_a = i;
+        c.wall = w;
+        c.xa = c.xb = x;
+        c.n = -m;
+        c.gap0 = m.dot(x - wall.point);
+        c.area = thickness * tributary[k];
+        out.push_back(c);
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<ContactPoint> particle_contacts(const nmm::CoverSpace& space, const Particles& particles,
+                                            const Links& links, const Eigen::VectorXd& d, double margin,
+                                            double thickness) {
+  std::vector<ContactPoint> out;
+  const Id n = particles.size();
+  if (n == 0) return out;
+  check_links(links, n);
+  std::vector<Vec2> x_now(n);
+  std::vector<Vec2> u(n);
+  for (Id i = 0; i < n; ++i) {
+    u[i] = space.displacement(particles.element[i], particles.centroid[i], d);
+    x_now[i] = particles.centroid[i] + u[i];
+  }
+  const CellGrid grid(x_now, particles.radius, margin);
+  grid.for_each_pair(
+      [&](Id i, Id j) { return particles.block[i] != particles.block[j] && link_between(links, i, j) < 0; },
+      [&](Id i, Id j) {
+        ContactPoint c;
+        c.element_a = particles.element[i];
+        c.element_b = particles.element[j];
+        c.particle_a = i;
+        c.particle_b = j;
+        c.xa = particles.centroid[i];
+        c.xb = particles.centroid[j];
+        const Vec2 gap = x_now[j] - x_now[i];
+        const double dist = gap.norm();
+        if (dist > 0) {
+          c.n = gap / dist;
+        } else {  // coincident current centres: fall back on the reference direction
+          const Vec2 ref = c.xb - c.xa;
+          c.n = ref.norm() > 0 ? Vec2(ref / ref.norm()) : Vec2(1, 0);
+        }
+        // δn = gap0 + n·(u_b − u_a) = |x_b' − x_a'| − (r_a + r_b) at this d.
+        c.gap0 = dist - (particles.radius[i] + particles.radius[j]) - c.n.dot(u[j] - u[i]);
+        c.area = thickness * std::min(particles.radius[i], particles.radius[j]);
+        out.push_back(c);
+      });
+  return out;
+}
+
+}  // namespace nmmkit::pnmm
