@@ -379,6 +379,10 @@ void Stepper::damping_times_add(bool lumped, double alpha, double beta, const Ei
   if (alpha != 0) mass_times_add(lumped, x, y, s * alpha);
   if (beta != 0) multiply_add(kfull_, x, y, s * beta);
   if (has_cdash_) sparse_add(Cdash_, x, y, s);
+  if (contact_damping_ > 0) {  // β_c (K_interface) = β_c (kel_ − kel0_)
+    multiply_add(kel_, x, y, s * contact_damping_);
+    multiply_add(kel0_, x, y, -s * contact_damping_);
+  }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -807,6 +811,7 @@ void Stepper::setup_dynamic(const Stage& stage, StageReport* report) {
     Eigen::Map<Eigen::VectorXd> values(A_.valuePtr(), A_.nonZeros());
     held_ = Held::None;
     values = (1 + c1 * beta_r) * kfull_;
+    if (contact_damping_ > 0) values += (c1 * contact_damping_) * (kel_ - kel0_);
     if (has_cdash_) values += c1 * cdash_;
     if (key.lumped)
       for (Id i = 0; i < m_.n_dofs(); ++i) values[diagonal_[i]] += (c0 + c1 * alpha) * mlump_[i];
@@ -906,7 +911,15 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
   };
   ensure_matrices();
   last_mass_lumped_ = lumped;
-  const bool damped = alpha != 0 || beta_r != 0 || has_cdash_;
+  // PNMM crack and particle contacts: a dashpot β_c K_contact with β_c = Δt on every
+  // closed contact. Contacts between fragments of a few particles are stiff springs on
+  // small masses (ω Δt ≫ 1); without dissipation the open-close switching of hundreds of
+  // them pumped energy into a fractured bar without bound (tension bar, 2316 particles:
+  // kinetic + strain energy 88 J -> 5e6 J in 200 steps); with it the energy decays. The
+  // ratio of this damping at frequency ω is ξ = ω Δt / 2: critical and above only for
+  // modes the step does not resolve anyway.
+  contact_damping_ = has_pnmm() ? dt : 0.0;
+  const bool damped = alpha != 0 || beta_r != 0 || has_cdash_ || contact_damping_ > 0;
   const int solves0 = solver_.stats().solves;
   const double t0 = m_.time;
   Eigen::VectorXd& d_v = m_.velocity;
@@ -941,6 +954,11 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
   report.energy_start = total_energy();
 
   const double b = stage.beta, g = stage.gamma;
+  if (has_pnmm() && g <= 0.5 && log_)
+    log_(LogLevel::Warn, "newmark stage (line " + std::to_string(stage.line) +
+                             "): a PNMM model with gamma = 0.5 has no numerical damping; penalty supports and "
+                             "fragments in contact then ring undamped and can break links spuriously: consider "
+                             "gamma = 0.6, beta = 0.3025");
   if (2 * b < g && log_) {  // conditionally stable: ω Δt ≤ (γ/2 − β)^(−1/2)
     const double omega = critical_time_step().omega_max;
     const double limit = 1 / (omega * std::sqrt(g / 2 - b));

@@ -260,7 +260,8 @@ class Stepper {
   bool pairs_searched_ = false;
   std::map<std::pair<Id, Id>, double> pair_offset_;  // initial disc overlap of a pair (m)
   long fracture_events_ = 0;
-  long unsettled_steps_ = 0;  // PNMM steps accepted with contact states still changing
+  long unsettled_steps_ = 0;
+  double contact_damping_ = 0;  // β_c (s) of the contact dashpots β_c K_contact (Newmark)  // PNMM steps accepted with contact states still changing
 
   bool has_pnmm() const { return !m_.pnmm.empty(); }
   /// Finds the contact points for the state at the start of a step at time t (walls

@@ -39,77 +39,58 @@ using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predi
 using Criteria = CGAL::Delaunay_mesh_size_criteria_2<CDT>;
 using Mesher = CGAL::Delaunay_mesher_2<CDT, Criteria>;
 
-/// The atom containing a point, among the atoms of the selected elements: a uniform grid
-/// over atom bounding boxes, then the crossing-parity test.
-class AtomLocator {
- public:
-  AtomLocator(const CutResult& cut, const std::vector<Id>& atoms) : cut_(&cut) {
-    std::vector<BBox> boxes;
-    boxes.reserve(atoms.size());
-    for (Id a : atoms) {
-      boxes.push_back(bbox(cut.atoms[a].ring));
-      box_.add(boxes.back().min);
-      box_.add(boxes.back().max);
-    }
-    const double extent = std::max({box_.width(), box_.height(), 1e-300});
-    const int n = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(atoms.size()))));
-    cell_ = extent / n;
-    nx_ = std::max(1, static_cast<int>(std::ceil(box_.width() / cell_)));
-    ny_ = std::max(1, static_cast<int>(std::ceil(box_.height() / cell_)));
-    cells_.assign(static_cast<std::size_t>(nx_) * ny_, {});
-    for (std::size_t i = 0; i < atoms.size(); ++i) {
-      const int x0 = cell(boxes[i].min.x(), box_.min.x(), nx_), x1 = cell(boxes[i].max.x(), box_.min.x(), nx_);
-      const int y0 = cell(boxes[i].min.y(), box_.min.y(), ny_), y1 = cell(boxes[i].max.y(), box_.min.y(), ny_);
-      for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) cells_[static_cast<std::size_t>(y) * nx_ + x].push_back(atoms[i]);
-    }
-  }
-
-  /// The atom whose ring contains p, or -1.
-  Id locate(const Vec2& p) const {
-    if (!box_.contains(p)) return -1;
-    const int x = cell(p.x(), box_.min.x(), nx_), y = cell(p.y(), box_.min.y(), ny_);
-    for (Id a : cells_[static_cast<std::size_t>(y) * nx_ + x]) {
-      if (contains(cut_->atoms[a].ring, p)) return a;
-    }
-    return -1;
-  }
-
- private:
-  int cell(double v, double lo, int n) const {
-    return std::clamp(static_cast<int>((v - lo) / cell_), 0, n - 1);
-  }
-  const CutResult* cut_;
-  BBox box_;
-  double cell_ = 1;
-  int nx_ = 1, ny_ = 1;
-  std::vector<std::vector<Id>> cells_;
+/// A directed edge of a selected atom ring with the atom on its left.
+struct RingEdge {
+  CDT::Vertex_handle from, to;
+  Id atom;
 };
 
-/// Labels the connected regions of finite faces (neighbours across unconstrained edges).
-/// Each region lies in one atom, so one point of it decides its atom: the centroid of
-/// its largest face, the one farthest from rounding trouble. Returns every finite face
-/// with its atom (-1: outside the selected atoms).
-std::vector<std::pair<CDT::Face_handle, Id>> atoms_of_faces(CDT& cdt, const AtomLocator& locator) {
+/// The finite face left of the constrained CDT edge that leaves `e.from` along the ring
+/// edge towards `e.to`, or null. The ring edge may have been split (by refinement, by a
+/// constraint crossing or by a vertex on it); the split points lie on the segment up to
+/// rounding, so the first piece is the constrained edge at `from` closest in direction
+/// to `to`. Any other constraint at `from` differs in direction by a real angle.
+CDT::Face_handle left_face(const CDT& cdt, const RingEdge& e) {
+  const K::Point_2& p = e.from->point();
+  const K::Vector_2 d = e.to->point() - p;
+  const double dn = std::sqrt(d.squared_length());
+  CDT::Face_handle best;
+  double best_cos = 1 - 1e-9;  // an angle of about 4e-5 rad at most
+  auto f = cdt.incident_faces(e.from), done = f;
+  do {
+    const int i = f->index(e.from);
+    const CDT::Vertex_handle w = f->vertex(CDT::ccw(i));  // f is left of from -> w
+    if (cdt.is_infinite(f) || !f->is_constrained(CDT::cw(i))) continue;
+    if (w == e.to) return f;
+    const K::Vector_2 u = w->point() - p;
+    const double c = (u * d) / (std::sqrt(u.squared_length()) * dn);
+    if (c > best_cos) {
+      best_cos = c;
+      best = f;
+    }
+  } while (++f != done);
+  return best;
+}
+
+/// Labels the regions of finite faces (connected across unconstrained edges) with their
+/// atoms: a region starts at the face left of a ring edge of its atom. The sides of the
+/// constraints decide, not point location: a region may consist of slivers only (the
+/// pocket between a nearly straight chain of ring edges and the convex hull, say) whose
+/// centroids no parity test can place. Returns the faces inside selected atoms, region by
+/// region; every other face is outside.
+std::vector<std::pair<CDT::Face_handle, Id>> atoms_of_faces(CDT& cdt, const std::vector<RingEdge>& edges) {
   std::vector<std::pair<CDT::Face_handle, Id>> result;
   for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info() = 0;
-  std::vector<CDT::Face_handle> region, stack;
-  for (auto start = cdt.finite_faces_begin(); start != cdt.finite_faces_end(); ++start) {
-    if (start->info() != 0) continue;
-    region.clear();
+  std::vector<CDT::Face_handle> stack;
+  for (const RingEdge& e : edges) {
+    const CDT::Face_handle start = left_face(cdt, e);
+    if (start == CDT::Face_handle() || start->info() != 0) continue;
     stack.assign(1, start);
     start->info() = 1;
-    CDT::Face_handle best;
-    double best_area = -1;
     while (!stack.empty()) {
       const CDT::Face_handle f = stack.back();
       stack.pop_back();
-      region.push_back(f);
-      const double a = CGAL::area(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
-      if (a > best_area) {
-        best_area = a;
-        best = f;
-      }
+      result.emplace_back(f, e.atom);
       for (int i = 0; i < 3; ++i) {
         const CDT::Face_handle n = f->neighbor(i);
         if (f->is_constrained(i) || cdt.is_infinite(n) || n->info() != 0) continue;
@@ -117,11 +98,6 @@ std::vector<std::pair<CDT::Face_handle, Id>> atoms_of_faces(CDT& cdt, const Atom
         stack.push_back(n);
       }
     }
-    const auto& a = best->vertex(0)->point();
-    const auto& b = best->vertex(1)->point();
-    const auto& c = best->vertex(2)->point();
-    const Id atom = locator.locate(Vec2((a.x() + b.x() + c.x()) / 3, (a.y() + b.y() + c.y()) / 3));
-    for (const auto& f : region) result.emplace_back(f, atom);
   }
   return result;
 }
@@ -183,6 +159,7 @@ ParticleMesh mesh_elements(const CutResult& cut, const std::vector<Id>& elements
     near[{cx, cy}].push_back(v);
     return v;
   };
+  std::vector<RingEdge> ring_edges;
   for (Id a : atoms) {
     const Polygon& ring = cut.atoms[a].ring;
     std::vector<CDT::Vertex_handle> v(ring.size());
@@ -191,9 +168,12 @@ ParticleMesh mesh_elements(const CutResult& cut, const std::vector<Id>& elements
       v[i] = vertex_at(ring[i], hint);
       hint = v[i]->face();
     }
+    const bool ccw = signed_area(ring) > 0;
     for (std::size_t i = 0; i < ring.size(); ++i) {
       const CDT::Vertex_handle p = v[i], q = v[(i + 1) % ring.size()];
-      if (p != q) cdt.insert_constraint(p, q);
+      if (p == q) continue;
+      cdt.insert_constraint(p, q);
+      ring_edges.push_back(ccw ? RingEdge{p, q, a} : RingEdge{q, p, a});
     }
   }
   // Joint pieces too: a joint tip that ends inside an element is no edge of an atom
@@ -207,28 +187,27 @@ ParticleMesh mesh_elements(const CutResult& cut, const std::vector<Id>& elements
 
   // The domain to refine: regions inside a selected atom. Holes, the outside and
   // unselected elements stay unrefined (their constrained edges may still be split).
-  const AtomLocator locator(cut, atoms);
+  // A face wrongly in the domain would be fatal: a sliver's circumcenter is far away or
+  // not finite (CGAL then fails on a NaN point).
   for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->set_in_domain(false);
-  for (const auto& [f, atom] : atoms_of_faces(cdt, locator)) f->set_in_domain(atom >= 0);
+  for (const auto& fa : atoms_of_faces(cdt, ring_edges)) fa.first->set_in_domain(true);
   Mesher mesher(cdt, Criteria(0.125, particle_size));
   mesher.init(true);  // keep our marks
   mesher.refine_mesh();
 
-  // Assign the final triangles; number the vertices they use in storage order.
-  const auto face_atoms = atoms_of_faces(cdt, locator);
+  // Assign the final triangles (refinement split the ring edges, never a region across
+  // one); number the vertices they use in storage order.
+  const auto face_atoms = atoms_of_faces(cdt, ring_edges);
   for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) v->info() = -1;
-  for (const auto& [f, atom] : face_atoms) {
-    if (atom < 0) continue;
-    for (int k = 0; k < 3; ++k) f->vertex(k)->info() = 0;
-  }
+  for (const auto& fa : face_atoms)
+    for (int k = 0; k < 3; ++k) fa.first->vertex(k)->info() = 0;
   for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
     if (v->info() < 0) continue;
     v->info() = static_cast<Id>(out.nodes.size());
     out.nodes.emplace_back(v->point().x(), v->point().y());
   }
-  // Triangles region by region (a deterministic walk from the storage order).
+  // Triangles region by region (a deterministic walk in ring-edge order).
   for (const auto& [f, atom] : face_atoms) {
-    if (atom < 0) continue;
     out.triangles.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
     out.element.push_back(atom_element[atom]);
   }

@@ -184,6 +184,72 @@ TEST(ParticleMesh, SubsetOfElementsConformsAndTilesItsElements) {
   for (const auto& [edge, users] : edge_users(m)) ASSERT_LE(users.size(), 2u);
 }
 
+/// The PNMM zone of tests/pnmm_model/decks/plate.lua made an annulus: a 4 × 4 plate with a
+/// crack, its cover refined around the centre, and the elements whose centroids lie in
+/// 0.5 <= |x - (2, 2)| <= 1.3 selected. The selection encloses unselected elements (or
+/// the hole), and nearly collinear cover nodes on its jagged outer boundary leave
+/// pockets of slivers between the selection and the convex hull; such a pocket once
+/// counted as inside (CGAL then refined a sliver and failed on a NaN circumcenter).
+void check_annulus_selection(bool with_hole) {
+  geometry::DomainSpec d;
+  d.outer = {{0, 0}, {4, 0}, {4, 4}, {0, 4}};
+  d.edge_names = {"bottom", "right", "top", "left"};
+  if (with_hole) d.holes.push_back({circle({2, 2}, 0.5, 32), "hole", 1});
+  d.joints.push_back({{{1.2, 1.0}, {2.6, 2.4}}, "J1", "", 2});
+  d = geometry::validate_domain(d);
+  const CutResult cut = geometry::cut(d, geometry::mesh_polygon(d.outer, [](const Vec2& x) {
+    return std::min(0.5, 0.2 + 0.3 * std::max(0.0, (x - Vec2(2, 2)).norm() - 1));
+  }));
+  std::vector<Id> selected;
+  std::vector<char> in(cut.elements.size(), 0);
+  Id n_inside = 0;  // unselected elements enclosed by the selection
+  double selected_area = 0;
+  for (Id e = 0; e < static_cast<Id>(cut.elements.size()); ++e) {
+    geometry::Moments m;
+    for (Id a : cut.elements[e].atoms) m += geometry::moments(cut.atoms[a].ring);
+    const double r = (m.centroid() - Vec2(2, 2)).norm();
+    if (r < 0.5) ++n_inside;
+    if (r < 0.5 || r > 1.3) continue;
+    selected.push_back(e);
+    in[e] = 1;
+    selected_area += cut.elements[e].area;
+  }
+  ASSERT_GT(selected.size(), 50u);
+  if (!with_hole) {
+    ASSERT_GT(n_inside, 0);
+  }
+  for (double h : {0.08, 0.05, 0.13}) {
+    SCOPED_TRACE("particle size " + std::to_string(h));
+    const ParticleMesh m = geometry::mesh_elements(cut, selected, h);
+    ASSERT_EQ(m.element.size(), m.triangles.size());
+    std::vector<double> sum(cut.elements.size(), 0.0);
+    double total = 0;
+    for (Id t = 0; t < static_cast<Id>(m.triangles.size()); ++t) {
+      const double a = triangle_area(m, t);
+      ASSERT_GT(a, 1e-9 * h * h) << "triangle " << t << " is a sliver";  // no pocket of slivers
+      const Id e = m.element[t];
+      ASSERT_TRUE(e >= 0 && e < static_cast<Id>(cut.elements.size()) && in[e]) << "triangle " << t;
+      sum[e] += a;
+      total += a;
+      // Refined triangles are well shaped: the centroid is far from any atom edge.
+      const auto& tri = m.triangles[t];
+      const Vec2 c = (m.nodes[tri[0]] + m.nodes[tri[1]] + m.nodes[tri[2]]) / 3;
+      bool inside = false;
+      for (Id at : cut.elements[e].atoms) inside = inside || geometry::contains(cut.atoms[at].ring, c);
+      EXPECT_TRUE(inside) << "triangle " << t << " (centroid " << c.transpose() << ") is outside element " << e;
+    }
+    for (Id e : selected) {
+      EXPECT_NEAR(sum[e], cut.elements[e].area, 1e-12 * cut.elements[e].area) << "element " << e;
+    }
+    EXPECT_NEAR(total, selected_area, 1e-12 * selected_area);
+    for (const auto& [edge, users] : edge_users(m)) ASSERT_LE(users.size(), 2u);
+  }
+}
+
+TEST(ParticleMesh, AnnulusSelectionTilesItsElements) { check_annulus_selection(false); }
+
+TEST(ParticleMesh, AnnulusSelectionAroundAHoleTilesItsElements) { check_annulus_selection(true); }
+
 TEST(ParticleMesh, RejectsBadInput) {
   const CutResult& cut = model().cut;
   EXPECT_THROW(geometry::mesh_elements(cut, {0}, 0.0), InputError);

@@ -1,0 +1,3 @@
+# PNMM fracture in the global system: quasi-static tension of a bar (first failure at
+# the weakest facet's JHB strength, a crack across the weak band) and the rate effect.
+nmmkit_test(test_pnmm_fracture_model test_bar_tension.cpp LIBS nmmkit_io)
