@@ -1193,6 +1193,8 @@ double Stepper::probe(const HistoryProbe& p) const {
   }
   if (q == "strain_energy") return strain_energy();
   if (q == "kinetic_energy") return kinetic_energy();
+  if (q == "broken_links_tension") return m_.pnmm.empty() ? 0.0 : static_cast<double>(m_.pnmm.links.count(pnmm::LinkState::Tension));
+  if (q == "broken_links_shear") return m_.pnmm.empty() ? 0.0 : static_cast<double>(m_.pnmm.links.count(pnmm::LinkState::Shear));
   if (q == "broken_links")
     return m_.pnmm.empty() ? 0.0 : static_cast<double>(m_.pnmm.links.size() - m_.pnmm.links.count(pnmm::LinkState::Intact));
   throw std::invalid_argument("history quantity '" + q + "' is not available in this version");

@@ -174,5 +174,43 @@ TEST(PnmmModel, SplittingAStressedModelMovesNothingAndKeepsMomentum) {
   EXPECT_LT(report.residual_ratio, 1e-8);
 }
 
+// Weibull heterogeneity: each particle's modulus and strength are the stated values times
+// a Weibull(m, mean 1) draw, reproducible from (seed, particle). With m = 6 the draws have
+// a coefficient of variation of 0.19, so the mean of n ≈ 4000 particles is within
+// 3 · 0.19 / √n ≈ 0.9 % of the stated value (2 % is asserted); the spread is checked
+// against the closed form within 10 %.
+TEST(PnmmModel, WeibullGivesEachParticleItsOwnReproducibleModulusAndStrength) {
+  const ModelRun a = build({{"weibull", "6"}, {"seed", "7"}});
+  const ModelRun b = build({{"weibull", "6"}, {"seed", "7"}});
+  const ModelRun c = build({{"weibull", "6"}, {"seed", "8"}});
+  const auto& za = a.model->pnmm;
+  const Id n = za.particles.size();
+  ASSERT_GT(n, 1000);
+  double sumE = 0, sumE2 = 0, sumT = 0;
+  Id same_as_c = 0;
+  for (Id p = 0; p < n; ++p) {
+    EXPECT_EQ(za.E[p], b.model->pnmm.E[p]);
+    EXPECT_EQ(za.strength[p].tensile, b.model->pnmm.strength[p].tensile);
+    same_as_c += za.E[p] == c.model->pnmm.E[p];
+    sumE += za.E[p] / 30e9;
+    sumE2 += (za.E[p] / 30e9) * (za.E[p] / 30e9);
+    sumT += za.strength[p].tensile / 1e12;
+  }
+  EXPECT_LT(same_as_c, n / 100);
+  const double mean = sumE / n, cv = std::sqrt(sumE2 / n - mean * mean) / mean;
+  const double m = 6, cv_exact = std::sqrt(std::tgamma(1 + 2 / m) / std::pow(std::tgamma(1 + 1 / m), 2) - 1);
+  EXPECT_NEAR(mean, 1.0, 0.02);
+  EXPECT_NEAR(sumT / n, 1.0, 0.02);
+  EXPECT_NEAR(cv / cv_exact, 1.0, 0.1);
+  // The element matrix is the particle mean: D̄_e = Σ D_p A_p / A_e.
+  for (Id e = 0; e < a.model->n_elements(); ++e) {
+    if (a.model->element_method[e] != 1) continue;
+    Eigen::Matrix3d DA = Eigen::Matrix3d::Zero();
+    double A = 0;
+    for (Id p : za.topology.element_particles[e]) DA += za.D[p] * za.particles.area[p], A += za.particles.area[p];
+    EXPECT_LT((a.model->element_D[e] - DA / A).norm(), 1e-12 * DA.norm() / A) << e;
+  }
+}
+
 }  // namespace
 }  // namespace nmmkit::testing
