@@ -86,6 +86,12 @@ std::vector<Id> fail_links(Model& m, double time) {
   return broken;
 }
 
+void refresh_blocks(Model& m) {
+  if (!m.pnmm.blocks_dirty) return;
+  m.pnmm.n_blocks = pnmm::relabel_blocks(m.pnmm.particles, m.pnmm.links);
+  m.pnmm.blocks_dirty = false;
+}
+
 Id nearest_particle(const Model& m, Id e, const Vec2& x) {
   const auto& ids = m.pnmm.topology.element_particles;
   if (m.pnmm.empty() || e < 0 || e >= static_cast<Id>(ids.size())) return -1;
@@ -216,7 +222,9 @@ FractureChange apply_fracture(Model& m, const std::vector<Id>& broken) {
   }
   z.splits_elements += out.new_elements;
   z.splits_covers += static_cast<long>(out.new_covers.size());
-  if (!change.empty()) z.n_blocks = pnmm::relabel_blocks(z.particles, z.links);
+  // Blocks are relabelled lazily (refresh_blocks): a global union-find at every event
+  // would make the update cost grow with the model, not with the broken links.
+  if (!change.empty()) z.blocks_dirty = true;
   return out;
 }
 

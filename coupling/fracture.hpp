@@ -37,6 +37,10 @@ struct FractureChange {
 /// acceleration and locked_penalty_force for new covers (parent's values).
 FractureChange apply_fracture(Model& m, const std::vector<Id>& broken);
 
+/// Relabels the particles' blocks if fracture changed connectivity since (O(particles +
+/// links)); contact search and reports call it, the fracture update does not.
+void refresh_blocks(Model& m);
+
 /// The particle of PNMM element e nearest to x (-1 for an element without particles).
 Id nearest_particle(const Model& m, Id e, const Vec2& x);
 

@@ -157,6 +157,16 @@ void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log) {
   z.topology = pnmm::make_topology(m.cut, z.particles);
   z.n_blocks = pnmm::relabel_blocks(z.particles, z.links);
 
+  // Room for element splits, so that the first ones do not copy every element array.
+  const size_t room = static_cast<size_t>(ne) + selected.size() / 2 + 16;
+  m.cut.elements.reserve(room);
+  m.cut.element_block.reserve(room);
+  m.element_material.reserve(room);
+  m.element_D.reserve(room);
+  m.element_method.reserve(room);
+  m.element_body_force.reserve(room);
+  m.stress.reserve(room);
+
   // The PNMM elements' D̄ and σ̄ (header of pnmm_state.hpp), and ρ̄ for gravity.
   for (Id e : selected) refresh_pnmm_element(m, e);
 

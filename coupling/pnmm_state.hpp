@@ -43,6 +43,7 @@ struct PnmmState {
 
   // Counts and events.
   Id n_blocks = 0;
+  bool blocks_dirty = false;  // fracture changed connectivity: refresh_blocks relabels (O(n))
   long splits_elements = 0, splits_covers = 0;
   bool crack_reached_zone_boundary = false;
 

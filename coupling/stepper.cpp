@@ -547,6 +547,7 @@ StageReport Stepper::static_stage() {
 
 bool Stepper::find_contacts(double t) {
   if (!has_pnmm()) return false;
+  refresh_blocks(m_);
   const auto& z = m_.pnmm;
   const double thick = m_.scene->thickness;
   const double margin = 0.5 * z.particle_size;

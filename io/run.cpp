@@ -14,6 +14,7 @@
 #include "io/json.hpp"
 #include "io/model_frame.hpp"
 #include "io/vtk_series.hpp"
+#include "coupling/fracture.hpp"
 
 #ifndef NMMKIT_VERSION
 #define NMMKIT_VERSION "unknown"
@@ -287,6 +288,7 @@ RunSummary run(const RunOptions& options, const Logger& log) {
 
   const auto& s = stepper.solver_stats();
   if (!model.pnmm.empty()) {
+    coupling::refresh_blocks(model);
     const auto& z = model.pnmm;
     info(fmt::format("PNMM: {} particles, {} links, broken {} in tension and {} in shear; {} elements and {} covers "
                      "split; {} blocks{}",

@@ -14,6 +14,7 @@
 #include <memory>
 #include <string>
 
+#include "coupling/fracture.hpp"
 #include "coupling/model.hpp"
 #include "coupling/stepper.hpp"
 #include "io/deck.hpp"
@@ -83,6 +84,7 @@ TEST(PnmmBarTension, FirstFailureIsTheWeakestFacetsStrengthAndTheCrackCrossesThe
               fmt(r.first_break_stress / 1e6).c_str(), fmt(r.predicted / 1e6).c_str(),
               fmt(r.predicted / sigma_t).c_str());
   EXPECT_NEAR(r.first_break_stress / r.predicted, 1.0, 0.02);
+  coupling::refresh_blocks(*r.model);
   const auto& z = r.model->pnmm;
   // The crack: links that broke before a wave from the band (x >= 0.45 - hp) reaches a
   // support (0.4 m at c = 4760 m/s: 84 µs) all lie in the weak band (facet midpoint, one
