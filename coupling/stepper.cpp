@@ -986,6 +986,7 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
       if (held_ != Held::Effective) reprepare();
     }
     int open_close = 0;  // open-close iterations of the step (0 without joints)
+    bool final_pass = false;  // the re-solve of an accepted unsettled step
     for (;;) {
       residual(t1, R_);  // state n, loads at t_{n+1}
       w_.noalias() = a1 * d_v + a2 * d_a;
@@ -999,7 +1000,7 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
       solver_.solve_in_place(R_);  // R_ = Δd
       report.solve_s += seconds_since(tc);
       tc = Clock::now();
-      if (!has_interfaces()) break;
+      if (!has_interfaces() || final_pass) break;
       ++open_close;
       const int changed = update_interface_states(R_);
       if (changed == 0) break;
@@ -1017,9 +1018,12 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
                                    std::to_string(oc_limit) + " open-close iterations (" + std::to_string(changed) +
                                    " points still changing); the step is accepted with the last states. Further "
                                    "such steps are counted in summary.json (unsettled_contact_steps)");
+        // One more solve with the accepted states, so that the step's displacement is
+        // the one those states give (not the solve before their last update).
         refresh_interface_stiffness();
         setup_dynamic(stage, &report);
-        break;
+        final_pass = true;
+        continue;
       }
       if (open_close >= oc_limit)
         throw std::runtime_error("newmark stage (line " + std::to_string(stage.line) + "): step " +

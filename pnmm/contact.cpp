@@ -120,7 +120,9 @@ ContactTerms contact_terms(const nmm::CoverSpace& space, const ContactPoint& c, 
       sigma = l.kn * k.dn;
       const double c0 = l.bonded_until_failure ? 0.0 : l.cohesion;
       const double tmax = std::max(0.0, c0 - sigma * std::tan(l.friction_deg * kPi / 180));
-      const double trial = k.ds - state.shear_slip;
+      // The direction update_contact found at the trial displacement (see ContactState:
+      // at the step's start δs − s_p may have the opposite sign); else that of δs − s_p.
+      const double trial = state.slide_sign != 0 ? static_cast<double>(state.slide_sign) : k.ds - state.shear_slip;
       tau = trial > 0 ? tmax : trial < 0 ? -tmax : 0.0;
       out.stiffness.noalias() += (c.area * l.kn) * Rn.transpose() * Rn;
       out.load.noalias() += (c.area * l.kn * dn0) * Rn.transpose();
@@ -146,15 +148,22 @@ int update_contact(const nmm::CoverSpace& space, const ContactPoint& c, const nm
   // A contact has no bond to lose: committed_failed = false (a crack law has no tensile
   // strength or cohesion, so it makes no difference there).
   const nmm::PointUpdate u = nmm::update_point(l, committed.shear_slip, false, k.dn, k.ds);
-  const int changed = u.mode != trial.mode ? 1 : 0;
+  // Slide: τ = ks (δs − s_p) at the trial displacement, so its sign is that of δs − s_p
+  // there. A slide that reverses within one step (same mode, other sign) is a change too.
+  const double r = k.ds - u.shear_slip;
+  const int sign = u.mode == nmm::InterfaceState::Slide ? (r > 0 ? 1 : r < 0 ? -1 : 0) : 0;
+  const int changed = u.mode != trial.mode || sign != trial.slide_sign ? 1 : 0;
   trial.mode = u.mode;
   trial.shear_slip = u.shear_slip;
+  trial.slide_sign = sign;
   return changed;
 }
 
 ContactState new_contact_state(const nmm::CoverSpace& space, const ContactPoint& c, const Eigen::VectorXd& d,
                                const std::vector<WallLine>& walls, double t) {
-  return {nmm::InterfaceState::Open, kinematics(space, c, d, walls, t).ds};
+  ContactState s;
+  s.shear_slip = kinematics(space, c, d, walls, t).ds;
+  return s;
 }
 
 Vec2 force_on_model(const ContactTerms& terms, const ContactPoint& c) {

@@ -73,6 +73,14 @@ struct ContactPoint {
 struct ContactState {
   nmm::InterfaceState::Mode mode = nmm::InterfaceState::Open;
   double shear_slip = 0;  // s_p (m)
+  // Slide: the sign of τ that update_contact found at the trial displacement (+1 / −1;
+  // 0: not known, then contact_terms takes sign(δs − s_p) at the d it is given). The
+  // stepper evaluates the terms at the displacement of the step's start d_n with the
+  // trial states; after an open-close re-iteration s_p is the trial one, and there
+  // δs(d_n) − s_p = (δs_n − δs_trial) + τ/ks has the opposite sign of τ whenever the step
+  // slides farther than τ/ks (the usual case): the friction then pushed the slide along
+  // (tests/pnmm_contact: 2.3 times the closed-form slide, or unstable).
+  int slide_sign = 0;
 };
 
 /// Contact terms at the total displacement d (size n_dofs) and time t (for the wall's

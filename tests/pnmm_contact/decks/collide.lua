@@ -1,0 +1,18 @@
+-- Two equal PNMM blocks, 0.99 m x 0.5 m, 0.02 m apart (tests/pnmm_contact): one domain
+-- with a hole strip that cuts through its top and bottom edges, so the PNMM zone holds
+-- two blocks whose particles meet by disc contact. The test gives the left block a
+-- velocity; no fixities, no gravity. Strong material: no link ever breaks.
+local h = param.hp or 0.05
+model.new{ title = "head-on collision", plane = "strain" }
+geom.domain{ polygon = {{0, 0}, {2.0, 0}, {2.0, 0.5}, {0, 0.5}}, edges = {"bottom", "right", "top", "left"} }
+geom.hole{ polygon = {{0.99, -0.1}, {1.01, -0.1}, {1.01, 0.6}, {0.99, 0.6}}, name = "gap" }
+cover.mesh{ size = 0.2 }
+material.define("rock", { E = 1e9, nu = 0.25, rho = 2000, tensile = 1e12, cohesion = 1e12, friction = 40 })
+material.assign(range.all(), "rock")
+zone.method("pnmm", range.all(), { particle_size = h })
+history.add("vx_left", "velocity_x", {0.5, 0.25})
+history.add("vx_right", "velocity_x", {1.5, 0.25})
+history.add("ux_left_face", "displacement_x", {0.985, 0.25})
+history.add("ux_right_face", "displacement_x", {1.015, 0.25})
+history.add("Ek", "kinetic_energy")
+model.solve{ time = param.time or 0.02, dt = param.dt or 1e-4, scheme = "newmark" }
