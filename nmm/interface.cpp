@@ -140,7 +140,7 @@ InterfaceTangent interface_terms(const CoverSpace& space, const InterfacePiece& 
         // σn = kn δn, τ = sign(δs - s_p) τmax(σn):  K += w kn Rnᵀ Rn, g += w Rsᵀ τ.
         sigma = law.kn * dn;
         const double tmax = shear_strength(law, state.failed[g], sigma);
-        const double trial = ds - state.shear_slip[g];
+        const double trial = state.slide_sign[g] != 0 ? static_cast<double>(state.slide_sign[g]) : ds - state.shear_slip[g];
         tau = trial > 0 ? tmax : trial < 0 ? -tmax : 0.0;
         out.stiffness.noalias() += (w * law.kn) * Rn.transpose() * Rn;
         out.load.noalias() += (w * tau) * Rs.transpose();
@@ -184,10 +184,13 @@ int update_state(const CoverSpace& space, const InterfacePiece& piece, const Int
   for (int g = 0; g < 2; ++g) {
     const InterfaceJump j = interface_jump(space, piece, x[g], d);
     const PointUpdate u = update_point(law, committed.shear_slip[g], committed.failed[g], j.normal, j.shear);
-    if (u.mode != trial.mode[g]) ++changed;
+    const double r = j.shear - u.shear_slip;  // Slide: ks r = τ, so its sign is τ's
+    const std::int8_t sign = u.mode == InterfaceState::Slide ? (r > 0 ? 1 : r < 0 ? -1 : 0) : 0;
+    if (u.mode != trial.mode[g] || sign != trial.slide_sign[g]) ++changed;
     trial.mode[g] = u.mode;
     trial.shear_slip[g] = u.shear_slip;
     trial.failed[g] = u.failed;
+    trial.slide_sign[g] = sign;
   }
   return changed;
 }

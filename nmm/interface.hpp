@@ -150,6 +150,12 @@ struct InterfaceState {
   std::array<Mode, 2> mode{Stick, Stick};
   std::array<double, 2> shear_slip{0.0, 0.0};  // plastic slip s_p (m)
   std::array<bool, 2> failed{false, false};    // has opened or slid at least once
+  /// Slide: the direction of τ found by update_state at the trial displacement (+1/−1; 0
+  /// = not set, then the sign of δs − s_p at the displacement interface_terms is given).
+  /// The stepper evaluates forces at the start-of-step displacement with the trial
+  /// states, where δs − s_p of a point that slides farther than τ/ks in the step has the
+  /// opposite sign: friction would push the way it slides (found on particle contacts).
+  std::array<std::int8_t, 2> slide_sign{0, 0};
 };
 
 /// Element terms of one piece for the modes of `state` at the total displacement d.

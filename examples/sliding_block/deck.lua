@@ -1,0 +1,23 @@
+-- A PNMM block sliding down a rigid inclined wall (examples/sliding_block; the same
+-- deck is tests/pnmm_contact/decks/slide.lua, checked there to 2 %). The block lies
+-- axis-aligned on the wall y = 0 (normal {0, 1}); the slope is made by tilting gravity
+-- by theta, so "down the slope" is +x. Strong material: no link ever breaks.
+-- param.theta, param.phi (degrees): slope and wall friction angles.
+local theta = math.rad(param.theta or 30)
+local phi = param.phi or 20
+local g = 9.81
+local h = param.hp or 0.035
+model.new{ title = "sliding block", plane = "strain", gravity = {g * math.sin(theta), -g * math.cos(theta)} }
+geom.domain{ polygon = {{0, 0}, {0.5, 0}, {0.5, 0.25}, {0, 0.25}}, edges = {"bottom", "right", "top", "left"} }
+cover.mesh{ size = 0.125 }
+material.define("rock", { E = 1e9, nu = 0.25, rho = 2000, tensile = 1e12, cohesion = 1e12, friction = 40 })
+material.assign(range.all(), "rock")
+zone.method("pnmm", range.all(), { particle_size = h })
+contact.params{ kn = param.kn or 1e10 }  -- softer than the default 10 E / h, which chatters on a resting block
+wall.add{ name = "slope", point = {0.25, 0}, normal = {0, 1}, friction = phi }
+history.add("ux", "displacement_x", {0.25, 0.125})
+history.add("uy", "displacement_y", {0.25, 0.125})
+history.add("Fx", "wall_force_x", "slope")
+history.add("Fy", "wall_force_y", "slope")
+model.solve{ time = param.time or 1.0, dt = param.dt or 1e-3, scheme = "newmark",
+             gamma = param.gamma or 0.6, beta = param.beta or 0.3025 }
