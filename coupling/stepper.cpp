@@ -622,6 +622,27 @@ bool Stepper::find_contacts(double t) {
   return pattern;
 }
 
+void Stepper::add_wall_dashpot_loads(Eigen::VectorXd& R) const {
+  // The contact dashpot β_c K_contact acts on K v: for a wall contact that is the
+  // particle's velocity alone. Its force must use the velocity relative to the wall,
+  // β_c (K v + ∂g/∂t) with g the part of the contact force the wall's motion carries
+  // (linear in t: ∂g/∂t = f(d, t + 1) − f(d, t)), so the wall's velocity enters as a load.
+  // Without it a moving platen was damped like a support (a Brazilian disc's top wall
+  // reported v Δt K more force than the bottom one carried).
+  const auto& z = m_.pnmm;
+  dtot_ = m_.displacement + reset_offset_;
+  for (size_t i = 0; i < contacts_.size(); ++i) {
+    const auto& c = contacts_[i];
+    if (c.element_b >= 0 || c.wall < 0 || z.walls[c.wall].velocity.squaredNorm() == 0) continue;
+    const pnmm::ContactTerms now =
+        pnmm::contact_terms(*m_.space, c, contact_law_, contact_trial_[i], dtot_, z.walls, contact_time_);
+    const pnmm::ContactTerms later =
+        pnmm::contact_terms(*m_.space, c, contact_law_, contact_trial_[i], dtot_, z.walls, contact_time_ + 1);
+    const auto dofs = pnmm::contact_dofs(*m_.space, c);
+    for (int k = 0; k < 6; ++k) R[dofs[k]] -= contact_damping_ * (later.force[k] - now.force[k]);
+  }
+}
+
 void Stepper::record_wall_forces() {
   auto& z = m_.pnmm;
   std::fill(z.wall_force.begin(), z.wall_force.end(), Vec2(0, 0));
@@ -989,6 +1010,7 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
     bool final_pass = false;  // the re-solve of an accepted unsettled step
     for (;;) {
       residual(t1, R_);  // state n, loads at t_{n+1}
+      if (contact_damping_ > 0) add_wall_dashpot_loads(R_);
       w_.noalias() = a1 * d_v + a2 * d_a;
       mass_times_add(lumped, w_, R_, 1);
       if (damped) {

@@ -272,6 +272,9 @@ class Stepper {
   /// model time; returns true if the system was rebuilt.
   bool fracture_after_step(double dt);
   void record_wall_forces();
+  /// R −= β_c ∂f/∂t of the wall contacts: their dashpots act on the velocity relative to
+  /// the wall (Newmark with contact damping).
+  void add_wall_dashpot_loads(Eigen::VectorXd& R) const;
   void add_interface_stiffness(nmm::SparseAssembler& K);
   void add_interface_forces(Eigen::VectorXd& R) const;
   /// Re-assembles the interface part of kel_ / kfull_ for the trial modes and drops the
