@@ -160,15 +160,14 @@ FractureChange apply_fracture(Model& m, const std::vector<Id>& broken) {
     // nearest to them.
     auto owner = [&](Id parent, const Vec2& x) {
       const Id p = nearest_particle(m, parent, x);
-      Id best = parent, best_p = p;
+      Id best = parent;
       double best_d2 = p >= 0 ? (z.particles.centroid[p] - x).squaredNorm() : 1e300;
       for (Id c : children.at(parent)) {
         const Id q = nearest_particle(m, c, x);
         if (q < 0) continue;
         const double d2 = (z.particles.centroid[q] - x).squaredNorm();
-        if (d2 < best_d2) best = c, best_p = q, best_d2 = d2;
+        if (d2 < best_d2) best = c, best_d2 = d2;
       }
-      (void)best_p;
       return best;
     };
     auto move = [&](std::vector<BoundaryPiece>& pieces) {
@@ -206,16 +205,15 @@ FractureChange apply_fracture(Model& m, const std::vector<Id>& broken) {
       }
   std::sort(candidates.begin(), candidates.end());
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
-  std::map<Id, Id> piece_of_link;
-  for (Id i = m.n_joint_interfaces; i < static_cast<Id>(m.interfaces.size()); ++i) piece_of_link[m.interface_link[i]] = i;
+  if (z.link_interface.empty()) z.link_interface.assign(z.links.size(), -1);
   for (Id l : candidates) {
     const nmm::InterfacePiece piece = crack_piece(m, l);
-    const auto it = piece_of_link.find(l);
-    if (it != piece_of_link.end()) {
-      m.interfaces[it->second] = piece;  // its elements may have split
+    if (z.link_interface[l] >= 0) {
+      m.interfaces[z.link_interface[l]] = piece;  // its elements may have split
       continue;
     }
     if (space.covers(piece.element_a) == space.covers(piece.element_b)) continue;
+    z.link_interface[l] = static_cast<Id>(m.interfaces.size());
     m.interfaces.push_back(piece);
     m.interface_link.push_back(l);
     ++out.new_interfaces;

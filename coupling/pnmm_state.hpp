@@ -38,7 +38,9 @@ struct PnmmState {
   std::vector<Eigen::Vector3d> strain;     // element strain at the last update (total displacement)
   std::vector<Eigen::Vector3d> strain_rate;  // 1/s over the last step (0 in static stages)
 
-  // Per link: the strength of the link (mean of its particles').
+  // Per link: the strength of the link (mean of its particles'), and the index in
+  // Model::interfaces of its crack piece (-1 while it has none; empty until a crack).
+  std::vector<Id> link_interface;
   std::vector<pnmm::Strength> link_strength;
 
   // Counts and events.

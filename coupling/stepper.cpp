@@ -553,12 +553,13 @@ bool Stepper::find_contacts(double t) {
   const double margin = 0.5 * z.particle_size;
   dtot_ = m_.displacement + reset_offset_;
   // Old states by key: wall contacts by (particle, wall, point), pairs by particles.
-  std::map<std::tuple<Id, Id, double, double>, pnmm::ContactState> old;
-  for (size_t i = 0; i < contacts_.size(); ++i) {
-    const auto& c = contacts_[i];
-    old[{c.particle_a, c.element_b < 0 ? -1 - c.wall : c.particle_b, c.element_b < 0 ? c.xa.x() : 0.0,
-         c.element_b < 0 ? c.xa.y() : 0.0}] = contact_committed_[i];
-  }
+  using Key = std::tuple<Id, Id, double, double>;
+  auto key_of = [](const pnmm::ContactPoint& c) -> Key {
+    if (c.element_b < 0) return {c.particle_a, -1 - c.wall, c.xa.x(), c.xa.y()};
+    return {c.particle_a, c.particle_b, 0.0, 0.0};
+  };
+  std::map<Key, pnmm::ContactState> old;
+  for (size_t i = 0; i < contacts_.size(); ++i) old[key_of(contacts_[i])] = contact_committed_[i];
   std::vector<pnmm::ContactPoint> next;
   if (!z.walls.empty()) next = pnmm::wall_contacts(*m_.space, z.particles, z.links, z.walls, dtot_, t, margin, thick);
   bool pattern = false;
@@ -601,10 +602,11 @@ bool Stepper::find_contacts(double t) {
   next.insert(next.end(), pairs.begin(), pairs.end());
   contacts_ = std::move(next);
   contact_committed_.assign(contacts_.size(), pnmm::ContactState{});
+  bool same = contacts_.size() == old.size();  // the same points carry over their states
   for (size_t i = 0; i < contacts_.size(); ++i) {
     const auto& c = contacts_[i];
-    const auto it = old.find({c.particle_a, c.element_b < 0 ? -1 - c.wall : c.particle_b,
-                              c.element_b < 0 ? c.xa.x() : 0.0, c.element_b < 0 ? c.xa.y() : 0.0});
+    const auto it = old.find(key_of(c));
+    same = same && it != old.end();
     contact_committed_[i] = it != old.end() ? it->second
                                             : pnmm::new_contact_state(*m_.space, c, dtot_, z.walls, t);
   }
@@ -612,12 +614,6 @@ bool Stepper::find_contacts(double t) {
   // Wall contacts add to element dof sets, so only pairs change the pattern; but the
   // stiffness values change with the set of points (not when the same points and states
   // carry over, the usual case from one step to the next).
-  bool same = contacts_.size() == old.size();
-  for (size_t i = 0; same && i < contacts_.size(); ++i) {
-    const auto& c = contacts_[i];
-    same = old.count({c.particle_a, c.element_b < 0 ? -1 - c.wall : c.particle_b, c.element_b < 0 ? c.xa.x() : 0.0,
-                      c.element_b < 0 ? c.xa.y() : 0.0}) == 1;
-  }
   if (!pattern && assembled_ && !same) refresh_interface_stiffness();
   return pattern;
 }
@@ -633,7 +629,9 @@ void Stepper::add_wall_dashpot_loads(Eigen::VectorXd& R) const {
   dtot_ = m_.displacement + reset_offset_;
   for (size_t i = 0; i < contacts_.size(); ++i) {
     const auto& c = contacts_[i];
-    if (c.element_b >= 0 || c.wall < 0 || z.walls[c.wall].velocity.squaredNorm() == 0) continue;
+    if (c.element_b >= 0 || c.wall < 0 || z.walls[c.wall].velocity.squaredNorm() == 0 ||
+        contact_trial_[i].mode == nmm::InterfaceState::Open)  // an open contact carries nothing
+      continue;
     const pnmm::ContactTerms now =
         pnmm::contact_terms(*m_.space, c, contact_law_, contact_trial_[i], dtot_, z.walls, contact_time_);
     const pnmm::ContactTerms later =

@@ -69,3 +69,29 @@ def save(fig, figure):
     fig.tight_layout()
     fig.savefig(figure, dpi=110)
     print(f"wrote {figure}")
+
+
+def last_frame(out_dir, deck_name, part):
+    """The vtkPolyData of the last `part` ('particles' or 'cracks') frame of a run's
+    vtk/<deck_name>.pvd (PNMM examples; needs Debian's python3-vtk)."""
+    import xml.etree.ElementTree as ET
+
+    import vtk
+
+    pvd = os.path.join(out_dir, "vtk", f"{deck_name}.pvd")
+    files = [d.get("file") for d in ET.parse(pvd).getroot().iter("DataSet") if f"_{part}_" in d.get("file")]
+    r = vtk.vtkXMLPolyDataReader()
+    r.SetFileName(os.path.join(out_dir, "vtk", files[-1]))
+    r.Update()
+    return r.GetOutput()
+
+
+def cells(poly, n):
+    """The (cells, n) point indices of a polydata's polygons (n = 3) or lines (n = 2)."""
+    import numpy as np
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    arr = poly.GetPolys() if n == 3 else poly.GetLines()
+    if arr.GetNumberOfCells() == 0:
+        return np.zeros((0, n), dtype=int)
+    return vtk_to_numpy(arr.GetData()).reshape(-1, n + 1)[:, 1:]

@@ -13,16 +13,13 @@ broken facets as lines: red tension, blue shear) and the force history.
 import math
 import os
 import sys
-import xml.etree.ElementTree as ET
 
 import numpy as np
-import vtk
 from vtk.util.numpy_support import vtk_to_numpy
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 import plot_common  # noqa: E402
-from plot_common import plt  # noqa: E402
 from matplotlib.collections import LineCollection, PolyCollection  # noqa: E402
 
 # The deck's constants (examples/brazilian_disc/deck.lua): diameter, thickness, strength,
@@ -33,22 +30,6 @@ P_BD = math.pi * D * T * ST / 2
 # Wang et al. (2004), flattened Brazilian disc: st = k 2P/(pi D t) at the centre.
 K_FLAT = ((2 * math.cos(ALPHA) ** 3 + math.cos(ALPHA) + math.sin(ALPHA) / ALPHA) ** 2
           / (8 * (math.cos(ALPHA) + math.sin(ALPHA) / ALPHA)) * ALPHA / math.sin(ALPHA))
-
-
-def last_frame(out_dir, part):
-    pvd = os.path.join(out_dir, "vtk", "brazilian_disc.pvd")
-    files = [d.get("file") for d in ET.parse(pvd).getroot().iter("DataSet") if f"_{part}_" in d.get("file")]
-    r = vtk.vtkXMLPolyDataReader()
-    r.SetFileName(os.path.join(out_dir, "vtk", files[-1]))
-    r.Update()
-    return r.GetOutput()
-
-
-def cells(poly, n):
-    arr = poly.GetPolys() if n == 3 else poly.GetLines()
-    if arr.GetNumberOfCells() == 0:
-        return np.zeros((0, n), dtype=int)
-    return vtk_to_numpy(arr.GetData()).reshape(-1, n + 1)[:, 1:]
 
 
 def main():
@@ -69,11 +50,11 @@ def main():
               f"({fb[i] / P_BD:.3f} x), centre sxx {data['sxx_c'][i] / 1e6:.2f} MPa; "
               f"{int(data['broken'][-1])} broken at the end")
 
-    cr = last_frame(out_dir, "cracks")
+    cr = plot_common.last_frame(out_dir, "brazilian_disc", "cracks")
     seg, tb, mode = np.zeros((0, 2, 2)), np.zeros(0), np.zeros(0)
     if cr.GetNumberOfLines():
         cp = vtk_to_numpy(cr.GetPoints().GetData())[:, :2]
-        seg = cp[cells(cr, 2)]
+        seg = cp[plot_common.cells(cr, 2)]
         tb = vtk_to_numpy(cr.GetCellData().GetArray("time"))
         mode = vtk_to_numpy(cr.GetCellData().GetArray("mode"))
         mid = seg.mean(axis=1)
@@ -89,9 +70,9 @@ def main():
         print(f"links broken in the first 50 us of cracking: {first.sum()}, mean distance from the centre "
               f"{1e3 * r[first].mean():.1f} mm, y from {mid[first, 1].min():.4f} to {mid[first, 1].max():.4f} m")
 
-    pa = last_frame(out_dir, "particles")
+    pa = plot_common.last_frame(out_dir, "brazilian_disc", "particles")
     pts = vtk_to_numpy(pa.GetPoints().GetData())[:, :2]
-    tri = pts[cells(pa, 3)]
+    tri = pts[plot_common.cells(pa, 3)]
     damage = vtk_to_numpy(pa.GetCellData().GetArray("damage"))
 
     fig, (ax_d, ax_f) = plot_common.figure_pair()

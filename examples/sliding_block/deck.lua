@@ -1,5 +1,5 @@
--- A PNMM block sliding down a rigid inclined wall (examples/sliding_block; the same
--- deck is tests/pnmm_contact/decks/slide.lua, checked there to 2 %). The block lies
+-- A PNMM block sliding down a rigid inclined wall (tests/pnmm_contact checks this deck
+-- against the closed form to 2 %). The block lies
 -- axis-aligned on the wall y = 0 (normal {0, 1}); the slope is made by tilting gravity
 -- by theta, so "down the slope" is +x. Strong material: no link ever breaks.
 -- param.theta, param.phi (degrees): slope and wall friction angles.

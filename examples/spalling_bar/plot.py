@@ -13,10 +13,8 @@ bar (particles coloured by damage, broken facets as lines) and the histories.
 import math
 import os
 import sys
-import xml.etree.ElementTree as ET
 
 import numpy as np
-import vtk
 from vtk.util.numpy_support import vtk_to_numpy
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
@@ -32,24 +30,6 @@ C = math.sqrt(E / RHO)
 S0, TAU = 25e6, 0.5 / C
 
 
-def last_frame(out_dir, part):
-    """The vtkPolyData of the last `part` ('particles' or 'cracks') frame of the run."""
-    pvd = os.path.join(out_dir, "vtk", "spalling_bar.pvd")
-    files = [d.get("file") for d in ET.parse(pvd).getroot().iter("DataSet") if f"_{part}_" in d.get("file")]
-    r = vtk.vtkXMLPolyDataReader()
-    r.SetFileName(os.path.join(out_dir, "vtk", files[-1]))
-    r.Update()
-    return r.GetOutput()
-
-
-def cells(poly, n):
-    """The (cells, n) point indices of a polydata's polygons (n = 3) or lines (n = 2)."""
-    arr = poly.GetPolys() if n == 3 else poly.GetLines()
-    if arr.GetNumberOfCells() == 0:
-        return np.zeros((0, n), dtype=int)
-    return vtk_to_numpy(arr.GetData()).reshape(-1, n + 1)[:, 1:]
-
-
 def history(out_dir):
     data = np.genfromtxt(os.path.join(out_dir, "history.csv"), delimiter=",", names=True)
     return {k: data[k] for k in data.dtype.names}
@@ -59,7 +39,7 @@ def main():
     out_dir, figure = plot_common.args(__doc__)
     s0, tau = S0, TAU
     h = history(out_dir)
-    pa = last_frame(out_dir, "particles")
+    pa = plot_common.last_frame(out_dir, "spalling_bar", "particles")
     pts = vtk_to_numpy(pa.GetPoints().GetData())[:, :2]
     L = round(float(pts[:, 0].max()), 3)
     lam = C * tau
@@ -70,11 +50,11 @@ def main():
     print(f"predicted spall distance from the free end: delta = st lambda / (2 s0) = {pred:.4f} m"
           f" (with the incident peak at mid-bar, {s_in / 1e6:.2f} MPa: {pred_in:.4f} m)")
 
-    cr = last_frame(out_dir, "cracks")
+    cr = plot_common.last_frame(out_dir, "spalling_bar", "cracks")
     fig, (ax_b, ax_h) = plt.subplots(2, 1, figsize=(11, 7.2), gridspec_kw={"height_ratios": [1, 1.5]})
     if cr.GetNumberOfLines():
         cp = vtk_to_numpy(cr.GetPoints().GetData())[:, :2]
-        seg = cp[cells(cr, 2)]
+        seg = cp[plot_common.cells(cr, 2)]
         t = vtk_to_numpy(cr.GetCellData().GetArray("time"))
         dist = L - seg.mean(axis=1)[:, 0]
         first = t == t.min()
@@ -86,7 +66,7 @@ def main():
         seg, t = np.zeros((0, 2, 2)), np.zeros(0)
         print("no broken link")
 
-    tri = pts[cells(pa, 3)]
+    tri = pts[plot_common.cells(pa, 3)]
     damage = vtk_to_numpy(pa.GetCellData().GetArray("damage"))
     block = vtk_to_numpy(pa.GetCellData().GetArray("block_id"))
     area = 0.5 * np.abs((tri[:, 1, 0] - tri[:, 0, 0]) * (tri[:, 2, 1] - tri[:, 0, 1])

@@ -29,10 +29,10 @@ struct ModelRun {
   std::unique_ptr<coupling::Stepper> stepper;
 };
 
+/// `deck` relative to the source tree.
 ModelRun build(const std::string& deck, const Params& params) {
   ModelRun r;
-  r.scene = std::make_unique<coupling::Scene>(
-      io::load_deck(std::string(NMMKIT_SOURCE_DIR) + "/tests/pnmm_contact/decks/" + deck, params, {}));
+  r.scene = std::make_unique<coupling::Scene>(io::load_deck(std::string(NMMKIT_SOURCE_DIR) + "/" + deck, params, {}));
   r.model = coupling::build_model(*r.scene, {});
   r.stepper = std::make_unique<coupling::Stepper>(*r.model, Logger{});
   return r;
@@ -73,7 +73,7 @@ struct Slide {
 };
 
 Slide run_slide(double theta_deg, double phi_deg) {
-  ModelRun r = build("slide.lua", {{"theta", std::to_string(theta_deg)}, {"phi", std::to_string(phi_deg)}});
+  ModelRun r = build("examples/sliding_block/deck.lua", {{"theta", std::to_string(theta_deg)}, {"phi", std::to_string(phi_deg)}});
   const coupling::Model& m = *r.model;
   EXPECT_EQ(m.pnmm.n_blocks, 1);
   EXPECT_GT(m.pnmm.particles.size(), 200);
@@ -148,7 +148,7 @@ TEST(PnmmContact, BlockStaysOnAWallSteeperInFriction) {
 // with the default kn = 10 E / h stays below 1 % of the particle size h: the impact
 // stress ρ c v0 / 2 ≈ 8e5 Pa on springs of 10 E / h gives ~1e-5 h.
 TEST(PnmmContact, HeadOnCollisionConservesMomentumAndBarelyPenetrates) {
-  ModelRun r = build("collide.lua", {});
+  ModelRun r = build("tests/pnmm_contact/decks/collide.lua", {});
   coupling::Model& m = *r.model;
   auto& z = m.pnmm;
   ASSERT_EQ(z.n_blocks, 2);
