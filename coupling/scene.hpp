@@ -25,6 +25,7 @@ struct Material {
   double jhb_C = 0, ref_rate = 1.0;  // rate effect σ = σ₀(1 + C ln(ε̇/ε̇₀)), ε̇₀ in 1/s
   std::optional<double> weibull_m;
   int seed = 1;
+  bool facet_criterion = false;  // criterion = "facet": links checked on their own facet
   int line = 0;
 };
 

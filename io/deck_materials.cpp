@@ -20,7 +20,7 @@ int material_define(lua_State* L, Builder& b) {
                      m.name, it->second.line));
   TableArg t(L, 2, "argument 2",
              {"E", "nu", "rho", "tensile", "cohesion", "friction", "jhb_C", "ref_rate", "weibull_m",
-              "seed"});
+              "seed", "criterion"});
   m.E = t.number("E", "Young's modulus in Pa, e.g. E = 60e9");
   check_positive(m.E, "E", " (Young's modulus, Pa)");
   m.nu = t.number("nu", "Poisson's ratio, e.g. nu = 0.25");
@@ -45,6 +45,12 @@ int material_define(lua_State* L, Builder& b) {
   if (m.weibull_m) check_positive(*m.weibull_m, "weibull_m", " (Weibull shape)");
   if (t.has("seed") && !m.weibull_m) fail("seed applies only with weibull_m: remove it");
   m.seed = t.integer_or("seed", m.seed);
+  const std::string criterion = t.string_or("criterion", "principal");
+  if (criterion != "principal" && criterion != "facet")
+    fail(fmt::format("criterion = \"{}\" is not known: use \"principal\" (the link's principal stress, the "
+                     "default) or \"facet\" (the link's own facet)",
+                     criterion));
+  m.facet_criterion = criterion == "facet";
   m.line = b.line;
   b.scene.materials.emplace(m.name, std::move(m));
   return 0;

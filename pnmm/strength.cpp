@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace nmmkit::pnmm {
 
@@ -22,10 +23,48 @@ double utilisation(double stress, double limit) {
   return stress > 0 ? std::numeric_limits<double>::infinity() : 0.0;
 }
 
+/// Tension first: ratio ≥ 1 is stress ≥ limit for a positive limit and stress > 0 for a
+/// zero one.
+LinkCheck decide(double ratio_t, double ratio_s, LinkCheck c) {
+  c.ratio = std::max(ratio_t, ratio_s);
+  if (ratio_t >= 1) {
+    c.mode = LinkState::Tension;
+  } else if (ratio_s >= 1) {
+    c.mode = LinkState::Shear;
+  }
+  return c;
+}
+
+/// Centre and radius of the Mohr circle of a Voigt tensor whose third entry is
+/// `shear_scale` times the tensor's off-diagonal component.
+std::pair<double, double> mohr_circle(const Eigen::Vector3d& v, double shear_scale) {
+  const double centre = (v[0] + v[1]) / 2;
+  return {centre, std::hypot((v[0] - v[1]) / 2, v[2] / shear_scale)};
+}
+
+LinkCheck check_principal(const Eigen::Vector3d& sigma, const Eigen::Vector3d& strain_rate, const Strength& s) {
+  const auto [centre, radius] = mohr_circle(sigma, 1.0);
+  // σ1 acts on the plane with normal n1 at angle θ1 = ½ atan2(2σxy, σxx − σyy).
+  const double theta = 0.5 * std::atan2(2 * sigma[2], sigma[0] - sigma[1]);
+  const double c1 = std::cos(theta), s1 = std::sin(theta);
+  const double rate_n = strain_rate[0] * c1 * c1 + strain_rate[1] * s1 * s1 + strain_rate[2] * c1 * s1;
+  const double rate_s = mohr_circle(strain_rate, 2.0).second;  // γ̇/2 is the tensor component
+
+  LinkCheck c;
+  c.sigma_n = centre + radius;
+  c.tau = radius;
+  const double cos_phi = 1 / std::sqrt(1 + s.tan_friction * s.tan_friction), sin_phi = s.tan_friction * cos_phi;
+  const double limit_t = s.tensile * rate_factor(rate_n, s.jhb_C, s.ref_rate);
+  const double limit_s =
+      std::max(0.0, s.cohesion * rate_factor(rate_s, s.jhb_C, s.ref_rate) * cos_phi - centre * sin_phi);
+  return decide(utilisation(c.sigma_n, limit_t), utilisation(c.tau, limit_s), c);
+}
+
 }  // namespace
 
 LinkCheck check_link(const Eigen::Vector3d& sigma, const Eigen::Vector3d& strain_rate, const Vec2& n,
                      const Strength& s) {
+  if (s.criterion == Criterion::Principal) return check_principal(sigma, strain_rate, s);
   const Vec2 t_dir(-n.y(), n.x());
   // Traction t = σ n with σ = [[sxx, sxy], [sxy, syy]] (Pa).
   const Vec2 t(sigma[0] * n.x() + sigma[2] * n.y(), sigma[2] * n.x() + sigma[1] * n.y());
@@ -39,15 +78,7 @@ LinkCheck check_link(const Eigen::Vector3d& sigma, const Eigen::Vector3d& strain
   c.tau = std::abs(t_dir.dot(t));
   const double limit_t = s.tensile * rate_factor(rate_n, s.jhb_C, s.ref_rate);
   const double limit_s = std::max(0.0, s.cohesion * rate_factor(rate_s, s.jhb_C, s.ref_rate) - c.sigma_n * s.tan_friction);
-  const double ratio_t = utilisation(c.sigma_n, limit_t), ratio_s = utilisation(c.tau, limit_s);
-  c.ratio = std::max(ratio_t, ratio_s);
-  // Tension first; ratio ≥ 1 is σ ≥ limit for a positive limit and σ > 0 for a zero one.
-  if (ratio_t >= 1) {
-    c.mode = LinkState::Tension;
-  } else if (ratio_s >= 1) {
-    c.mode = LinkState::Shear;
-  }
-  return c;
+  return decide(utilisation(c.sigma_n, limit_t), utilisation(c.tau, limit_s), c);
 }
 
 }  // namespace nmmkit::pnmm

@@ -2,12 +2,27 @@
 // Link strength in the Johnson-Holmquist-Beissel (JHB) rate form (DESIGN.md "PNMM"):
 //   σ_c = σ₀ (1 + C ln(ε̇/ε̇₀))   for ε̇ > ε̇₀,   σ₀ below (no increase, no decrease).
 // A link carries the mean stress of its two particles, σ = (σ_a + σ_b)/2 (Pa, Voigt
-// xx, yy, xy, tension positive). On its facet with unit normal n and tangent s = (-n_y, n_x)
-// the traction t = σ n gives the normal stress σn = n·t and the shear stress τ = |s·t|.
+// xx, yy, xy, tension positive). The strength is checked on a plane with unit normal n
+// and tangent s = (-n_y, n_x), where the traction t = σ n gives the normal stress
+// σn = n·t and the shear stress τ = |s·t|:
 //   tension fails when  σn ≥ σt · f(ε̇n)
 //   shear fails when    τ  ≥ max(0, c · f(ε̇s) − σn tan φ)     (σn < 0 in compression)
-// with f the rate factor above, ε̇n the facet normal strain rate n·ε̇·n (1/s) and ε̇s the
-// facet shear strain rate |s·ε̇·n| (tensor component, 1/s). Tension is checked first.
+// with f the rate factor above, ε̇n the normal strain rate n·ε̇·n (1/s) and ε̇s the shear
+// strain rate |s·ε̇·n| (tensor component, 1/s). Tension is checked first.
+//
+// Which plane (Criterion):
+//  - Principal (default): the most loaded plane of the link's stress. Tension: σn = σ1 on
+//    the σ1 plane, rate ε̇n = n1·ε̇·n1. Shear: the Mohr-Coulomb critical plane, which fails
+//    when R ≥ max(0, c f(ε̇s) cos φ − s sin φ) with s = (σ1 + σ3)/2, R = (σ1 − σ3)/2
+//    (the distance from the Mohr circle's centre to the line τ = c − σn tan φ) and ε̇s the
+//    largest shear strain rate (the strain-rate circle's radius). The link's facet is
+//    still where the crack opens. Why the default: with order-0 covers the stress is
+//    constant in an element, so an element splits only when a whole path of facets across
+//    it has broken; facets of a triangle mesh zig-zag (about ±30° on CGAL's meshes), so a
+//    facet-plane criterion makes a bar under σ break at σt / cos²30° ≈ 1.3 σt and a
+//    Brazilian disc peak about 1.2× too high. The principal plane gives σt on any mesh.
+//  - Facet: the link's own facet (the literal lattice rule: the strength then depends on
+//    the facet directions the mesh happens to have; tests/pnmm_fracture measures it).
 #include <cstdint>
 
 #include <Eigen/Core>
@@ -19,9 +34,12 @@ namespace nmmkit::pnmm {
 
 /// Strength of a link (or particle): σt, c in Pa, tan φ, the JHB C (dimensionless) and
 /// the reference strain rate ε̇₀ (1/s, > 0).
+enum class Criterion : std::uint8_t { Principal, Facet };
+
 struct Strength {
   double tensile = 0, cohesion = 0, tan_friction = 0;
   double jhb_C = 0, ref_rate = 1;
+  Criterion criterion = Criterion::Principal;
 };
 
 /// 1 + C ln(rate / ref_rate) for rate > ref_rate, else 1. Throws std::invalid_argument
@@ -30,12 +48,13 @@ double rate_factor(double rate, double jhb_C, double ref_rate);
 
 struct LinkCheck {
   LinkState mode = LinkState::Intact;  // Tension or Shear when it fails
-  double sigma_n = 0, tau = 0;          // facet normal and shear stress (Pa)
-  double ratio = 0;                     // max(σn / tensile limit, τ / shear limit): ≥ 1 fails
+  // Facet: the facet's normal and shear stress (Pa). Principal: σ1 and the Mohr radius R.
+  double sigma_n = 0, tau = 0;
+  double ratio = 0;  // max(tension / its limit, shear / its limit): ≥ 1 fails
 };
 
 /// Checks one link: stress σ (Pa, Voigt), strain rate ε̇ (1/s, Voigt xx, yy and the
-/// engineering γ̇xy), unit facet normal n.
+/// engineering γ̇xy), unit facet normal n (used by Criterion::Facet only).
 LinkCheck check_link(const Eigen::Vector3d& sigma, const Eigen::Vector3d& strain_rate, const Vec2& n,
                      const Strength& s);
 

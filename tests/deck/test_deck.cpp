@@ -213,6 +213,7 @@ TEST_F(Deck, MaterialsAndZones) {
   EXPECT_DOUBLE_EQ(m.ref_rate, 2);
   EXPECT_DOUBLE_EQ(*m.weibull_m, 6);
   EXPECT_EQ(m.seed, 7);
+  EXPECT_FALSE(m.facet_criterion);  // "principal" unless criterion = "facet"
   EXPECT_EQ(m.line, 6);
   EXPECT_FALSE(s.materials.at("rock").tensile.has_value());
   ASSERT_EQ(s.material_assigns.size(), 2u);

@@ -26,6 +26,7 @@ const BadDeck kBadDecks[] = {
     {"undefined_material", 5, "material 'granit' is not defined; did you mean 'granite'?"},
     {"nu_half", 4, "nu = 0.5 is not allowed: an isotropic solid needs -1 < nu < 0.5"},
     {"negative_E", 4, "material.define: E must be > 0"},
+    {"unknown_criterion", 4, "criterion = \"mohr\" is not known: use \"principal\""},
     {"second_domain", 3, "geom.domain: already called at line 2"},
     {"second_model", 3, "model.new: already called at line 2"},
     {"unknown_boundary", 6, "boundary 'bottm' is not defined; did you mean 'bottom'?"},

@@ -224,7 +224,7 @@ TEST(Strength, RateFactorIncreasesOnlyAboveTheReferenceRate) {
 
 TEST(Strength, FacetStressesMatchTheClosedForms) {
   const Eigen::Vector3d sigma(-3e6, 5e6, 2e6);
-  const Strength s{1e12, 1e12, 0.5, 0.0, 1.0};  // nothing fails
+  const Strength s{1e12, 1e12, 0.5, 0.0, 1.0, Criterion::Facet};  // nothing fails
   for (double theta = -3.0; theta < 3.2; theta += 0.37) {
     const double c = std::cos(theta), sn = std::sin(theta);
     const LinkCheck r = check_link(sigma, Eigen::Vector3d::Zero(), Vec2(c, sn), s);
@@ -241,8 +241,8 @@ TEST(Strength, FacetStressesMatchTheClosedForms) {
   EXPECT_NEAR(u.tau, 4e6 * std::sin(t) * std::cos(t), 1e-6);
 }
 
-TEST(Strength, ModeSelection) {
-  const Strength s{2e6, 5e6, 0.6, 0.0, 1.0};
+TEST(Strength, FacetModeSelection) {
+  const Strength s{2e6, 5e6, 0.6, 0.0, 1.0, Criterion::Facet};
   const Vec2 nx(1, 0);
   const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
   // Tension at and above σt; ratio σn/σt.
@@ -266,14 +266,14 @@ TEST(Strength, ModeSelection) {
   EXPECT_EQ(check_link({1e6, 0, 4.41e6}, zero, nx, s).mode, LinkState::Shear);
   EXPECT_EQ(check_link({2e6, 0, 9e6}, zero, nx, s).mode, LinkState::Tension);
   // The shear limit never goes below 0: σn = 10 MPa would give 5 − 6 < 0.
-  const Strength weak{20e6, 5e6, 0.6, 0.0, 1.0};
+  const Strength weak{20e6, 5e6, 0.6, 0.0, 1.0, Criterion::Facet};
   r = check_link({10e6, 0, 0}, zero, nx, weak);
   EXPECT_EQ(r.mode, LinkState::Intact);  // τ = 0 does not reach a zero limit
   EXPECT_EQ(check_link({10e6, 0, 1.0}, zero, nx, weak).mode, LinkState::Shear);
 }
 
 TEST(Strength, ZeroStrengthFailsOnlyUnderLoad) {
-  const Strength none{0, 0, 0, 0, 1};
+  const Strength none{0, 0, 0, 0, 1, Criterion::Facet};
   const Vec2 n(0, 1);
   const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
   LinkCheck r = check_link(zero, zero, n, none);
@@ -287,7 +287,7 @@ TEST(Strength, ZeroStrengthFailsOnlyUnderLoad) {
 }
 
 TEST(Strength, RateRaisesStrengthFromTheFacetStrainRates) {
-  const Strength s{2e6, 5e6, 0.0, 0.2, 1.0};
+  const Strength s{2e6, 5e6, 0.0, 0.2, 1.0, Criterion::Facet};
   const double c = std::cos(0.4), sn = std::sin(0.4);
   const Vec2 n(c, sn);
   // A strain rate that is pure normal stretch of the facet: ε̇ = r n nᵀ (Voigt γ̇ = 2 r c s).
@@ -318,6 +318,90 @@ TEST(Strength, RateRaisesStrengthFromTheFacetStrainRates) {
   const LinkCheck dyn = check_link(sigma_s, shear_rate, n, s);
   EXPECT_EQ(dyn.mode, LinkState::Intact);
   EXPECT_NEAR(dyn.ratio, 6e6 / (5e6 * (1 + 0.2 * std::log(g / 2))), 1e-12);
+}
+
+// The principal criterion is the facet criterion on the worst plane: for tension σ1 is
+// the largest normal stress over all planes, and the Mohr-Coulomb circle test
+// R ≥ c cos φ − s sin φ is the facet shear test on the critical plane. Checked against a
+// brute-force scan of 20,000 planes: σ1 to 1e-9 (the scan's angular step 1.6e-4 rad gives
+// a relative error ≤ (Δθ)² ~ 3e-8 near the peak; 1e-7 covers it), failure states to the
+// same precision.
+TEST(Strength, PrincipalIsTheFacetCheckOnTheWorstPlane) {
+  const double c = 5e6, tan_phi = std::tan(35 * M_PI / 180);
+  const Strength facet{1e30, c, tan_phi, 0.0, 1.0, Criterion::Facet};
+  const Strength principal{1e30, c, tan_phi, 0.0, 1.0, Criterion::Principal};
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d states[] = {{-3e6, 5e6, 2e6}, {1e6, -12e6, -4e6}, {-20e6, -2e6, 7e6}, {2e6, 2e6, 0.5e6}};
+  for (const Eigen::Vector3d& sigma : states) {
+    double max_sn = -1e300, max_shear_ratio = 0;
+    for (int k = 0; k < 20000; ++k) {
+      const double th = M_PI * k / 20000;
+      const LinkCheck f = check_link(sigma, zero, Vec2(std::cos(th), std::sin(th)), facet);
+      max_sn = std::max(max_sn, f.sigma_n);
+      max_shear_ratio = std::max(max_shear_ratio, f.tau / (c - f.sigma_n * tan_phi));
+    }
+    const LinkCheck p = check_link(sigma, zero, Vec2(1, 0), principal);
+    EXPECT_NEAR(p.sigma_n, max_sn, 1e-7 * sigma.norm()) << sigma.transpose();
+    // Scale the stress deviator to the principal failure state (ratio 1) and check that
+    // the worst plane reaches the facet shear limit there and no plane goes beyond it.
+    const double s_mid = (sigma[0] + sigma[1]) / 2;
+    const Eigen::Vector3d dev(sigma[0] - s_mid, sigma[1] - s_mid, sigma[2]);
+    const double radius = std::hypot(dev[0], dev[2]);
+    const double cos_phi = std::cos(35 * M_PI / 180), sin_phi = std::sin(35 * M_PI / 180);
+    const double target = c * cos_phi - s_mid * sin_phi;
+    if (target <= 0) continue;
+    const Eigen::Vector3d at_limit = Eigen::Vector3d(s_mid, s_mid, 0) + dev * (target / radius);
+    const LinkCheck pl = check_link(at_limit, zero, Vec2(1, 0), principal);
+    EXPECT_NEAR(pl.ratio, 1.0, 1e-12);
+    double worst = 0;
+    for (int k = 0; k < 20000; ++k) {
+      const double th = M_PI * k / 20000;
+      const LinkCheck f = check_link(at_limit, zero, Vec2(std::cos(th), std::sin(th)), facet);
+      worst = std::max(worst, f.tau / (c - f.sigma_n * tan_phi));
+    }
+    EXPECT_NEAR(worst, 1.0, 1e-7) << sigma.transpose();
+    (void)max_shear_ratio;
+  }
+}
+
+TEST(Strength, PrincipalTensionDoesNotDependOnTheFacet) {
+  const Strength s{2e6, 50e6, 0.6, 0.0, 1.0};  // Criterion::Principal is the default
+  EXPECT_EQ(s.criterion, Criterion::Principal);
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  for (double load_angle : {0.0, 0.3, 1.1, 2.0}) {
+    // Uniaxial σ along direction (cos a, sin a).
+    const double ca = std::cos(load_angle), sa = std::sin(load_angle);
+    const Eigen::Vector3d at(ca * ca, sa * sa, ca * sa);
+    for (double facet_angle : {0.0, 0.5, 1.3}) {
+      const Vec2 n(std::cos(facet_angle), std::sin(facet_angle));
+      EXPECT_EQ(check_link(2e6 * at, zero, n, s).mode, LinkState::Tension);
+      const LinkCheck below = check_link(1.99e6 * at, zero, n, s);
+      EXPECT_EQ(below.mode, LinkState::Intact);
+      EXPECT_NEAR(below.ratio, 0.995, 1e-12);
+    }
+  }
+}
+
+TEST(Strength, PrincipalRatesAreThoseOfThePrincipalPlane) {
+  const Strength s{2e6, 5e6, 0.0, 0.2, 1.0};
+  const double a = 0.7, ca = std::cos(a), sa = std::sin(a);
+  // σ1 = 3 MPa along a; a strain rate stretching along a at r and across it at -r/4.
+  const Eigen::Matrix2d n1n1 = (Eigen::Matrix2d() << ca * ca, ca * sa, ca * sa, sa * sa).finished();
+  const Eigen::Matrix2d n2n2 = Eigen::Matrix2d::Identity() - n1n1;
+  const double r = 50;
+  const Eigen::Matrix2d e = r * n1n1 - r / 4 * n2n2;
+  const Eigen::Vector3d rate(e(0, 0), e(1, 1), 2 * e(0, 1));
+  const Eigen::Matrix2d sig = 3e6 * n1n1 - 1e6 * n2n2;
+  const Eigen::Vector3d sigma(sig(0, 0), sig(1, 1), sig(0, 1));
+  const LinkCheck t = check_link(sigma, rate, Vec2(0, 1), s);
+  EXPECT_NEAR(t.sigma_n, 3e6, 1e-6);
+  EXPECT_NEAR(t.ratio, std::max(3e6 / (2e6 * (1 + 0.2 * std::log(r))),
+                                2e6 / (5e6 * (1 + 0.2 * std::log(r * 1.25 / 2)))), 1e-12);
+  // Pure shear τ = 6 MPa at rate γ̇: the largest tensor shear rate is γ̇/2.
+  const double g = 400;
+  const LinkCheck sh = check_link({0, 0, 6e6}, {0, 0, g}, Vec2(1, 0), Strength{20e6, 5e6, 0.0, 0.2, 1.0});
+  EXPECT_NEAR(sh.tau, 6e6, 1e-6);
+  EXPECT_NEAR(sh.ratio, 6e6 / (5e6 * (1 + 0.2 * std::log(g / 2))), 1e-12);
 }
 
 // ---------------------------------------------------------------- weibull

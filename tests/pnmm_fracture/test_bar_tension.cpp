@@ -1,11 +1,17 @@
-// Tension of a PNMM bar (issue 4). Under a uniform uniaxial stress σ every link carries
-// σn = σ n_x² and τ = σ |n_x n_y| on its facet (normal n), so the first link fails when
-//   σ = σ* = min over links of min( σt f / n_x²,  c f / (|n_x n_y| + n_x² tan φ) ),
-// f the JHB rate factor: the closed form the run is checked against. σ* is above σt by
-// the lattice factor 1 / n_x² of the best-aligned facet in the weak band: facets are
-// particle-mesh edges, and the CGAL mesh of this bar has none normal to the load (the
-// test prints the factor; here about 1.19). Link strength and rate law are what is
-// verified; the macroscopic strength of a lattice of facets is not σt itself.
+// Tension of a PNMM bar (issue 4): a 1 m × 0.2 m bar, ν = 0, pulled at a constant rate,
+// with a band 0.45 < x < 0.55 of tensile strength σt = 10 MPa in a 14 MPa bar.
+//
+// Default (principal) criterion: a link fails when its principal stress σ1 = σ reaches
+// σt f, f = 1 + C ln(ε̇/ε̇₀), whatever its facet's direction, so the bar must break at σt
+// and the band's links must be the crack.
+//
+// Facet criterion (criterion = "facet"): every link carries σn = σ n_x² and
+// τ = σ |n_x n_y| on its facet (normal n), so the first link fails when
+//   σ = σ* = min over links of min( σt f / n_x²,  c f / (|n_x n_y| + n_x² tan φ) ):
+// the closed form that run is checked against. σ* is above σt by the lattice factor
+// 1 / n_x² of the best-aligned facet in the band: the CGAL mesh of this bar has no facet
+// normal to the load (the test prints the factor, about 1.39), which is why the principal
+// criterion is the default.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -29,7 +35,9 @@ struct BarRun {
   std::unique_ptr<coupling::Model> model;
   std::unique_ptr<coupling::Stepper> stepper;
   double first_break_stress = 0, first_break_time = -1;
-  double predicted = 0;  // σ* with f = 1
+  double peak_stress = 0;     // the largest σxx at the probe (Pa)
+  double separated_time = -1;  // the first step with two blocks
+  double predicted = 0;        // facet criterion: σ* with f = 1
 };
 
 std::string fmt(double v) {
@@ -59,6 +67,11 @@ BarRun run_bar(const Params& params, bool stop_at_failure = false) {
   const auto& probes = r.model->probes;
   try {
     r.stepper->dynamic_stage(r.scene->stages.at(0), [&](const coupling::StepInfo& info) {
+      r.peak_stress = std::max(r.peak_stress, r.stepper->probe(probes[0]));
+      if (r.separated_time < 0 && r.model->pnmm.splits_covers > 0) {
+        coupling::refresh_blocks(*r.model);
+        if (r.model->pnmm.n_blocks >= 2) r.separated_time = info.time;
+      }
       if (r.first_break_time >= 0) return;
       if (r.stepper->probe(probes[1]) > 0) {
         r.first_break_time = info.time;
@@ -71,26 +84,15 @@ BarRun run_bar(const Params& params, bool stop_at_failure = false) {
   return r;
 }
 
-// Quasi-static: ε̇ = 0.01/s, the failure time 0.02 s is 100 wave transits (L/c = 2e-4 s);
-// dt = 2e-5 s. The stress at the step the first link fails is σ* plus at most one load
-// step (E ε̇ dt = 12 kPa, 0.1 %) and the Newmark overshoot of a ramp start (ρ c v / σ*,
-// 0.1 %): 2 % is ample and still excludes any other facet orientation or strength
-// (measured: 13.908 MPa vs σ* = 13.906 MPa).
-TEST(PnmmBarTension, FirstFailureIsTheWeakestFacetsStrengthAndTheCrackCrossesTheBand) {
-  BarRun r = run_bar({});
-  ASSERT_GT(r.first_break_time, 0) << "no link broke";
-  const double sigma_t = 10e6;
-  std::printf("first failure at sigma = %s MPa, predicted %s MPa (lattice factor %s of sigma_t)\n",
-              fmt(r.first_break_stress / 1e6).c_str(), fmt(r.predicted / 1e6).c_str(),
-              fmt(r.predicted / sigma_t).c_str());
-  EXPECT_NEAR(r.first_break_stress / r.predicted, 1.0, 0.02);
+/// The crack: links that broke before a wave from the band (x >= 0.45 - hp) reaches a
+/// support (0.4 m at c = 4760 m/s: 84 µs) all lie in the weak band (facet midpoint, one
+/// particle of slack), all in tension, and they cross the bar (at least one per particle
+/// row of its 0.2 m height); the bar separates. Later, the released elastic waves ring at
+/// the penalty supports and break links there too (counted, not checked: a dynamic
+/// effect, not the crack).
+void expect_crack_across_the_band(BarRun& r) {
   coupling::refresh_blocks(*r.model);
   const auto& z = r.model->pnmm;
-  // The crack: links that broke before a wave from the band (x >= 0.45 - hp) reaches a
-  // support (0.4 m at c = 4760 m/s: 84 µs) all lie in the weak band (facet midpoint, one
-  // particle of slack), and they cross the bar (at least one per particle row of its
-  // 0.2 m height). Later, the released elastic waves ring at the penalty supports and
-  // break links there too (counted, not checked: a dynamic effect, not the crack).
   const double hp = 0.05, c = std::sqrt(60e9 / 2650);
   const double window = r.first_break_time + 0.4 / c;
   long crack = 0, later = 0;
@@ -113,12 +115,51 @@ TEST(PnmmBarTension, FirstFailureIsTheWeakestFacetsStrengthAndTheCrackCrossesThe
   EXPECT_FALSE(z.crack_reached_zone_boundary);  // the whole bar is PNMM
 }
 
+// Quasi-static: ε̇ = 0.01/s, failure at 0.017-0.023 s is 85-115 wave transits
+// (L/c = 2e-4 s); dt = 2e-5 s. The stress at the step a link fails is its limit plus at
+// most one load step (E ε̇ dt = 12 kPa, 0.1 %) and the Newmark overshoot of a ramp start
+// (ρ c v / σ, 0.1 %): 2 % is ample and still excludes any other facet orientation or
+// strength.
+//
+// Principal criterion: the first failure, the peak stress and the stress when the bar
+// separates are all σt (measured: 10.01 MPa); the facets that break are the band's, so
+// the crack is normal to the load.
+TEST(PnmmBarTension, BreaksAtTheTensileStrengthWithTheCrackAcrossTheBand) {
+  BarRun r = run_bar({});
+  ASSERT_GT(r.first_break_time, 0) << "no link broke";
+  ASSERT_GT(r.separated_time, 0) << "the bar did not separate";
+  const double sigma_t = 10e6;
+  std::printf("first failure at %s MPa, peak %s MPa, separated at t = %s s (first failure at %s s)\n",
+              fmt(r.first_break_stress / 1e6).c_str(), fmt(r.peak_stress / 1e6).c_str(),
+              fmt(r.separated_time).c_str(), fmt(r.first_break_time).c_str());
+  EXPECT_NEAR(r.first_break_stress / sigma_t, 1.0, 0.02);
+  EXPECT_NEAR(r.peak_stress / sigma_t, 1.0, 0.02);
+  // It separates within a few steps of the first failure (a quasi-static cascade at one
+  // load), not after the load has risen: 0.02 σt of load is 17 steps.
+  EXPECT_LT(r.separated_time - r.first_break_time, 17 * 2e-5);
+  expect_crack_across_the_band(r);
+}
+
+// Facet criterion: the first failure is the closed form σ* (measured 13.908 MPa vs
+// σ* = 13.906 MPa, 1.39 σt on this mesh).
+TEST(PnmmBarTension, FacetCriterionFailsAtTheWeakestFacetsStrengthAndTheCrackCrossesTheBand) {
+  BarRun r = run_bar({{"criterion", "facet"}});
+  ASSERT_GT(r.first_break_time, 0) << "no link broke";
+  const double sigma_t = 10e6;
+  std::printf("first failure at sigma = %s MPa, predicted %s MPa (lattice factor %s of sigma_t)\n",
+              fmt(r.first_break_stress / 1e6).c_str(), fmt(r.predicted / 1e6).c_str(),
+              fmt(r.predicted / sigma_t).c_str());
+  EXPECT_NEAR(r.first_break_stress / r.predicted, 1.0, 0.02);
+  expect_crack_across_the_band(r);
+}
+
 // Rate effect: strain rates 10, 100 and 1000 times ε̇₀ = 1e-5 /s raise every link's
 // strength by f = 1 + C ln(ε̇/ε̇₀) (C = 0.05: 1.115, 1.230, 1.345); the first failure stress
 // relative to a rate below ε̇₀ (f = 1) must follow f within 5 %. Each run takes 400 steps
-// to failure, quasi-static (Δt at or above the wave transit). The law uses the facet's
-// normal strain rate n·ε̇·n = n_x² ε̇ (0.72 ε̇ on this lattice's best facet), so the
-// measured ratios sit C ln(0.72) = 1.6 % below f: measured -1.3 % at all three rates.
+// to failure, quasi-static (Δt at or above the wave transit). The principal criterion
+// uses the strain rate along σ1, here ε̇ itself (ν = 0): measured -0.19 %, -0.19 %,
+// 0.00 % at 10, 100, 1000 ε̇₀ (one load step is 0.25 %). (The facet criterion uses
+// n·ε̇·n = n_x² ε̇, 0.72 ε̇ on this mesh's best facet: C ln 0.72 = -1.6 % below f.)
 //
 // Both tests run Newmark with numerical damping (γ = 0.6, β = 0.3025, deck default):
 // with average acceleration the stiff penalty supports ring undamped after any jolt
@@ -127,7 +168,7 @@ TEST(PnmmBarTension, FirstFailureIsTheWeakestFacetsStrengthAndTheCrackCrossesThe
 TEST(PnmmBarTension, StrengthFollowsTheJhbRateLaw) {
   const double C = 0.05, ref = 1e-5, E = 60e9;
   auto at_rate = [&](double rate, double factor) {
-    const double t_fail = 1.4e6 * 1.25 * 10 * factor / (E * rate);  // past σ* ≈ 1.2 σt
+    const double t_fail = 1.25 * 10e6 * factor / (E * rate);  // past σt f
     Params p{{"rate", fmt(rate)}, {"C", fmt(C)}, {"ref", fmt(ref)}, {"T", fmt(t_fail)},
              {"dt", fmt(t_fail / 400)}};
     BarRun r = run_bar(p, true);

@@ -1,13 +1,14 @@
 -- A PNMM bar (1 m x 0.2 m, plane stress, nu = 0 so the stress is uniaxial and uniform)
 -- pulled at a constant strain rate, with a weaker band across its middle where it must
--- break. Parameters: rate (1/s), T, dt (s), hp (particle size, m), C and ref (JHB).
+-- break. Parameters: rate (1/s), T, dt (s), hp (particle size, m), C and ref (JHB),
+-- criterion ("principal", the default, or "facet").
 local L, H = 1.0, 0.2
 local rate = param.rate or 0.01
 model.new{ title = "PNMM bar in tension", plane = "stress" }
 geom.domain{ polygon = {{0,0},{L,0},{L,H},{0,H}}, edges = {"bottom","right","top","left"} }
 cover.mesh{ size = 0.05 }
 local rock = { E = 60e9, nu = 0, rho = 2650, tensile = 10e6, cohesion = 30e6, friction = 35,
-               jhb_C = param.C or 0, ref_rate = param.ref or 1 }
+               jhb_C = param.C or 0, ref_rate = param.ref or 1, criterion = param.criterion or "principal" }
 material.define("rock", rock)
 local strong = {}
 for k, v in pairs(rock) do strong[k] = v end
