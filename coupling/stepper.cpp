@@ -224,13 +224,14 @@ void Stepper::refresh_interface_stiffness() {
   assemble_s_ += seconds_since(t0);
 }
 
-int Stepper::update_interface_states(const Eigen::VectorXd& dd) {
+Stepper::StateChanges Stepper::update_interface_states(const Eigen::VectorXd& dd) {
   dtrial_ = m_.displacement + reset_offset_ + dd;
-  int changed = nmm::update_states(*m_.space, m_.interfaces, m_.interface_laws, committed_, dtrial_, trial_);
+  StateChanges c;
+  c.modes = nmm::update_states(*m_.space, m_.interfaces, m_.interface_laws, committed_, dtrial_, trial_, &c.tractions);
   for (size_t i = 0; i < contacts_.size(); ++i)
-    changed += pnmm::update_contact(*m_.space, contacts_[i], contact_law_, contact_committed_[i], dtrial_,
-                                    m_.pnmm.walls, contact_time_, contact_trial_[i]);
-  return changed;
+    c.modes += pnmm::update_contact(*m_.space, contacts_[i], contact_law_, contact_committed_[i], dtrial_,
+                                    m_.pnmm.walls, contact_time_, contact_trial_[i], &c.tractions);
+  return c;
 }
 
 bool Stepper::same_solution(const Eigen::VectorXd& dd) const {
@@ -498,19 +499,21 @@ StageReport Stepper::static_stage() {
       const int limit = interface_iteration_limit(true);
       int iterations = 1;
       for (;; ++iterations) {
-        const int changed = update_interface_states(R);
-        if (changed == 0) break;
+        const StateChanges changed = update_interface_states(R);
+        if (changed.none()) break;
         if (iterations > 1 && same_solution(R)) {  // flips on rounding only: settled
-          refresh_interface_stiffness();            // K for the latest states (next prepare)
+          if (changed.modes > 0) refresh_interface_stiffness();  // K for the latest states (next prepare)
           break;
         }
         if (iterations >= limit)
           throw std::runtime_error("static stage at t = " + fmt_g(m_.time) + " s: the joint states did not settle in " +
-                                   std::to_string(limit) + " open-close iterations (" + std::to_string(changed) +
-                                   " interface points still changing between open, stick and slide); the load may "
-                                   "exceed what the joints can carry, or apply it in smaller stages");
+                                   std::to_string(limit) + " open-close iterations (" + std::to_string(changed.modes) +
+                                   " interface points still changing between open, stick and slide, " +
+                                   std::to_string(changed.tractions) +
+                                   " sliding with a changing friction); the load may exceed what the joints can "
+                                   "carry, or apply it in smaller stages");
         prev_dd_ = R;
-        refresh_interface_stiffness();
+        if (changed.modes > 0) refresh_interface_stiffness();  // only τ changed: same K
         prepare();
         R = out_of_balance(m_.time);
         solver_.solve_in_place(R);
@@ -591,8 +594,18 @@ bool Stepper::find_contacts(double t) {
       pair_keys_a_ = std::move(ka);
       pair_keys_b_ = std::move(kb);
     } else {
-      for (const auto& c : contacts_)
-        if (c.element_b >= 0) pairs.push_back(c);
+      // The same pairs, but a particle whose element split since belongs to a child
+      // element now: contact points follow their particles (a stale element id would
+      // make the contact act on the parent's other part). New element ids are new dof
+      // sets: a pattern change.
+      for (const auto& c : contacts_) {
+        if (c.element_b < 0) continue;
+        pnmm::ContactPoint p = c;
+        p.element_a = z.particles.element[c.particle_a];
+        p.element_b = z.particles.element[c.particle_b];
+        pattern = pattern || p.element_a != c.element_a || p.element_b != c.element_b;
+        pairs.push_back(p);
+      }
     }
   } else if (!pair_keys_a_.empty()) {
     pair_keys_a_.clear();
@@ -1022,11 +1035,15 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
       tc = Clock::now();
       if (!has_interfaces() || final_pass) break;
       ++open_close;
-      const int changed = update_interface_states(R_);
-      if (changed == 0) break;
+      // Modes changed: new K_eff. Only sliding τ changed (implicit friction, see
+      // nmm/interface.hpp, 5.): the same K_eff, solved again with the new loads.
+      const StateChanges changed = update_interface_states(R_);
+      if (changed.none()) break;
       if (open_close > 1 && same_solution(R_)) {  // flips on rounding only: settled
-        refresh_interface_stiffness();             // K_eff for the latest states
-        setup_dynamic(stage, &report);
+        if (changed.modes > 0) {
+          refresh_interface_stiffness();  // K_eff for the latest states
+          setup_dynamic(stage, &report);
+        }
         break;
       }
       if (open_close >= oc_limit && has_pnmm()) {
@@ -1035,13 +1052,15 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
         if (unsettled_steps_++ == 0 && log_)
           log_(LogLevel::Warn, "newmark stage (line " + std::to_string(stage.line) + "): step " + std::to_string(s) +
                                    " at t = " + fmt_g(t1) + " s: contact states did not settle in " +
-                                   std::to_string(oc_limit) + " open-close iterations (" + std::to_string(changed) +
-                                   " points still changing); the step is accepted with the last states. Further "
+                                   std::to_string(oc_limit) + " open-close iterations (" +
+                                   std::to_string(changed.modes + changed.tractions) + " points still changing); the step is accepted with the last states. Further "
                                    "such steps are counted in summary.json (unsettled_contact_steps)");
         // One more solve with the accepted states, so that the step's displacement is
         // the one those states give (not the solve before their last update).
-        refresh_interface_stiffness();
-        setup_dynamic(stage, &report);
+        if (changed.modes > 0) {
+          refresh_interface_stiffness();
+          setup_dynamic(stage, &report);
+        }
         final_pass = true;
         continue;
       }
@@ -1049,12 +1068,14 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
         throw std::runtime_error("newmark stage (line " + std::to_string(stage.line) + "): step " +
                                  std::to_string(s) + " at t = " + fmt_g(t1) +
                                  " s: the joint states did not settle in " + std::to_string(oc_limit) +
-                                 " open-close iterations (" + std::to_string(changed) +
+                                 " open-close iterations (" + std::to_string(changed.modes + changed.tractions) +
                                  " interface points still changing); use a smaller dt or raise "
                                  "contact.params{ max_open_close = ... }");
       prev_dd_ = R_;
-      refresh_interface_stiffness();  // a mode changed: new K_eff values, same pattern
-      setup_dynamic(stage, &report);
+      if (changed.modes > 0) {
+        refresh_interface_stiffness();  // a mode changed: new K_eff values, same pattern
+        setup_dynamic(stage, &report);
+      }
       report.update_s += seconds_since(tc);
       tc = Clock::now();
     }

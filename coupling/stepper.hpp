@@ -280,9 +280,13 @@ class Stepper {
   /// Re-assembles the interface part of kel_ / kfull_ for the trial modes and drops the
   /// held factor (the next prepare() / setup_dynamic refactorises).
   void refresh_interface_stiffness();
-  /// Trial states from the committed ones at total displacement (current + dd); returns
-  /// the number of points whose mode changed.
-  int update_interface_states(const Eigen::VectorXd& dd);
+  /// Points whose mode changed, and sliding points whose τ changed (nmm::traction_changed).
+  struct StateChanges {
+    int modes = 0, tractions = 0;
+    bool none() const { return modes == 0 && tractions == 0; }
+  };
+  /// Trial states from the committed ones at total displacement (current + dd).
+  StateChanges update_interface_states(const Eigen::VectorXd& dd);
   /// Open-close iterations allowed per step: contact.params max_open_close for dynamic
   /// steps, at least 32 for a static stage (which may start far from its final states).
   int interface_iteration_limit(bool static_stage) const;

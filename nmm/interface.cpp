@@ -139,9 +139,13 @@ InterfaceTangent interface_terms(const CoverSpace& space, const InterfacePiece& 
       case InterfaceState::Slide: {
         // σn = kn δn, τ = sign(δs - s_p) τmax(σn):  K += w kn Rnᵀ Rn, g += w Rsᵀ τ.
         sigma = law.kn * dn;
-        const double tmax = shear_strength(law, state.failed[g], sigma);
-        const double trial = state.slide_sign[g] != 0 ? static_cast<double>(state.slide_sign[g]) : ds - state.shear_slip[g];
-        tau = trial > 0 ? tmax : trial < 0 ? -tmax : 0.0;
+        if (state.slide_sign[g] != 0) {
+          tau = state.slide_tau[g];  // found at the trial displacement (header, 5.)
+        } else {
+          const double tmax = shear_strength(law, state.failed[g], sigma);
+          const double trial = ds - state.shear_slip[g];
+          tau = trial > 0 ? tmax : trial < 0 ? -tmax : 0.0;
+        }
         out.stiffness.noalias() += (w * law.kn) * Rn.transpose() * Rn;
         out.load.noalias() += (w * tau) * Rs.transpose();
         break;
@@ -163,21 +167,21 @@ PointUpdate update_point(const InterfaceLaw& law, double committed_slip, bool co
   // Tension cut-off: open when σn = kn δn > T (T = 0: whenever δn > 0).
   const double sigma = law.kn * dn;
   if (sigma > tensile_strength(law, committed_failed))
-    return {InterfaceState::Open, ds, true};  // the spring restarts here on contact
+    return {InterfaceState::Open, ds, true, 0.0};  // the spring restarts here on contact
   // Closed (contact, or bonded tension below T): elastic trial τ = ks (δs - s_p).
   const double trial = law.ks * (ds - committed_slip);
   if (std::abs(trial) <= shear_strength(law, committed_failed, sigma))
-    return {InterfaceState::Stick, committed_slip, committed_failed};
+    return {InterfaceState::Stick, committed_slip, committed_failed, trial};
   // Coulomb: τ = sign(trial) τmax with the strength left after failure; the slip that
   // makes the spring carry exactly τ: ks (δs - s_p) = τ.
   const double tmax = shear_strength(law, true, sigma);
   const double tau = trial > 0 ? tmax : -tmax;
-  return {InterfaceState::Slide, ds - tau / law.ks, true};  // ks > 0: |trial| > 0
+  return {InterfaceState::Slide, ds - tau / law.ks, true, tau};  // ks > 0: |trial| > 0
 }
 
 int update_state(const CoverSpace& space, const InterfacePiece& piece, const InterfaceLaw& law,
                  const InterfaceState& committed, const Eigen::VectorXd& d,
-                 InterfaceState& trial) {
+                 InterfaceState& trial, int* tractions) {
   check_law(law);
   const auto x = interface_gauss_points(piece);
   int changed = 0;
@@ -186,11 +190,16 @@ int update_state(const CoverSpace& space, const InterfacePiece& piece, const Int
     const PointUpdate u = update_point(law, committed.shear_slip[g], committed.failed[g], j.normal, j.shear);
     const double r = j.shear - u.shear_slip;  // Slide: ks r = τ, so its sign is τ's
     const std::int8_t sign = u.mode == InterfaceState::Slide ? (r > 0 ? 1 : r < 0 ? -1 : 0) : 0;
-    if (u.mode != trial.mode[g] || sign != trial.slide_sign[g]) ++changed;
+    const double tau = u.mode == InterfaceState::Slide ? u.shear_stress : 0.0;
+    if (u.mode != trial.mode[g] || sign != trial.slide_sign[g])
+      ++changed;
+    else if (tractions && u.mode == InterfaceState::Slide && traction_changed(tau, trial.slide_tau[g]))
+      ++*tractions;
     trial.mode[g] = u.mode;
     trial.shear_slip[g] = u.shear_slip;
     trial.failed[g] = u.failed;
     trial.slide_sign[g] = sign;
+    trial.slide_tau[g] = tau;
   }
   return changed;
 }
@@ -198,7 +207,7 @@ int update_state(const CoverSpace& space, const InterfacePiece& piece, const Int
 int update_states(const CoverSpace& space, const std::vector<InterfacePiece>& pieces,
                   const std::vector<InterfaceLaw>& law_of_curve,
                   const std::vector<InterfaceState>& committed, const Eigen::VectorXd& d,
-                  std::vector<InterfaceState>& trial) {
+                  std::vector<InterfaceState>& trial, int* tractions) {
   if (committed.size() != pieces.size() || trial.size() != pieces.size())
     throw std::invalid_argument("update_states: " + std::to_string(pieces.size()) + " pieces but " +
                                 std::to_string(committed.size()) + " committed and " +
@@ -209,7 +218,7 @@ int update_states(const CoverSpace& space, const std::vector<InterfacePiece>& pi
     if (c < 0 || c >= static_cast<Id>(law_of_curve.size()))
       throw std::invalid_argument("update_states: piece " + std::to_string(i) + " is on curve " +
                                   std::to_string(c) + ", which has no law");
-    changed += update_state(space, pieces[i], law_of_curve[c], committed[i], d, trial[i]);
+    changed += update_state(space, pieces[i], law_of_curve[c], committed[i], d, trial[i], tractions);
   }
   return changed;
 }

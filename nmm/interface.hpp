@@ -31,7 +31,8 @@
 //        Stick  when σn ≤ T and |ks (δs - s_p)| ≤ τmax,  τmax = max(0, c - σn tanφ)
 //               → σn = kn δn, τ = ks (δs - s_p);   D = kn n nᵀ + ks s sᵀ
 //        Slide  otherwise → σn = kn δn, τ = sign(δs - s_p) τmax;   D = kn n nᵀ
-//               (the tangent keeps only the normal term; the Coulomb force is a load)
+//               (the tangent keeps only the normal term; the Coulomb force is a load,
+//               the τ update_state found at the trial displacement: see 5.)
 //    A traction-free crack is the same law with tensile = cohesion = 0 and ks = 0 (normal
 //    contact only) or ks > 0 with a friction angle (Coulomb friction once closed).
 //
@@ -45,7 +46,14 @@
 //    step; trial states S := C; repeat { assemble K, g with S; solve; changed =
 //    update_states(..., C, d, S) } until changed == 0 (bounded); then C := S.
 //    update_states computes S from C and d only (never from the previous S), so repeated
-//    trials do not accumulate slip:
+//    trials do not accumulate slip. A sliding point's τ = τmax(σn) depends on σn, which
+//    the symmetric tangent cannot carry (∂τ/∂δn = −tanφ kn is a non-symmetric term), so
+//    τ is a load taken from the latest trial: the iteration also repeats while a sliding
+//    point's τ still changes (by more than kTractionTolerance of itself), which makes the
+//    friction implicit in time. Evaluated at the step's start instead, τ lags one step
+//    behind σn (an explicit term of stiffness tanφ kn): the block sliding down a wall
+//    (tests/pnmm_contact) slid +0.18 % / +0.70 % beyond the closed form at φ = 10° / 20°
+//    that way, +0.09 % / +0.36 % with the iteration.
 //        Open  → s_p := δs (the shear spring restarts where the faces touch again)
 //        Stick → s_p := s_p(C)
 //        Slide → s_p := δs - τ/ks, so that ks (δs - s_p) = τ: a sliding point keeps its
@@ -156,7 +164,21 @@ struct InterfaceState {
   /// states, where δs − s_p of a point that slides farther than τ/ks in the step has the
   /// opposite sign: friction would push the way it slides (found on particle contacts).
   std::array<std::int8_t, 2> slide_sign{0, 0};
+  /// Slide: τ (Pa) found by update_state at the trial displacement, sign included; used
+  /// by interface_terms when slide_sign is set.
+  std::array<double, 2> slide_tau{0.0, 0.0};
 };
+
+/// A sliding point whose trial τ changes by more than this fraction of itself between
+/// two updates counts as a traction change (update_state's `tractions`).
+inline constexpr double kTractionTolerance = 1e-3;
+
+/// |τ_new − τ_old| > kTractionTolerance · max(|τ_new|, |τ_old|).
+inline bool traction_changed(double tau_new, double tau_old) {
+  const double a = tau_new < 0 ? -tau_new : tau_new, b = tau_old < 0 ? -tau_old : tau_old;
+  const double d = tau_new - tau_old;
+  return (d < 0 ? -d : d) > kTractionTolerance * (a > b ? a : b);
+}
 
 /// Element terms of one piece for the modes of `state` at the total displacement d.
 struct InterfaceTangent {
@@ -176,19 +198,22 @@ InterfaceTangent interface_terms(const CoverSpace& space, const InterfacePiece& 
                                  const Eigen::VectorXd& d, double thickness);
 
 /// Re-evaluates the two points of a piece from the committed state and the total
-/// displacement d (see the header comment); writes modes, slip and failure into `trial`
-/// and returns how many of the two modes differ from those `trial` had (0, 1 or 2).
+/// displacement d (see the header comment); writes modes, slip, failure and the sliding
+/// τ into `trial` and returns how many of the two modes differ from those `trial` had
+/// (0, 1 or 2). If `tractions` is given, it is incremented for each point that slides
+/// before and after with a τ that changed (traction_changed).
 int update_state(const CoverSpace& space, const InterfacePiece& piece, const InterfaceLaw& law,
                  const InterfaceState& committed, const Eigen::VectorXd& d,
-                 InterfaceState& trial);
+                 InterfaceState& trial, int* tractions = nullptr);
 
 /// update_state for every piece; law of piece i is law_of_curve[pieces[i].curve].
-/// Returns the number of points whose mode changed. Throws std::invalid_argument on a
-/// size mismatch or a curve without a law.
+/// Returns the number of points whose mode changed (traction changes added to
+/// *tractions if given). Throws std::invalid_argument on a size mismatch or a curve
+/// without a law.
 int update_states(const CoverSpace& space, const std::vector<InterfacePiece>& pieces,
                   const std::vector<InterfaceLaw>& law_of_curve,
                   const std::vector<InterfaceState>& committed, const Eigen::VectorXd& d,
-                  std::vector<InterfaceState>& trial);
+                  std::vector<InterfaceState>& trial, int* tractions = nullptr);
 
 /// The law of update_state at one point: the mode for an opening δn and a shear jump δs
 /// (m) given the point's committed slip and failure, and the slip and failure it would
@@ -197,6 +222,7 @@ struct PointUpdate {
   InterfaceState::Mode mode;
   double shear_slip;
   bool failed;
+  double shear_stress = 0;  // τ (Pa): ks (δs − s_p) for Stick and Slide, 0 for Open
 };
 PointUpdate update_point(const InterfaceLaw& law, double committed_slip, bool committed_failed,
                          double dn, double ds);

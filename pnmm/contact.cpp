@@ -118,12 +118,16 @@ ContactTerms contact_terms(const nmm::CoverSpace& space, const ContactPoint& c, 
       // (the cohesion is lost on sliding if the law is bonded until failure; a crack law
       // has none anyway): K = A kn Rnᵀ Rn, g = A (kn dn0 Rnᵀ + τ Rsᵀ).
       sigma = l.kn * k.dn;
-      const double c0 = l.bonded_until_failure ? 0.0 : l.cohesion;
-      const double tmax = std::max(0.0, c0 - sigma * std::tan(l.friction_deg * kPi / 180));
-      // The direction update_contact found at the trial displacement (see ContactState:
-      // at the step's start δs − s_p may have the opposite sign); else that of δs − s_p.
-      const double trial = state.slide_sign != 0 ? static_cast<double>(state.slide_sign) : k.ds - state.shear_slip;
-      tau = trial > 0 ? tmax : trial < 0 ? -tmax : 0.0;
+      if (state.slide_sign != 0) {
+        // τ as update_contact found it at the trial displacement (see ContactState: at
+        // the step's start δs − s_p may have the opposite sign, and σn lags a step).
+        tau = state.slide_tau;
+      } else {
+        const double c0 = l.bonded_until_failure ? 0.0 : l.cohesion;
+        const double tmax = std::max(0.0, c0 - sigma * std::tan(l.friction_deg * kPi / 180));
+        const double trial = k.ds - state.shear_slip;
+        tau = trial > 0 ? tmax : trial < 0 ? -tmax : 0.0;
+      }
       out.stiffness.noalias() += (c.area * l.kn) * Rn.transpose() * Rn;
       out.load.noalias() += (c.area * l.kn * dn0) * Rn.transpose();
       out.load.noalias() += (c.area * tau) * Rs.transpose();
@@ -141,7 +145,7 @@ ContactTerms contact_terms(const nmm::CoverSpace& space, const ContactPoint& c, 
 
 int update_contact(const nmm::CoverSpace& space, const ContactPoint& c, const nmm::InterfaceLaw& law,
                    const ContactState& committed, const Eigen::VectorXd& d, const std::vector<WallLine>& walls,
-                   double t, ContactState& trial) {
+                   double t, ContactState& trial, int* tractions) {
   check_law(law);
   const nmm::InterfaceLaw l = law_at(c, law, walls);
   const Kinematics k = kinematics(space, c, d, walls, t);
@@ -152,10 +156,14 @@ int update_contact(const nmm::CoverSpace& space, const ContactPoint& c, const nm
   // there. A slide that reverses within one step (same mode, other sign) is a change too.
   const double r = k.ds - u.shear_slip;
   const int sign = u.mode == nmm::InterfaceState::Slide ? (r > 0 ? 1 : r < 0 ? -1 : 0) : 0;
+  const double tau = u.mode == nmm::InterfaceState::Slide ? u.shear_stress : 0.0;
   const int changed = u.mode != trial.mode || sign != trial.slide_sign ? 1 : 0;
+  if (!changed && tractions && u.mode == nmm::InterfaceState::Slide && nmm::traction_changed(tau, trial.slide_tau))
+    ++*tractions;
   trial.mode = u.mode;
   trial.shear_slip = u.shear_slip;
   trial.slide_sign = sign;
+  trial.slide_tau = tau;
   return changed;
 }
 

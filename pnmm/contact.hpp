@@ -81,6 +81,10 @@ struct ContactState {
   // slides farther than τ/ks (the usual case): the friction then pushed the slide along
   // (tests/pnmm_contact: 2.3 times the closed-form slide, or unstable).
   int slide_sign = 0;
+  // Slide: τ (Pa, sign included) found by update_contact at the trial displacement;
+  // contact_terms uses it when slide_sign is set, which makes the friction implicit (see
+  // nmm/interface.hpp, 5.).
+  double slide_tau = 0;
 };
 
 /// Contact terms at the total displacement d (size n_dofs) and time t (for the wall's
@@ -103,10 +107,12 @@ ContactTerms contact_terms(const nmm::CoverSpace& space, const ContactPoint& c, 
 std::array<Id, 12> contact_dofs(const nmm::CoverSpace& space, const ContactPoint& c);
 
 /// The trial state from the committed one at total displacement d and time t (the law of
-/// nmm::update_point); returns 1 if the mode differs from trial's previous mode, else 0.
+/// nmm::update_point); returns 1 if the mode (or the slide direction) differs from
+/// trial's previous one, else 0; if not, and the contact slides with a τ that changed
+/// (nmm::traction_changed), increments *tractions if given.
 int update_contact(const nmm::CoverSpace& space, const ContactPoint& c, const nmm::InterfaceLaw& law,
                    const ContactState& committed, const Eigen::VectorXd& d, const std::vector<WallLine>& walls,
-                   double t, ContactState& trial);
+                   double t, ContactState& trial, int* tractions = nullptr);
 
 /// The state of a contact made at d, t: Open with s_p = δs there. δs is the total
 /// relative motion along s since d = 0, not zero when the contact is found, so a new

@@ -7,7 +7,9 @@
 -- thickness t), the first links breaking near the centre.
 -- Parameters: -D hp=<particle size> (m), -D h=<cover size> (m), -D v=<wall speed> (m/s),
 -- -D time=<duration> (s), -D dt=<step> (s), -D n=<polygon vertices>, -D every=<VTK every n
--- steps>.
+-- steps>, -D mu=<friction angle of walls and contacts> (deg; -D mu_wall=, -D mu_contact=
+-- separately), -D ks=<contact shear stiffness> (Pa/m), -D oc=<max open-close iterations>.
+-- The default end time stops before the disc splits: README, "Solver problems".
 local D = param.D or 0.1
 local R = D / 2
 local n = param.n or 64                       -- polygon vertices of the full circle
@@ -41,9 +43,9 @@ material.define("granite", { E = 60e9, nu = 0.25, rho = 2650,
 material.assign(range.all(), "granite")
 zone.method("pnmm", range.all(), { particle_size = hp })
 
-wall.add{ name = "top", point = {0, y1}, normal = {0, -1}, velocity = {0, -v}, friction = param.mu or 30 }
-wall.add{ name = "bottom", point = {0, y0}, normal = {0, 1}, friction = param.mu or 30 }
-contact.params{ friction = param.mu or 30, max_open_close = param.oc or 8 }
+wall.add{ name = "top", point = {0, y1}, normal = {0, -1}, velocity = {0, -v}, friction = param.mu_wall or param.mu or 30 }
+wall.add{ name = "bottom", point = {0, y0}, normal = {0, 1}, friction = param.mu_wall or param.mu or 30 }
+contact.params{ friction = param.mu_contact or param.mu or 30, max_open_close = param.oc or 8, ks = param.ks }
 if (param.hold or 0) == 1 then bc.fix(range.boundary("base"), "x") end
 
 history.add("F_top", "wall_force_y", "top")
@@ -57,5 +59,5 @@ history.add("Ek", "kinetic_energy")
 output.vtk{ every = param.every or 10 }
 
 -- Newmark with numerical damping (gamma = 0.6): see docs/deck.md, zone.method.
-model.solve{ time = param.time or 1.34e-3, dt = param.dt or 5e-6,
+model.solve{ time = param.time or 1.335e-3, dt = param.dt or 5e-6,
              scheme = "newmark", gamma = 0.6, beta = 0.3025 }

@@ -291,6 +291,49 @@ TEST_F(Strip, OpenCloseIterationCountsChangesAndTrialsDoNotAccumulate) {
                std::invalid_argument);
 }
 
+// Implicit friction: a sliding point's τ is the one update_state found at the trial
+// displacement, τ = τmax(σn(trial)), and interface_terms uses it at any other d (the
+// stepper assembles at the step's start). Closing the joint further (more compression)
+// raises τ by −Δσn tanφ: counted as a traction change, not a mode change; a change
+// below kTractionTolerance is not.
+TEST_F(Strip, SlidingTractionIsTheTrialsAndChangesAreCounted) {
+  const InterfaceLaw law = joint_law(false);
+  const std::vector<InterfaceLaw> laws{law};
+  const std::vector<InterfaceState> committed(pieces.size());
+  std::vector<InterfaceState> trial = committed;
+  const int n_points = 2 * static_cast<int>(pieces.size());
+  const double gap1 = -1e-5, gap2 = -2e-5;
+  const double peak2 = law.cohesion - law.kn * gap2 * kTan30;
+  const double dx = -10 * peak2 / law.ks;  // slides at both gaps; δs = -dx > 0
+  int tractions = 0;
+  EXPECT_EQ(update_states(space, pieces, laws, committed, upper_moved(space, {dx, gap1}), trial, &tractions),
+            n_points);
+  EXPECT_EQ(tractions, 0);  // mode changes are not traction changes
+  const double tau1 = law.cohesion - law.kn * gap1 * kTan30;
+  for (const auto& st : trial)
+    for (int g = 0; g < 2; ++g) {
+      EXPECT_EQ(st.mode[g], InterfaceState::Slide);
+      EXPECT_NEAR(st.slide_tau[g], tau1, 1e-9 * tau1);
+    }
+  // The same modes at a larger compression: only τ changes.
+  EXPECT_EQ(update_states(space, pieces, laws, committed, upper_moved(space, {dx, gap2}), trial, &tractions), 0);
+  EXPECT_EQ(tractions, n_points);
+  // Assembled at the start-of-step displacement (no compression at all), the Coulomb
+  // load is still the trial's τ.
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    const InterfaceTangent t = interface_terms(space, pieces[i], law, trial[i], upper_moved(space, {0, 0}), kT);
+    for (int g = 0; g < 2; ++g) EXPECT_NEAR(t.shear_stress[g], peak2, 1e-9 * peak2);
+  }
+  // A change of τ by 1e-4 of itself is below the tolerance.
+  tractions = 0;
+  const double gap3 = gap2 * (1 + 1e-4 * peak2 / (peak2 - law.cohesion));
+  EXPECT_EQ(update_states(space, pieces, laws, committed, upper_moved(space, {dx, gap3}), trial, &tractions), 0);
+  EXPECT_EQ(tractions, 0);
+  EXPECT_TRUE(traction_changed(1.0, 0.998));
+  EXPECT_FALSE(traction_changed(1.0, 0.9995));
+  EXPECT_FALSE(traction_changed(0.0, 0.0));
+}
+
 TEST_F(Strip, CrackHasNormalContactOnly) {
   const InterfaceLaw crack = crack_law(1e10);
   EXPECT_EQ(crack.tensile, 0.0);
