@@ -681,13 +681,15 @@ bool Stepper::fracture_after_step(double dt) {
   reset_offset_.conservativeResize(n);
   reset_offset_.tail(n - old).setZero();
   for (const auto& c : change.new_covers) reset_offset_.segment<2>(2 * c.cover) = reset_offset_.segment<2>(2 * c.parent);
-  // Contact points name elements that may have split: found again at the next step.
-  contacts_.clear();
-  contact_committed_.clear();
-  contact_trial_.clear();
-  pair_keys_a_.clear();
-  pair_keys_b_.clear();
-  pairs_searched_ = false;
+  // Contact points follow their particles into the split elements and keep their states.
+  // (They used to be dropped and found again as new, open, unloaded contacts: every
+  // fracture event then released the friction that held a Brazilian disc between its
+  // walls for one step, and a cracking disc gained 8e6 J in 5 µs.)
+  const auto& element_of = m_.pnmm.particles.element;
+  for (auto& c : contacts_) {
+    c.element_a = element_of[c.particle_a];
+    if (c.element_b >= 0) c.element_b = element_of[c.particle_b];
+  }
   setup_system();
   if (log_ && change.new_covers.size() + change.new_elements > 0) {
     char buf[200];

@@ -214,5 +214,58 @@ TEST(PnmmContact, HeadOnCollisionConservesMomentumAndBarelyPenetrates) {
               max_dev / P0.norm(), right_px / P0.x(), -min_dn, -min_dn / h, contact_steps);
 }
 
+// --- 4. Contacts through fracture ----------------------------------------------------
+// Contact points keep their states when elements split: they follow their particles into
+// the child elements. (They used to be dropped at every fracture event and found again at
+// the next step as new open contacts with an unloaded friction spring: the observer then
+// saw no wall contact at all after a fracture step, and every event released, for one
+// iteration, the friction that held the block.) A block sticking on a wall (φ = 40° on a
+// 30° slope) whose weak band a ramped top pressure breaks: after each fracture step at
+// least 90 % of the wall contacts of the step before are there again (a vertex whose
+// edges a crack freed can pass to another particle, a new key), and one that sticks in
+// both steps holds the same slip s_p exactly (a stuck point's s_p never changes; re-found, it would take the
+// current δs, which the block's settling has moved by ~1e-7 m).
+TEST(PnmmContact, WallContactsKeepTheirStatesThroughFracture) {
+  ModelRun r = build("tests/pnmm_contact/decks/split_on_wall.lua", {});
+  using Key = std::pair<Id, std::pair<double, double>>;
+  std::map<Key, pnmm::ContactState> before;
+  long checked = 0, events_seen = 0, last_events = 0, lost_total = 0;
+  r.stepper->dynamic_stage(r.scene->stages.at(0), [&](const coupling::StepInfo& info) {
+    const double info_t = info.time;
+    const auto& cs = r.stepper->contacts();
+    const auto& st = r.stepper->contact_states();
+    std::map<Key, pnmm::ContactState> now;
+    for (size_t i = 0; i < cs.size(); ++i)
+      if (cs[i].element_b < 0) now[{cs[i].particle_a, {cs[i].xa.x(), cs[i].xa.y()}}] = st[i];
+    const long events = r.stepper->fracture_events();
+    if (events > last_events && !before.empty()) {
+      ++events_seen;
+      long lost = 0;
+      for (const auto& [key, s] : before) {
+        const auto it = now.find(key);
+        if (it == now.end()) {
+          ++lost;  // its vertex is now another particle's free vertex (a new key)
+          continue;
+        }
+        if (s.mode == nmm::InterfaceState::Stick && it->second.mode == nmm::InterfaceState::Stick) {
+          EXPECT_EQ(it->second.shear_slip, s.shear_slip) << "particle " << key.first;
+          ++checked;
+        }
+      }
+      // Before, no wall contact at all was left after a fracture step.
+      EXPECT_LE(lost, static_cast<long>(before.size()) / 10) << "of " << before.size();
+      lost_total += lost;
+    }
+    last_events = events;
+    before = std::move(now);
+  });
+  EXPECT_GT(r.model->pnmm.links.size() - r.model->pnmm.links.count(pnmm::LinkState::Intact), 0);
+  EXPECT_GE(r.model->pnmm.n_blocks, 2);  // the band broke through
+  EXPECT_GT(events_seen, 0);
+  EXPECT_GT(checked, 0);
+  std::printf("fracture events checked %ld, stuck wall contacts compared %ld, re-keyed %ld\n", events_seen, checked,
+              lost_total);
+}
+
 }  // namespace
 }  // namespace nmmkit::testing
