@@ -112,10 +112,28 @@ void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log) {
   z.particles = pnmm::make_particles(mesh, m.cut, material_at);
   const Id np = z.particles.size();
   if (log) {
-    char buf[160];
+    char buf[320];
     std::snprintf(buf, sizeof buf, "PNMM zone: %zu elements, %d particles (size %.3g m)", selected.size(),
                   static_cast<int>(np), size);
     log(LogLevel::Info, buf);
+    // Slivers: the mesh must follow element edges, and where they meet a boundary at a
+    // sharp angle it makes particles far below the regular √3/4 h². Their tiny masses
+    // are where fractured models first misbehave in contact (examples/brazilian_disc).
+    const double regular = std::sqrt(3.0) / 4 * size * size;
+    Id slivers = 0, smallest = -1;
+    for (Id p = 0; p < np; ++p) {
+      if (z.particles.area[p] < 0.05 * regular) ++slivers;
+      if (smallest < 0 || z.particles.area[p] < z.particles.area[smallest]) smallest = p;
+    }
+    if (slivers > 0) {
+      const Vec2 x = z.particles.centroid[smallest];
+      std::snprintf(buf, sizeof buf,
+                    "PNMM zone: %d particles under 1/20 of a regular particle's area (smallest %.2g of it, at "
+                    "(%.4g, %.4g) m): elements smaller than particle_size, or element edges meeting at sharp "
+                    "angles",
+                    static_cast<int>(slivers), z.particles.area[smallest] / regular, x.x(), x.y());
+      log(LogLevel::Info, buf);
+    }
   }
 
   // Per-particle material, Weibull-scaled modulus and strength.
