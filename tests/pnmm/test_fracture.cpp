@@ -333,12 +333,11 @@ TEST(Strength, PrincipalIsTheFacetCheckOnTheWorstPlane) {
   const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
   const Eigen::Vector3d states[] = {{-3e6, 5e6, 2e6}, {1e6, -12e6, -4e6}, {-20e6, -2e6, 7e6}, {2e6, 2e6, 0.5e6}};
   for (const Eigen::Vector3d& sigma : states) {
-    double max_sn = -1e300, max_shear_ratio = 0;
+    double max_sn = -1e300;
     for (int k = 0; k < 20000; ++k) {
       const double th = M_PI * k / 20000;
       const LinkCheck f = check_link(sigma, zero, Vec2(std::cos(th), std::sin(th)), facet);
       max_sn = std::max(max_sn, f.sigma_n);
-      max_shear_ratio = std::max(max_shear_ratio, f.tau / (c - f.sigma_n * tan_phi));
     }
     const LinkCheck p = check_link(sigma, zero, Vec2(1, 0), principal);
     EXPECT_NEAR(p.sigma_n, max_sn, 1e-7 * sigma.norm()) << sigma.transpose();
@@ -360,7 +359,6 @@ TEST(Strength, PrincipalIsTheFacetCheckOnTheWorstPlane) {
       worst = std::max(worst, f.tau / (c - f.sigma_n * tan_phi));
     }
     EXPECT_NEAR(worst, 1.0, 1e-7) << sigma.transpose();
-    (void)max_shear_ratio;
   }
 }
 
