@@ -31,6 +31,7 @@
 #include <stdexcept>
 
 #include "geometry/polygon.hpp"
+#include "geometry/union_find.hpp"
 
 namespace nmmkit::geometry {
 namespace {
@@ -338,23 +339,6 @@ class TriangleCutter {
     if (s0 > s1) std::swap(s0, s1);
     return {s0, s1};
   }
-};
-
-class UnionFind {
- public:
-  explicit UnionFind(size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), Id{0}); }
-  Id find(Id a) {
-    while (parent_[a] != a) a = parent_[a] = parent_[parent_[a]];
-    return a;
-  }
-  void unite(Id a, Id b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-  }
-
- private:
-  std::vector<Id> parent_;
 };
 
 double mean_edge_length(const TriangleMesh& mesh) {

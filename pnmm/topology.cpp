@@ -3,41 +3,13 @@
 #include <algorithm>
 #include <numeric>
 
+#include "geometry/union_find.hpp"
+
 namespace nmmkit::pnmm {
 
 namespace {
 
-/// Union-find on local indices 0..n-1, path halving. find() of a set is its lowest index
-/// only after label(); the caller labels groups by first occurrence.
-class UnionFind {
- public:
-  explicit UnionFind(Id n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
-  Id find(Id x) {
-    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
-    return x;
-  }
-  void unite(Id x, Id y) {
-    x = find(x);
-    y = find(y);
-    // The lower root wins, so a set's root is its lowest member.
-    if (x < y) parent_[y] = x;
-    else if (y < x) parent_[x] = y;
-  }
-  /// Group of every index, 0..k-1 in the order of each group's lowest index; returns k.
-  Id label(std::vector<Id>& group) {
-    const Id n = static_cast<Id>(parent_.size());
-    group.assign(n, -1);
-    Id k = 0;
-    for (Id i = 0; i < n; ++i) {
-      const Id r = find(i);
-      group[i] = group[r] >= 0 ? group[r] : (group[r] = k++);
-    }
-    return k;
-  }
-
- private:
-  std::vector<Id> parent_;
-};
+using geometry::UnionFind;
 
 /// Index of x in the ascending list v, or -1.
 Id index_in(const std::vector<Id>& v, Id x) {
