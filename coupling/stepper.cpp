@@ -594,18 +594,9 @@ bool Stepper::find_contacts(double t) {
       pair_keys_a_ = std::move(ka);
       pair_keys_b_ = std::move(kb);
     } else {
-      // The same pairs, but a particle whose element split since belongs to a child
-      // element now: contact points follow their particles (a stale element id would
-      // make the contact act on the parent's other part). New element ids are new dof
-      // sets: a pattern change.
-      for (const auto& c : contacts_) {
-        if (c.element_b < 0) continue;
-        pnmm::ContactPoint p = c;
-        p.element_a = z.particles.element[c.particle_a];
-        p.element_b = z.particles.element[c.particle_b];
-        pattern = pattern || p.element_a != c.element_a || p.element_b != c.element_b;
-        pairs.push_back(p);
-      }
+      // The same pairs (fracture_after_step moved their points into split elements).
+      for (const auto& c : contacts_)
+        if (c.element_b >= 0) pairs.push_back(c);
     }
   } else if (!pair_keys_a_.empty()) {
     pair_keys_a_.clear();

@@ -59,7 +59,9 @@
 //        Slide → s_p := δs - τ/ks, so that ks (δs - s_p) = τ: a sliding point keeps its
 //                slip, and when it sticks again the spring holds τ at that offset.
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -175,9 +177,7 @@ inline constexpr double kTractionTolerance = 1e-3;
 
 /// |τ_new − τ_old| > kTractionTolerance · max(|τ_new|, |τ_old|).
 inline bool traction_changed(double tau_new, double tau_old) {
-  const double a = tau_new < 0 ? -tau_new : tau_new, b = tau_old < 0 ? -tau_old : tau_old;
-  const double d = tau_new - tau_old;
-  return (d < 0 ? -d : d) > kTractionTolerance * (a > b ? a : b);
+  return std::abs(tau_new - tau_old) > kTractionTolerance * std::max(std::abs(tau_new), std::abs(tau_old));
 }
 
 /// Element terms of one piece for the modes of `state` at the total displacement d.

@@ -230,8 +230,7 @@ TEST(PnmmContact, WallContactsKeepTheirStatesThroughFracture) {
   using Key = std::pair<Id, std::pair<double, double>>;
   std::map<Key, pnmm::ContactState> before;
   long checked = 0, events_seen = 0, last_events = 0, lost_total = 0;
-  r.stepper->dynamic_stage(r.scene->stages.at(0), [&](const coupling::StepInfo& info) {
-    const double info_t = info.time;
+  r.stepper->dynamic_stage(r.scene->stages.at(0), [&](const coupling::StepInfo&) {
     const auto& cs = r.stepper->contacts();
     const auto& st = r.stepper->contact_states();
     std::map<Key, pnmm::ContactState> now;
