@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <tuple>
@@ -803,6 +804,60 @@ void Stepper::check_stage(const Stage& stage) {
                      stage.line);
 }
 
+void Stepper::check_bounded(const Stage& stage, long step, double t) {
+  // No material point of a solid moves faster than its P-wave speed c_p: a spall fragment
+  // flies at about 2 σ / (ρ c_p), tens of m/s for rock, and even a particle struck by a
+  // rigid wall takes the wall's speed. A velocity above kRunaway c_p (the factor covers
+  // Weibull moduli above the mean) is a numerical blow-up, which from there grows by
+  // orders of magnitude per step into overflow and NaN (the Brazilian disc once
+  // one-particle fragments formed).
+  constexpr double kRunaway = 2;
+  if (runaway_speed_ < 0) {
+    double cp = 0;
+    for (const Material* mat : m_.element_material)
+      if (mat) cp = std::max(cp, p_wave_speed(*mat, m_.scene->plane));
+    runaway_speed_ = cp > 0 ? kRunaway * cp : std::numeric_limits<double>::infinity();
+  }
+  // The velocity of the material: at the particle centroids of PNMM elements, at the
+  // ring vertices of NMM ones. Cover values themselves are no velocities: a cover of a
+  // small fragment whose node lies far outside it may take a large value that its
+  // near-zero weight there cancels (seen in tests/pnmm_contact, split_on_wall). But the
+  // weights are non-negative and sum to one in an element, so no material point is
+  // faster than the fastest cover: the O(n_dofs) test of the covers settles the usual
+  // step.
+  const Eigen::VectorXd& v = m_.velocity;
+  if (v.size() == 0 || (v.allFinite() && v.cwiseAbs().maxCoeff() <= runaway_speed_ / std::sqrt(2.0))) return;
+  double vmax = 0;
+  Vec2 worst{0, 0};
+  auto take = [&](Id e, const Vec2& x) {
+    const double a = m_.space->displacement(e, x, v).norm();
+    if (!(a <= vmax)) vmax = a, worst = x;  // a NaN is taken and stays the worst
+  };
+  const auto& z = m_.pnmm;
+  for (Id e = 0; e < m_.n_elements() && !std::isnan(vmax); ++e) {
+    if (m_.element_method[e] == 1) {
+      for (Id p : z.topology.element_particles[e]) take(e, z.particles.centroid[p]);
+    } else if (e < static_cast<Id>(m_.cut.elements.size())) {
+      for (Id a : m_.cut.elements[e].atoms)
+        for (const Vec2& x : m_.cut.atoms[a].ring) take(e, x);
+    }
+  }
+  if (vmax <= runaway_speed_) return;
+  const std::string where = " at " + fmt_point(worst) + " m";
+  std::string hint = "reduce dt";
+  if (has_pnmm())
+    hint = "in PNMM models this is contact on very small fragments (" + std::to_string(unsettled_steps_) +
+           " steps so far did not settle, summary.json unsettled_contact_steps; the build log counts the small "
+           "particles): use a particle_size no larger than the cover size, a softer contact.params{ kn = ... }, "
+           "or end the stage before the blow-up";
+  throw std::runtime_error(std::string(is_explicit(stage) ? "explicit" : "newmark") + " stage (line " +
+                           std::to_string(stage.line) + "): the solution diverged at step " +
+                           std::to_string(step) + ", t = " + fmt_g(t) + " s: a velocity of " + fmt_g(vmax) +
+                           " m/s" + where + " exceeds " + fmt_g(kRunaway) + " times the largest P-wave speed (" +
+                           fmt_g(runaway_speed_ / kRunaway) + " m/s); nothing in the solid moves that fast, so the "
+                           "integration is unstable: " + hint);
+}
+
 void Stepper::prepare_stage(const Stage& stage) {
   if (stage.kind == Stage::Kind::Static) {
     prepare();
@@ -1087,6 +1142,7 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
     }
     report.update_s += seconds_since(tc);
     tc = Clock::now();
+    check_bounded(stage, s, t1);
     if (observe) observe({s, n, t1, dt, open_close, s == n});
     if (meter.due()) meter.report(s, t1, dt, open_close, total_energy());
     report.observe_s += seconds_since(tc);
@@ -1154,6 +1210,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
     d_v.noalias() = u_ + (dt / 2) * d_a;
     report.solve_s += seconds_since(tc);
     tc = Clock::now();
+    check_bounded(stage, s, t1);
     if (observe) observe({s, n, t1, dt, 0, s == n});
     if (meter.due()) meter.report(s, t1, dt, 0, total_energy());
     report.observe_s += seconds_since(tc);

@@ -104,6 +104,10 @@ class Stepper {
   /// everywhere; an explicit one a dt at most the critical step. Throws InputError with
   /// the deck line of the stage (or of the material).
   void check_stage(const Stage& stage);
+  /// After a dynamic step: throws std::runtime_error when the velocities show that the
+  /// solution diverged (check_bounded in stepper.cpp), naming the step, the time, where
+  /// and the usual cause, so a run stops instead of writing overflowing or NaN fields.
+  void check_bounded(const Stage& stage, long step, double t);
 
   StageReport static_stage();
   /// Runs a dynamic stage from the current state; `observe` is called after each step.
@@ -261,6 +265,7 @@ class Stepper {
   std::map<std::pair<Id, Id>, double> pair_offset_;  // initial disc overlap of a pair (m)
   long fracture_events_ = 0;
   long unsettled_steps_ = 0;
+  double runaway_speed_ = -1;  // m/s, check_bounded's limit; < 0: not yet computed
   double contact_damping_ = 0;  // β_c (s) of the contact dashpots β_c K_contact (Newmark)  // PNMM steps accepted with contact states still changing
 
   bool has_pnmm() const { return !m_.pnmm.empty(); }

@@ -8,7 +8,8 @@
 -- Parameters: -D hp=<particle size> (m), -D h=<cover size> (m), -D v=<wall speed> (m/s),
 -- -D time=<duration> (s), -D dt=<step> (s), -D n=<polygon vertices>, -D every=<VTK every n
 -- steps>, -D mu=<friction angle of walls and contacts> (deg; -D mu_wall=, -D mu_contact=
--- separately), -D ks=<contact shear stiffness> (Pa/m), -D oc=<max open-close iterations>.
+-- separately), -D kn=<contact normal stiffness, walls included> (Pa/m), -D ks=<contact
+-- shear stiffness> (Pa/m), -D oc=<max open-close iterations>.
 -- The default end time stops before the disc splits: README, "Solver problems".
 local D = param.D or 0.1
 local R = D / 2
@@ -45,7 +46,7 @@ zone.method("pnmm", range.all(), { particle_size = hp })
 
 wall.add{ name = "top", point = {0, y1}, normal = {0, -1}, velocity = {0, -v}, friction = param.mu_wall or param.mu or 30 }
 wall.add{ name = "bottom", point = {0, y0}, normal = {0, 1}, friction = param.mu_wall or param.mu or 30 }
-contact.params{ friction = param.mu_contact or param.mu or 30, max_open_close = param.oc or 8, ks = param.ks }
+contact.params{ friction = param.mu_contact or param.mu or 30, max_open_close = param.oc or 8, kn = param.kn, ks = param.ks }
 if (param.hold or 0) == 1 then bc.fix(range.boundary("base"), "x") end
 
 history.add("F_top", "wall_force_y", "top")

@@ -176,6 +176,35 @@ TEST(Energy, NewmarkConservesEnergyInFreeVibration) {
   }
 }
 
+// A run that blows up stops with an error that says so (Stepper::check_bounded) instead
+// of stepping on into overflow and NaN: Newmark with beta = 0.05 < gamma/2 at 8 times its
+// stability limit (tests/dynamics/decks/unstable_newmark.lua). The velocity bound is
+// twice the P-wave speed (2900 m/s here); a stable run stays many orders below it (the
+// free vibration above peaks at a few m/s), so the check cannot fire on a sound run.
+TEST(Runaway, DivergedNewmarkStopsWithAnError) {
+  // Newmark with beta < gamma/2 is stable for omega_max dt <= (gamma/2 - beta)^(-1/2).
+  double omega_max = 0;
+  {
+    const DeckRun probe = run_deck("unstable_newmark.lua", {{"time", "1e-9"}, {"dt", "1e-9"}});
+    omega_max = probe.stepper->critical_time_step().omega_max;
+  }
+  const double limit = 1 / (omega_max * std::sqrt(0.5 / 2 - 0.05));
+  bool threw = false;
+  try {
+    run_deck("unstable_newmark.lua", {{"dt", num(8 * limit)}, {"time", num(400 * limit)}});
+  } catch (const std::runtime_error& e) {
+    threw = true;
+    const std::string what = e.what();
+    std::printf("dt = 8 x %.3g s: %s\n", limit, what.c_str());
+    EXPECT_NE(what.find("the solution diverged at step"), std::string::npos);
+    EXPECT_NE(what.find("P-wave speed"), std::string::npos);
+    EXPECT_NE(what.find("reduce dt"), std::string::npos);
+  }
+  EXPECT_TRUE(threw);
+  // At half the limit the same deck runs through its 200 steps.
+  EXPECT_NO_THROW(run_deck("unstable_newmark.lua", {{"dt", num(0.5 * limit)}, {"time", num(100 * limit)}}));
+}
+
 // The explicit scheme does not conserve the energy exactly but keeps it bounded: at
 // 0.98 of the critical step for 4000 steps it stays within 1 % of its initial value.
 // The cantilever is held by penalty springs of 1e4 E/h: integrated implicitly, they do

@@ -1,8 +1,10 @@
 -- A PNMM block resting on a frictional wall (the sliding_block set-up with phi = 40 deg >
 -- theta = 30 deg: it sticks) with a weak band across its middle (c = sigma_t = 10 kPa,
 -- about twice what the block's weight gives it) that a pressure ramped on the top breaks
--- after some steps (the Mohr radius grows by p/2: first links at t = 10 ms; the run stops
--- at 13 ms, before the loose band particles let the block jolt). tests/pnmm_contact
+-- after some steps (the Mohr radius grows by p/2: first links at t = 10 ms). The run stops
+-- at 11 ms: in the next step loose band particles fly off at 1.7 km/s, twice this rock's
+-- P-wave speed, and the stepper stops the run as diverged (Stepper::check_bounded; the
+-- contact of one-particle fragments, see examples/brazilian_disc). tests/pnmm_contact
 -- checks that the wall contacts keep their states through the fracture events.
 local theta = math.rad(30)
 local g = 9.81
@@ -17,4 +19,4 @@ zone.method("pnmm", range.all(), { particle_size = 0.035 })
 contact.params{ kn = 1e10, friction = 40 }
 wall.add{ name = "slope", point = {0.25, 0}, normal = {0, 1}, friction = 40 }
 bc.pressure(range.boundary("top"), {{0, 0}, {0.02, 4e4}})
-model.solve{ time = 0.013, dt = 1e-3, scheme = "newmark", gamma = 0.6, beta = 0.3025 }
+model.solve{ time = param.time or 0.011, dt = 1e-3, scheme = "newmark", gamma = 0.6, beta = 0.3025 }
