@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -148,6 +149,60 @@ void split_inside_triangles(CDT& cdt, int m) {
   cdt.insert(new_points.begin(), new_points.end());  // spatially sorted insertion
 }
 
+/// Interleaves the low 16 bits of x and y (x in the even bits): a Z-order (Morton) key.
+std::uint32_t morton_key(std::uint32_t x, std::uint32_t y) {
+  auto spread = [](std::uint32_t v) {
+    v &= 0xFFFF;
+    v = (v | (v << 8)) & 0x00FF00FF;
+    v = (v | (v << 4)) & 0x0F0F0F0F;
+    v = (v | (v << 2)) & 0x33333333;
+    v = (v | (v << 1)) & 0x55555555;
+    return v;
+  };
+  return spread(x) | (spread(y) << 1);
+}
+
+/// The mesh with its triangles in Z order of their centroids and its nodes numbered in
+/// order of first use. Every per-element and per-cover array follows this order (the
+/// particles of an element are contiguous, its covers are its nodes), so neighbours in
+/// space become neighbours in memory. CGAL's face order is not spatial: at 1M particles
+/// the link check, which reads both particles of each link, ran 1.7 times slower per
+/// particle than at 10k (bench/pnmm_step) from cache misses alone. Deterministic: the
+/// keys come from the coordinates, ties keep CGAL's order.
+TriangleMesh spatially_ordered(TriangleMesh mesh) {
+  const std::size_t nt = mesh.triangles.size();
+  if (nt == 0) return mesh;
+  BBox box;
+  for (const Vec2& p : mesh.nodes) box.add(p);
+  const double w = std::max(box.width(), 1e-300), h = std::max(box.height(), 1e-300);
+  std::vector<std::pair<std::uint32_t, std::size_t>> order(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto& tri = mesh.triangles[t];
+    const Vec2 c = (mesh.nodes[tri[0]] + mesh.nodes[tri[1]] + mesh.nodes[tri[2]]) / 3.0;
+    const auto qx = static_cast<std::uint32_t>(std::clamp((c.x() - box.min.x()) / w, 0.0, 1.0) * 65535.0);
+    const auto qy = static_cast<std::uint32_t>(std::clamp((c.y() - box.min.y()) / h, 0.0, 1.0) * 65535.0);
+    order[t] = {morton_key(qx, qy), t};
+  }
+  std::sort(order.begin(), order.end());
+  TriangleMesh out;
+  std::vector<Id> new_id(mesh.nodes.size(), -1);
+  out.triangles.reserve(nt);
+  out.outer_edge.reserve(nt);
+  for (const auto& [key, t] : order) {
+    std::array<Id, 3> tri = mesh.triangles[t];
+    for (Id& v : tri) {
+      if (new_id[v] < 0) {
+        new_id[v] = static_cast<Id>(out.nodes.size());
+        out.nodes.push_back(mesh.nodes[v]);
+      }
+      v = new_id[v];
+    }
+    out.triangles.push_back(tri);
+    out.outer_edge.push_back(mesh.outer_edge[t]);
+  }
+  return out;
+}
+
 }  // namespace
 
 TriangleMesh mesh_polygon(const Polygon& outer, const SizeField& h) {
@@ -230,7 +285,7 @@ TriangleMesh mesh_polygon(const Polygon& outer, const SizeField& h) {
       if (mesh.outer_edge[t][k] >= 0) mesh.outer_edge[t][k] = edge_from[mesh.triangles[t][k]];
     }
   }
-  return mesh;
+  return spatially_ordered(std::move(mesh));
 }
 
 }  // namespace nmmkit::geometry

@@ -22,7 +22,9 @@ struct TriangleMesh {
 using SizeField = std::function<double(const Vec2&)>;
 
 /// Delaunay mesh of the counter-clockwise polygon `outer` with triangles whose longest
-/// edge is at most about h(centroid) and no angle below about 20 degrees.
+/// edge is at most about h(centroid) and no angle below about 20 degrees. Triangles come
+/// in Z order of their centroids and nodes in order of first use, so that what is near in
+/// space is near in memory (elements, covers and particles follow this order).
 TriangleMesh mesh_polygon(const Polygon& outer, const SizeField& h);
 
 }  // namespace nmmkit::geometry

@@ -1,6 +1,8 @@
 // The mathematical-cover mesher and the point locator.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -100,6 +102,33 @@ TEST(MeshPolygon, UniformSquare) {
   check_mesh(mesh, square, h);
   // About 2 / (√3/4 · (0.1 · 0.8)²) triangles; a loose lower bound shows refinement ran.
   EXPECT_GT(mesh.triangles.size(), 150u);
+}
+
+// Memory order follows space: triangles in Z order of their centroids, nodes numbered
+// by first use. Consecutive triangles are then neighbours or near: the mean distance
+// between consecutive centroids of a 2 m x 1 m mesh at h = 0.05 m is 0.044 m, against
+// 0.115 m in CGAL's face order (measured; a random order gives about 0.8 m). Bound 2 h;
+// and every node appears first in order of its id.
+TEST(MeshPolygon, TrianglesAndNodesAreInSpatialOrder) {
+  const Polygon block = rectangle(0, 2, 0, 1);
+  const double hh = 0.05;
+  const TriangleMesh mesh = mesh_polygon(block, [&](const Vec2&) { return hh; });
+  auto centroid = [&](const std::array<Id, 3>& t) {
+    return Vec2((mesh.nodes[t[0]] + mesh.nodes[t[1]] + mesh.nodes[t[2]]) / 3.0);
+  };
+  double sum = 0;
+  for (std::size_t t = 1; t < mesh.triangles.size(); ++t)
+    sum += (centroid(mesh.triangles[t]) - centroid(mesh.triangles[t - 1])).norm();
+  const double mean = sum / static_cast<double>(mesh.triangles.size() - 1);
+  std::printf("mean distance between consecutive triangle centroids: %.4f m (h = %g m)\n", mean, hh);
+  EXPECT_LT(mean, 2 * hh);
+  Id next = 0;
+  for (const auto& t : mesh.triangles)
+    for (Id v : t) {
+      ASSERT_LE(v, next) << "node " << v << " used before node " << next;
+      if (v == next) ++next;
+    }
+  EXPECT_EQ(next, static_cast<Id>(mesh.nodes.size()));
 }
 
 TEST(MeshPolygon, CollinearCornersGetTheirOwnEdgeTags) {
