@@ -165,10 +165,11 @@ std::uint32_t morton_key(std::uint32_t x, std::uint32_t y) {
 /// The mesh with its triangles in Z order of their centroids and its nodes numbered in
 /// order of first use. Every per-element and per-cover array follows this order (the
 /// particles of an element are contiguous, its covers are its nodes), so neighbours in
-/// space become neighbours in memory. CGAL's face order is not spatial: at 1M particles
-/// the link check, which reads both particles of each link, ran 1.7 times slower per
-/// particle than at 10k (bench/pnmm_step) from cache misses alone. Deterministic: the
-/// keys come from the coordinates, ties keep CGAL's order.
+/// space become neighbours in memory. CGAL's face order is only partly spatial: at 1M
+/// particles the link check, which reads both particles of each link, ran 1.56-1.78
+/// times slower per particle than at 10k, and 1.41-1.43 times in Z order
+/// (bench/pnmm_step). Deterministic: the keys come from the coordinates, ties keep
+/// CGAL's order.
 TriangleMesh spatially_ordered(TriangleMesh mesh) {
   const std::size_t nt = mesh.triangles.size();
   if (nt == 0) return mesh;

@@ -2,9 +2,10 @@
 -- theta = 30 deg: it sticks) with a weak band across its middle (c = sigma_t = 10 kPa,
 -- about twice what the block's weight gives it) that a pressure ramped on the top breaks
 -- after some steps (the Mohr radius grows by p/2: first links at t = 10 ms). The run stops
--- at 11 ms: in the next step loose band particles fly off at 1.7 km/s, twice this rock's
--- P-wave speed, and the stepper stops the run as diverged (Stepper::check_bounded; the
--- contact of one-particle fragments, see examples/brazilian_disc). tests/pnmm_contact
+-- at 11 ms: in the next step loose band particles fly off at 1.7 km/s, more than twice
+-- this rock's P-wave speed, and the stepper stops the run as diverged
+-- (Stepper::check_bounded; small fragments in contact, as in examples/brazilian_disc,
+-- "Solver problems"). tests/pnmm_contact
 -- checks that the wall contacts keep their states through the fracture events.
 local theta = math.rad(30)
 local g = 9.81
