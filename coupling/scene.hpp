@@ -52,6 +52,9 @@ struct ContactParams {
   std::optional<double> kn, ks;  // Pa/m
   double friction = 0;           // degrees
   int max_open_close = 8;        // open-close iterations per step
+  // Newmark steps whose contact states do not settle are redone as two half steps, down
+  // to dt / 2^max_step_halvings (DDA's time-step control); 0: never.
+  int max_step_halvings = 8;
   int line = 0;                  // 0: contact.params was never called
 };
 

@@ -871,9 +871,8 @@ void Stepper::prepare_stage(const Stage& stage) {
   // factorisation of M for the initial acceleration.
 }
 
-void Stepper::setup_dynamic(const Stage& stage, StageReport* report) {
+void Stepper::setup_dynamic(const Stage& stage, double dt, StageReport* report) {
   ensure_assembled();
-  const double dt = stage.time / static_cast<double>(step_count(stage));
   const Effective key = Effective::of(stage, dt);
   if (key.lumped)
     ensure_lumped_mass();
@@ -999,7 +998,7 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
   // kinetic + strain energy 88 J -> 5e6 J in 200 steps); with it the energy decays. The
   // ratio of this damping at frequency ω is ξ = ω Δt / 2: critical and above only for
   // modes the step does not resolve anyway.
-  contact_damping_ = has_pnmm() ? dt : 0.0;
+  contact_damping_ = has_pnmm() ? dt : 0.0;  // β_c = Δt of the stage, sub-steps too
   const bool damped = alpha != 0 || beta_r != 0 || has_cdash_ || contact_damping_ > 0;
   const int solves0 = solver_.stats().solves;
   const double t0 = m_.time;
@@ -1031,7 +1030,8 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
       solver_.solve_in_place(d_a);
     }
   }
-  setup_dynamic(stage, &report);
+  double h = dt;  // the step in use: dt, or dt / 2^cut while contact states do not settle
+  setup_dynamic(stage, h, &report);
   report.energy_start = total_energy();
 
   const double b = stage.beta, g = stage.gamma;
@@ -1048,103 +1048,154 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
                                " < gamma/2 is stable only for dt <= " + fmt_g(limit) + " s here, and dt = " +
                                fmt_g(dt) + " s; use beta >= gamma/2 (e.g. the default 0.25, 0.5)");
   }
-  const double c0 = 1 / (b * dt * dt), a1 = 1 / (b * dt), a2 = 1 / (2 * b) - 1;
-  const double a3 = 1 - g / b, a4 = dt * (1 - g / (2 * b));
+  const double a2 = 1 / (2 * b) - 1, a3 = 1 - g / b;
   const int oc_limit = interface_iteration_limit(false);
+  // Time-step control (as DDA's): a step whose contact states do not settle in oc_limit
+  // open-close iterations is redone from its start as two half steps, down to
+  // dt / 2^max_cuts; only there is a PNMM step accepted unsettled (an NMM joint model
+  // stops). An unsettled step accepts states its displacement does not satisfy: a point
+  // left open while it penetrates, a slide whose τmax lags σn. That lag is an explicit
+  // coupling of the contact stiffness k; on a fragment of mass m it grows like
+  // (ω h)² per step, ω² = k/m, and a one-particle fragment under a Brazilian disc's
+  // platen (ω dt ≈ 70 at dt = 5 µs) blew up within a few steps. Smaller steps settle:
+  // the inertia term M/(β h²) dominates K_eff, so each contact point decouples from the
+  // others. Sub-steps are counted in ticks of dt / 2^max_cuts; after two settled
+  // sub-steps the step doubles again where the coarser grid allows.
+  const int max_cuts = has_pnmm() || !m_.interfaces.empty() ? m_.scene->contact.max_step_halvings : 0;
+  const long ticks = 1L << max_cuts;
+  int cut = 0, settled_run = 0;
+  report.min_substep = dt;
   ProgressMeter meter(log_, "newmark", n);
+  // Makes the system for the step in use. The contact dashpot keeps β_c = Δt in
+  // sub-steps: a model property of the stage, so a cut step damps the fragments as its
+  // uncut neighbours do (β_c = h let a tension bar's fragments ring 4 % above σt).
+  auto use_step = [&](double step) {
+    if (step == h) return;
+    h = step;
+    setup_dynamic(stage, h, &report);
+  };
   // After fracture or a new set of particle pairs the system is set up again.
   auto reprepare = [&] {
     ensure_matrices();
-    setup_dynamic(stage, &report);
+    setup_dynamic(stage, h, &report);
   };
   for (long s = 1; s <= n; ++s) {
-    const double t1 = t0 + static_cast<double>(s) * dt;
-    auto tc = Clock::now();
-    contact_time_ = t1;
-    if (has_pnmm()) {
-      if (find_contacts(t1)) setup_system();
-      if (held_ != Held::Effective) reprepare();
-    }
-    int open_close = 0;  // open-close iterations of the step (0 without joints)
-    bool final_pass = false;  // the re-solve of an accepted unsettled step
-    for (;;) {
-      residual(t1, R_);  // state n, loads at t_{n+1}
-      if (contact_damping_ > 0) add_wall_dashpot_loads(R_);
-      w_.noalias() = a1 * d_v + a2 * d_a;
-      mass_times_add(lumped, w_, R_, 1);
-      if (damped) {
-        u_.noalias() = a3 * d_v + a4 * d_a;
-        damping_times_add(lumped, alpha, beta_r, u_, R_, -1);
+    int open_close = 0;  // open-close iterations of the step's last sub-step
+    for (long pos = 0; pos < ticks;) {
+      while (cut > 0 && settled_run >= 2 && pos % (ticks >> (cut - 1)) == 0) --cut, settled_run = 0;
+      const long len = ticks >> cut;
+      const double t1 = t0 + (static_cast<double>(s - 1) + static_cast<double>(pos + len) / static_cast<double>(ticks)) * dt;
+      auto tc = Clock::now();
+      use_step(dt / static_cast<double>(1L << cut));
+      const double c0 = 1 / (b * h * h), a1 = 1 / (b * h), a4 = h * (1 - g / (2 * b));
+      contact_time_ = t1;
+      if (has_pnmm()) {
+        if (find_contacts(t1)) setup_system();
+        if (held_ != Held::Effective) reprepare();
       }
-      report.rhs_s += seconds_since(tc);
-      tc = Clock::now();
-      solver_.solve_in_place(R_);  // R_ = Δd
-      report.solve_s += seconds_since(tc);
-      tc = Clock::now();
-      if (!has_interfaces() || final_pass) break;
-      ++open_close;
-      // Modes changed: new K_eff. Only sliding τ changed (implicit friction, see
-      // nmm/interface.hpp, 5.): the same K_eff, solved again with the new loads.
-      const StateChanges changed = update_interface_states(R_);
-      if (changed.none()) break;
-      if (open_close > 1 && same_solution(R_)) {  // flips on rounding only: settled
-        if (changed.modes > 0) {
-          refresh_interface_stiffness();  // K_eff for the latest states
-          setup_dynamic(stage, &report);
+      open_close = 0;
+      bool final_pass = false;  // the re-solve of an accepted unsettled step
+      bool settled = true;
+      for (;;) {
+        residual(t1, R_);  // state n, loads at t_{n+1}
+        if (contact_damping_ > 0) add_wall_dashpot_loads(R_);
+        w_.noalias() = a1 * d_v + a2 * d_a;
+        mass_times_add(lumped, w_, R_, 1);
+        if (damped) {
+          u_.noalias() = a3 * d_v + a4 * d_a;
+          damping_times_add(lumped, alpha, beta_r, u_, R_, -1);
         }
-        break;
+        report.rhs_s += seconds_since(tc);
+        tc = Clock::now();
+        solver_.solve_in_place(R_);  // R_ = Δd
+        report.solve_s += seconds_since(tc);
+        tc = Clock::now();
+        if (!has_interfaces() || final_pass) break;
+        ++open_close;
+        // Modes changed: new K_eff. Only sliding τ changed (implicit friction, see
+        // nmm/interface.hpp, 5.): the same K_eff, solved again with the new loads.
+        const StateChanges changed = update_interface_states(R_);
+        if (changed.none()) break;
+        if (open_close > 1 && same_solution(R_)) {  // flips on rounding only: settled
+          if (changed.modes > 0) {
+            refresh_interface_stiffness();  // K_eff for the latest states
+            setup_dynamic(stage, h, &report);
+          }
+          break;
+        }
+        if (open_close >= oc_limit) {
+          settled = false;
+          if (cut < max_cuts) break;  // redone as two half steps
+          if (!has_pnmm())
+            throw std::runtime_error(
+                "newmark stage (line " + std::to_string(stage.line) + "): step " + std::to_string(s) +
+                " at t = " + fmt_g(t1) + " s: the joint states did not settle in " + std::to_string(oc_limit) +
+                " open-close iterations (" + std::to_string(changed.modes + changed.tractions) +
+                " interface points still changing)" +
+                (max_cuts > 0 ? ", even with the step cut to " + fmt_g(h) + " s" : "") +
+                "; use a smaller dt or raise contact.params{ max_open_close = ..., max_step_halvings = ... }");
+          // Fragments rattling in contact: accept the step with the last states (as
+          // discrete-element codes do) and report it, rather than stop a fracture run.
+          if (unsettled_steps_++ == 0 && log_)
+            log_(LogLevel::Warn, "newmark stage (line " + std::to_string(stage.line) + "): step " +
+                                     std::to_string(s) + " at t = " + fmt_g(t1) +
+                                     " s: contact states did not settle in " + std::to_string(oc_limit) +
+                                     " open-close iterations (" + std::to_string(changed.modes + changed.tractions) +
+                                     " points still changing)" +
+                                     (max_cuts > 0 ? " even with the step cut to " + fmt_g(h) + " s" : "") +
+                                     "; the step is accepted with the last states. Further such steps are "
+                                     "counted in summary.json (unsettled_contact_steps)");
+          // One more solve with the accepted states, so that the step's displacement is
+          // the one those states give (not the solve before their last update).
+          if (changed.modes > 0) {
+            refresh_interface_stiffness();
+            setup_dynamic(stage, h, &report);
+          }
+          final_pass = true;
+          continue;
+        }
+        prev_dd_ = R_;
+        if (changed.modes > 0) {
+          refresh_interface_stiffness();  // a mode changed: new K_eff values, same pattern
+          setup_dynamic(stage, h, &report);
+        }
+        report.update_s += seconds_since(tc);
+        tc = Clock::now();
       }
-      if (open_close >= oc_limit && has_pnmm()) {
-        // Fragments rattling in contact: accept the step with the last states (as
-        // discrete-element codes do) and report it, rather than stop a fracture run.
-        if (unsettled_steps_++ == 0 && log_)
-          log_(LogLevel::Warn, "newmark stage (line " + std::to_string(stage.line) + "): step " + std::to_string(s) +
-                                   " at t = " + fmt_g(t1) + " s: contact states did not settle in " +
-                                   std::to_string(oc_limit) + " open-close iterations (" +
-                                   std::to_string(changed.modes + changed.tractions) + " points still changing); the step is accepted with the last states. Further "
-                                   "such steps are counted in summary.json (unsettled_contact_steps)");
-        // One more solve with the accepted states, so that the step's displacement is
-        // the one those states give (not the solve before their last update).
-        if (changed.modes > 0) {
-          refresh_interface_stiffness();
-          setup_dynamic(stage, &report);
-        }
-        final_pass = true;
+      report.max_open_close = std::max(report.max_open_close, open_close);
+      report.total_open_close += open_close;
+      if (!settled && cut < max_cuts) {
+        // Back to the states at the start of the sub-step (nothing else moved yet).
+        trial_ = committed_;
+        contact_trial_ = contact_committed_;
+        refresh_interface_stiffness();
+        ++cut;
+        settled_run = 0;
+        ++report.step_cuts;
+        report.update_s += seconds_since(tc);
         continue;
       }
-      if (open_close >= oc_limit)
-        throw std::runtime_error("newmark stage (line " + std::to_string(stage.line) + "): step " +
-                                 std::to_string(s) + " at t = " + fmt_g(t1) +
-                                 " s: the joint states did not settle in " + std::to_string(oc_limit) +
-                                 " open-close iterations (" + std::to_string(changed.modes + changed.tractions) +
-                                 " interface points still changing); use a smaller dt or raise "
-                                 "contact.params{ max_open_close = ... }");
-      prev_dd_ = R_;
-      if (changed.modes > 0) {
-        refresh_interface_stiffness();  // a mode changed: new K_eff values, same pattern
-        setup_dynamic(stage, &report);
+      if (has_interfaces()) committed_ = trial_, contact_committed_ = contact_trial_;
+      // a_{n+1} = c0 Δd − a1 v_n − a2 a_n;  v_{n+1} = v_n + h ((1−γ) a_n + γ a_{n+1}).
+      w_ = c0 * R_ - w_;
+      d_v += h * ((1 - g) * d_a + g * w_);
+      d_a.swap(w_);
+      apply_increment(R_);
+      m_.time = t1;
+      if (has_pnmm()) {
+        record_wall_forces();
+        if (fracture_after_step(h)) reprepare();
       }
+      ++report.substeps;
+      report.min_substep = std::min(report.min_substep, h);
+      pos += len;
+      settled_run = settled ? settled_run + 1 : 0;
       report.update_s += seconds_since(tc);
-      tc = Clock::now();
+      check_bounded(stage, s, t1);
     }
-    if (has_interfaces()) committed_ = trial_, contact_committed_ = contact_trial_;
-    report.max_open_close = std::max(report.max_open_close, open_close);
-    report.total_open_close += open_close;
-    // a_{n+1} = c0 Δd − a1 v_n − a2 a_n;  v_{n+1} = v_n + Δt ((1−γ) a_n + γ a_{n+1}).
-    w_ = c0 * R_ - w_;
-    d_v += dt * ((1 - g) * d_a + g * w_);
-    d_a.swap(w_);
-    apply_increment(R_);
-    m_.time = t1;
-    if (has_pnmm()) {
-      record_wall_forces();
-      if (fracture_after_step(dt)) reprepare();
-    }
-    report.update_s += seconds_since(tc);
-    tc = Clock::now();
-    check_bounded(stage, s, t1);
-    if (observe) observe({s, n, t1, dt, open_close, s == n});
-    if (meter.due()) meter.report(s, t1, dt, open_close, total_energy());
+    const auto tc = Clock::now();
+    if (observe) observe({s, n, m_.time, dt, open_close, s == n});
+    if (meter.due()) meter.report(s, m_.time, h, open_close, total_energy());
     report.observe_s += seconds_since(tc);
   }
   report.solves = solver_.stats().solves - solves0;
@@ -1176,7 +1227,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
                   stage.line, dt, crit.dt, crit.centroid.x(), crit.centroid.y(), crit.h_over_cp);
     log_(LogLevel::Info, buf);
   }
-  setup_dynamic(stage, &report);
+  setup_dynamic(stage, dt, &report);
   last_mass_lumped_ = true;
   const bool damped = alpha != 0 || beta_r != 0 || has_cdash_;
   const int solves0 = boundary_solver_.stats().solves;

@@ -68,6 +68,10 @@ struct StageReport {
   double energy_start = 0, energy_end = 0;  // kinetic + strain + spring energy, J
   int max_open_close = 0;         // most open-close iterations of one step (static: of the stage)
   long total_open_close = 0;      // summed over the steps (0 without joints)
+  // Newmark: steps redone as two half steps because their contact states did not settle,
+  // the sub-steps taken in all, and the smallest sub-step (s; dt when none was cut).
+  long step_cuts = 0, substeps = 0;
+  double min_substep = 0;
 };
 
 /// What a dynamic stage tells its observer after every step.
@@ -204,7 +208,9 @@ class Stepper {
   void ensure_lumped_mass();
   void ensure_dashpots();
   void factorize_held(Held what);
-  void setup_dynamic(const Stage& stage, StageReport* report);
+  /// Makes the system matrix of a dynamic stage for a step dt (Newmark: K_eff, factorised
+  /// unless the held factor was made for the same settings; explicit: A*).
+  void setup_dynamic(const Stage& stage, double dt, StageReport* report);
 
   /// R = out-of-balance force at time t for the current state; no allocation.
   void residual(double t, Eigen::VectorXd& R) const;

@@ -14,7 +14,7 @@ int contact_params(lua_State* L, Builder& b) {
   check_arg_count(L, 1, 1, "contact.params{ kn = 100e9, friction = 30 }");
   auto& c = b.scene.contact;
   if (c.line) fail(fmt::format("already called at line {}; give all keys in one call", c.line));
-  TableArg t(L, 1, "argument 1", {"kn", "ks", "friction", "max_open_close"});
+  TableArg t(L, 1, "argument 1", {"kn", "ks", "friction", "max_open_close", "max_step_halvings"});
   c.kn = t.opt_number("kn");
   if (c.kn) check_positive(*c.kn, "kn", " (Pa/m)");
   c.ks = t.opt_number("ks");
@@ -25,6 +25,10 @@ int contact_params(lua_State* L, Builder& b) {
   if (c.max_open_close < 1)
     fail(
         fmt::format("max_open_close must be >= 1 (iterations per step), got {}", c.max_open_close));
+  c.max_step_halvings = t.integer_or("max_step_halvings", c.max_step_halvings);
+  if (c.max_step_halvings < 0 || c.max_step_halvings > 20)
+    fail(fmt::format("max_step_halvings must be 0 .. 20 (the step is cut to dt / 2^n at most), got {}",
+                     c.max_step_halvings));
   c.line = b.line;
   return 0;
 }

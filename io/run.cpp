@@ -251,6 +251,10 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                      r.factor_reused ? " (factor reused)" : "", r.solves, r.rhs_s * per_step_ms,
                      r.solve_s * per_step_ms, r.update_s * per_step_ms, r.observe_s * per_step_ms, r.energy_start,
                      r.energy_end));
+    if (r.step_cuts > 0)
+      info(fmt::format("dynamic stage (line {}): {} times a step was halved because its contact states did not "
+                       "settle; {} sub-steps in all, the smallest {:.3g} s (contact.params max_step_halvings)",
+                       stage.line, r.step_cuts, r.substeps, r.min_substep));
     Json st = Json::object();
     st.set("kind", "dynamic")
         .set("line", stage.line)
@@ -268,6 +272,9 @@ RunSummary run(const RunOptions& options, const Logger& log) {
         .set("initial_acceleration", r.initial_acceleration)
         .set("max_open_close", r.max_open_close)
         .set("total_open_close", r.total_open_close)
+        .set("step_cuts", r.step_cuts)
+        .set("substeps", r.substeps)
+        .set("min_substep", r.min_substep)
         .set("energy_start", r.energy_start)
         .set("energy_end", r.energy_end)
         .set("timings_s", Json::object()

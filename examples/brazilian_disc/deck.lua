@@ -46,7 +46,8 @@ zone.method("pnmm", range.all(), { particle_size = hp })
 
 wall.add{ name = "top", point = {0, y1}, normal = {0, -1}, velocity = {0, -v}, friction = param.mu_wall or param.mu or 30 }
 wall.add{ name = "bottom", point = {0, y0}, normal = {0, 1}, friction = param.mu_wall or param.mu or 30 }
-contact.params{ friction = param.mu_contact or param.mu or 30, max_open_close = param.oc or 8, kn = param.kn, ks = param.ks }
+contact.params{ friction = param.mu_contact or param.mu or 30, max_open_close = param.oc or 8, kn = param.kn, ks = param.ks,
+                max_step_halvings = param.cuts }
 if (param.hold or 0) == 1 then bc.fix(range.boundary("base"), "x") end
 
 history.add("F_top", "wall_force_y", "top")

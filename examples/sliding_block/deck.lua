@@ -2,7 +2,8 @@
 -- against the closed form to 2 %). The block lies
 -- axis-aligned on the wall y = 0 (normal {0, 1}); the slope is made by tilting gravity
 -- by theta, so "down the slope" is +x. Strong material: no link ever breaks.
--- param.theta, param.phi (degrees): slope and wall friction angles.
+-- param.theta, param.phi (degrees): slope and wall friction angles; param.kn (Pa/m):
+-- contact stiffness (default 10 E / h); param.cuts: contact.params max_step_halvings.
 local theta = math.rad(param.theta or 30)
 local phi = param.phi or 20
 local g = 9.81
@@ -13,7 +14,10 @@ cover.mesh{ size = 0.125 }
 material.define("rock", { E = 1e9, nu = 0.25, rho = 2000, tensile = 1e12, cohesion = 1e12, friction = 40 })
 material.assign(range.all(), "rock")
 zone.method("pnmm", range.all(), { particle_size = h })
-contact.params{ kn = param.kn or 1e10 }  -- softer than the default 10 E / h, which chatters on a resting block
+-- The default contact stiffness, 10 E / h = 2.9e11 Pa/m: stiff springs on the block's
+-- bottom covers (omega dt ~ 100), so some steps are cut into sub-steps before their
+-- contact states settle (the log counts them).
+contact.params{ kn = param.kn, max_step_halvings = param.cuts }
 wall.add{ name = "slope", point = {0.25, 0}, normal = {0, 1}, friction = phi }
 history.add("ux", "displacement_x", {0.25, 0.125})
 history.add("uy", "displacement_y", {0.25, 0.125})

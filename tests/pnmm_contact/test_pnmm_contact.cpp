@@ -55,17 +55,18 @@ const coupling::HistoryProbe& probe_named(const coupling::Model& m, const std::s
 // Tolerance 2 %: above that start-up term, far below what a wrong friction force gives
 // (the Slide sign fixed with this test, pnmm/contact.hpp ContactState::slide_sign, gave
 // 2.3 and 9.4 times the slide at φ = 20° and 25° with the default kn, where steps
-// re-iterate open-close; with kn = 1e10 the steps here settle in one solve and it did not
+// re-iterate open-close; with kn = 1e10, where the steps settle in one solve, it did not
 // show).
 // The stick case moves by the elastic settling only (measured ~1e-5 m); bound 1e-4 m.
 //
-// Contact stiffness: the deck sets contact.params{kn = 1e10} (the default 10 E / h =
-// 2.9e11 Pa/m here). With the default the contact springs on the block's bottom covers
-// have ω Δt ≈ 100, the open-close iteration of many steps does not settle (accepted
-// unsettled steps) and the block chatters, bounces and gains energy (measured with the
-// default kn at Δt = 1e-3 s: φ = 20° within 0.9 %, but φ = 35° moves 0.25 m; at 2e-3 s
-// the slide blows up; γ = 0.5 is worse). γ = 0.6, β = 0.3025 (numerical damping) as the stepper advises for
-// PNMM models.
+// Contact stiffness: the default, 10 E / h = 2.9e11 Pa/m. The contact springs on the
+// block's bottom covers have ω Δt ≈ 100, and the open-close iteration of some steps does
+// not settle; those steps are cut into sub-steps (Stepper::newmark, max_step_halvings).
+// Before steps were cut, unsettled steps were accepted and the block chattered, bounced
+// and gained energy (φ = 35° moved 0.25 m at Δt = 1e-3 s, and at 2e-3 s the slide blew
+// up), so the deck used kn = 1e10. Now (measured): φ = 10° / 20° within 0.08 % / 0.32 %,
+// φ = 35° / 40° move 2e-6 m; at Δt = 2e-3 s, 0.66 % and 3e-5 m.
+// γ = 0.6, β = 0.3025 (numerical damping) as the stepper advises for PNMM models.
 struct Slide {
   double s = 0, s_exact = 0, uy_max = 0;
   double fx_mean = 0, fy_mean = 0;  // wall force, mean over the steps (N/m)
@@ -135,6 +136,44 @@ TEST(PnmmContact, BlockStaysOnAWallSteeperInFriction) {
     const double weight = 2000 * 0.5 * 0.25 * 9.81;
     EXPECT_NEAR(s.fx_mean, -weight * 0.5, 0.01 * weight * 0.5) << "phi = " << phi;
   }
+}
+
+// Step cutting (Stepper::newmark, contact.params max_step_halvings): the resting block
+// (φ = 35° on 30°) with the default contact stiffness, where the first step's 62 new
+// wall contacts do not settle in 8 open-close iterations. Accepted unsettled (no cuts)
+// the block blows up: the divergence guard stops the run at step 37 (measured: 1.2e4 m/s
+// against a P-wave speed of 775 m/s). Cut (default, to Δt / 256 at most), the steps
+// settle or are accepted at sub-steps where the lag is harmless, and the block stays put
+// (measured 1.7e-6 m). The stage reports the cuts, the sub-steps and the smallest one,
+// and each stage still ends exactly at its end time.
+TEST(PnmmContact, StepsWhoseContactsDoNotSettleAreCutIntoSubSteps) {
+  {
+    ModelRun r = build("examples/sliding_block/deck.lua", {{"phi", "35"}, {"cuts", "0"}});
+    try {
+      r.stepper->dynamic_stage(r.scene->stages.at(0), {});
+      ADD_FAILURE() << "the uncut run did not diverge";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("diverged"), std::string::npos) << e.what();
+    }
+  }
+  ModelRun r = build("examples/sliding_block/deck.lua", {{"phi", "35"}});
+  const auto& ux = probe_named(*r.model, "ux");
+  const coupling::Stage& stage = r.scene->stages.at(0);
+  long observed = 0;
+  const coupling::StageReport rep = r.stepper->dynamic_stage(stage, [&](const coupling::StepInfo& s) {
+    ++observed;
+    EXPECT_NEAR(s.time, static_cast<double>(s.step) * 1e-3, 1e-12) << "step " << s.step;  // the deck's dt
+  });
+  std::printf("cut: %ld cuts, %ld sub-steps for %ld steps, smallest %.3g s, unsettled %ld, s = %.3g m\n",
+              rep.step_cuts, rep.substeps, rep.steps, rep.min_substep, r.stepper->unsettled_contact_steps(),
+              r.stepper->probe(ux));
+  EXPECT_EQ(observed, rep.steps);  // the observer sees the steps, not the sub-steps
+  EXPECT_GT(rep.step_cuts, 0);
+  EXPECT_GT(rep.substeps, rep.steps);
+  EXPECT_LT(rep.min_substep, rep.dt / 2);
+  EXPECT_GE(rep.min_substep, rep.dt / 256 * (1 - 1e-12));
+  EXPECT_NEAR(r.model->time, 1.0, 1e-12);
+  EXPECT_LT(std::abs(r.stepper->probe(ux)), 1e-4);
 }
 
 // --- 2. Head-on collision ------------------------------------------------------------

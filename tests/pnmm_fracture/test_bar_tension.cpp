@@ -35,7 +35,7 @@ struct BarRun {
   std::unique_ptr<coupling::Model> model;
   std::unique_ptr<coupling::Stepper> stepper;
   double first_break_stress = 0, first_break_time = -1;
-  double peak_stress = 0;     // the largest σxx at the probe (Pa)
+  double peak_stress = 0;     // the largest σxx at the probe (Pa) up to the separation
   double separated_time = -1;  // the first step with two blocks
   double predicted = 0;        // facet criterion: σ* with f = 1
 };
@@ -67,7 +67,10 @@ BarRun run_bar(const Params& params, bool stop_at_failure = false) {
   const auto& probes = r.model->probes;
   try {
     r.stepper->dynamic_stage(r.scene->stages.at(0), [&](const coupling::StepInfo& info) {
-      r.peak_stress = std::max(r.peak_stress, r.stepper->probe(probes[0]));
+      // The load the bar carries: after it separates, the released halves ring between
+      // about ±σt and their crack faces collide (measured up to 10.25 MPa 0.4 ms later),
+      // which is no strength.
+      if (r.separated_time < 0) r.peak_stress = std::max(r.peak_stress, r.stepper->probe(probes[0]));
       if (r.separated_time < 0 && r.model->pnmm.splits_covers > 0) {
         coupling::refresh_blocks(*r.model);
         if (r.model->pnmm.n_blocks >= 2) r.separated_time = info.time;
