@@ -8,9 +8,9 @@
 -- Parameters: -D hp=<particle size> (m), -D h=<cover size> (m), -D v=<wall speed> (m/s),
 -- -D time=<duration> (s), -D dt=<step> (s), -D n=<polygon vertices>, -D every=<VTK every n
 -- steps>, -D mu=<friction angle of walls and contacts> (deg; -D mu_wall=, -D mu_contact=
--- separately), -D kn=<contact normal stiffness, walls included> (Pa/m), -D ks=<contact
--- shear stiffness> (Pa/m), -D oc=<max open-close iterations>.
--- The default end time stops before the disc splits: README, "Solver problems".
+-- separately), -D kn=<contact normal stiffness, walls included> (Pa/m, default E / hp),
+-- -D ks=<contact shear stiffness> (Pa/m), -D oc=<max open-close iterations>, -D cuts=<max
+-- halvings of a step whose contacts do not settle>.
 local D = param.D or 0.1
 local R = D / 2
 local n = param.n or 64                       -- polygon vertices of the full circle
@@ -39,15 +39,22 @@ edges[#edges] = "base"                        -- the last edge closes to the fir
 if flat == 0 then edges[1] = "base" end       -- no flat: the two edges at the bottom vertex
 geom.domain{ polygon = poly, edges = edges }
 cover.mesh{ size = h }
-material.define("granite", { E = 60e9, nu = 0.25, rho = 2650,
+local E = 60e9
+material.define("granite", { E = E, nu = 0.25, rho = 2650,
                              tensile = 10e6, cohesion = 40e6, friction = 40 })
 material.assign(range.all(), "granite")
 zone.method("pnmm", range.all(), { particle_size = hp })
 
 wall.add{ name = "top", point = {0, y1}, normal = {0, -1}, velocity = {0, -v}, friction = param.mu_wall or param.mu or 30 }
 wall.add{ name = "bottom", point = {0, y0}, normal = {0, 1}, friction = param.mu_wall or param.mu or 30 }
-contact.params{ friction = param.mu_contact or param.mu or 30, max_open_close = param.oc or 8, kn = param.kn, ks = param.ks,
-                max_step_halvings = param.cuts }
+-- Contact stiffness E / hp (one particle layer of rock), a tenth of the default 10 E / hp:
+-- a cushioned platen. With the default the rigid flat's edge concentrates the contact
+-- stress (a flat punch's edge stress is singular) and a few links there fail first, in
+-- shear (README). Steps whose contacts do not settle are cut to dt / 2^cuts at most:
+-- dt / 32 = 0.16 us is enough here (omega h ~ 1 on the smallest fragments); the library's
+-- default, dt / 256, took 130 s per step once the disc fragments.
+contact.params{ friction = param.mu_contact or param.mu or 30, max_open_close = param.oc or 8,
+                kn = param.kn or E / hp, ks = param.ks, max_step_halvings = param.cuts or 5 }
 if (param.hold or 0) == 1 then bc.fix(range.boundary("base"), "x") end
 
 history.add("F_top", "wall_force_y", "top")
@@ -61,5 +68,5 @@ history.add("Ek", "kinetic_energy")
 output.vtk{ every = param.every or 10 }
 
 -- Newmark with numerical damping (gamma = 0.6): see docs/deck.md, zone.method.
-model.solve{ time = param.time or 1.335e-3, dt = param.dt or 5e-6,
+model.solve{ time = param.time or 1.76e-3, dt = param.dt or 5e-6,
              scheme = "newmark", gamma = 0.6, beta = 0.3025 }

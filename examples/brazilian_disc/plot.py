@@ -66,8 +66,11 @@ def main():
                 print(f"first {name} break at t = {1e6 * tb[j]:.0f} us, ({mid[j, 0]:.4f}, {mid[j, 1]:.4f}) m,"
                       f" {1e3 * r[j]:.1f} mm from the centre; {s.sum()} {name} links in all,"
                       f" within |x| < {1e3 * np.abs(mid[s, 0]).max():.1f} mm of the loaded diameter")
-        first = tb <= tb.min() + 50e-6
-        print(f"links broken in the first 50 us of cracking: {first.sum()}, mean distance from the centre "
+        # The main crack: the first 100 links to break (tests/pnmm_fracture/test_brazilian_disc
+        # checks the same from its first link away from the flats).
+        first = np.argsort(tb, kind="stable")[:100]
+        print(f"the first {len(first)} broken links (to {1e6 * tb[first].max():.1f} us): mean |x| "
+              f"{1e3 * np.abs(mid[first, 0]).mean():.1f} mm, mean distance from the centre "
               f"{1e3 * r[first].mean():.1f} mm, y from {mid[first, 1].min():.4f} to {mid[first, 1].max():.4f} m")
 
     pa = plot_common.last_frame(out_dir, "brazilian_disc", "particles")
