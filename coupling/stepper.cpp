@@ -228,11 +228,51 @@ void Stepper::refresh_interface_stiffness() {
 Stepper::StateChanges Stepper::update_interface_states(const Eigen::VectorXd& dd) {
   dtrial_ = m_.displacement + reset_offset_ + dd;
   StateChanges c;
-  c.modes = nmm::update_states(*m_.space, m_.interfaces, m_.interface_laws, committed_, dtrial_, trial_, &c.tractions);
-  for (size_t i = 0; i < contacts_.size(); ++i)
-    c.modes += pnmm::update_contact(*m_.space, contacts_[i], contact_law_, contact_committed_[i], dtrial_,
-                                    m_.pnmm.walls, contact_time_, contact_trial_[i], &c.tractions);
+  for (size_t i = 0; i < m_.interfaces.size(); ++i) {
+    const nmm::InterfacePiece& piece = m_.interfaces[i];
+    const int tractions = c.tractions;
+    const int modes = nmm::update_state(*m_.space, piece, m_.interface_laws.at(piece.curve), committed_[i], dtrial_,
+                                        trial_[i], &c.tractions);
+    c.modes += modes;
+    if (modes > 0 || c.tractions > tractions) c.omega = std::max(c.omega, interface_omega(i));
+  }
+  for (size_t i = 0; i < contacts_.size(); ++i) {
+    const int tractions = c.tractions;
+    const int modes = pnmm::update_contact(*m_.space, contacts_[i], contact_law_, contact_committed_[i], dtrial_,
+                                           m_.pnmm.walls, contact_time_, contact_trial_[i], &c.tractions);
+    c.modes += modes;
+    if (modes > 0 || c.tractions > tractions) c.omega = std::max(c.omega, contact_omega(i));
+  }
   return c;
+}
+
+double Stepper::interface_omega(size_t i) const {
+  // A joint or crack piece: kn · length · t against the lighter element's mass (its
+  // particles' for a PNMM element). Joints of NMM models are cut to the floor anyway.
+  if (!has_pnmm()) return std::numeric_limits<double>::infinity();
+  const nmm::InterfacePiece& piece = m_.interfaces[i];
+  const double thick = m_.scene->thickness;
+  const auto& z = m_.pnmm;
+  auto mass = [&](Id e) {
+    if (m_.element_method[e] != 1) return m_.element_material[e]->rho * m_.space->area(e) * thick;
+    double sum = 0;
+    for (Id p : z.topology.element_particles[e]) sum += z.rho[p] * z.particles.area[p] * thick;
+    return sum;
+  };
+  const nmm::InterfaceLaw& law = m_.interface_laws.at(piece.curve);
+  const double k = std::max(law.kn, law.ks) * (piece.q - piece.p).norm() * thick;  // N/m
+  return std::sqrt(k / std::min(mass(piece.element_a), mass(piece.element_b)));
+}
+
+double Stepper::contact_omega(size_t i) const {
+  const auto& c = contacts_[i];
+  const auto& z = m_.pnmm;
+  const double thick = m_.scene->thickness;
+  auto mass = [&](Id p) { return z.rho[p] * z.particles.area[p] * thick; };
+  double m = mass(c.particle_a);
+  if (c.particle_b >= 0) m = std::min(m, mass(c.particle_b));
+  const double k = std::max(contact_law_.kn, contact_law_.ks) * c.area;  // N/m
+  return std::sqrt(k / m);
 }
 
 bool Stepper::same_solution(const Eigen::VectorXd& dd) const {
@@ -1052,15 +1092,20 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
   const int oc_limit = interface_iteration_limit(false);
   // Time-step control (as DDA's): a step whose contact states do not settle in oc_limit
   // open-close iterations is redone from its start as two half steps, down to
-  // dt / 2^max_cuts; only there is a PNMM step accepted unsettled (an NMM joint model
-  // stops). An unsettled step accepts states its displacement does not satisfy: a point
+  // dt / 2^max_cuts, or until ω h ≤ 1 for the points still changing: only then is a
+  // PNMM step accepted unsettled (an NMM joint model stops at the floor). An unsettled
+  // step accepts states its displacement does not satisfy: a point
   // left open while it penetrates, a slide whose τmax lags σn. That lag is an explicit
   // coupling of the contact stiffness k; on a fragment of mass m it grows like
   // (ω h)² per step, ω² = k/m, and a one-particle fragment under a Brazilian disc's
   // platen (ω dt ≈ 70 at dt = 5 µs) blew up within a few steps. Smaller steps settle:
   // the inertia term M/(β h²) dominates K_eff, so each contact point decouples from the
-  // others. Sub-steps are counted in ticks of dt / 2^max_cuts; after two settled
-  // sub-steps the step doubles again where the coarser grid allows.
+  // others, and where they still chatter the lag is harmless once ω h ≤ 1 (cutting on to
+  // the floor cost 130 s per step in the fragmenting disc). Sub-steps are counted in
+  // ticks of dt / 2^max_cuts; after two settled sub-steps the step doubles again where
+  // the coarser grid allows. Links are checked after every sub-step: a crack runs at a
+  // good fraction of the wave speed, and checked once per Δt the Brazilian disc's main
+  // crack came out as a diffuse band (the first 100 links spanned 0.29 D, not 0.45 D).
   const int max_cuts = has_pnmm() || !m_.interfaces.empty() ? m_.scene->contact.max_step_halvings : 0;
   const long ticks = 1L << max_cuts;
   int cut = 0, settled_run = 0;
@@ -1095,7 +1140,8 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
       }
       open_close = 0;
       bool final_pass = false;  // the re-solve of an accepted unsettled step
-      bool settled = true;
+      bool settled = true;      // the states settled (else the step was accepted or is redone)
+      bool redo = false;        // the sub-step is redone as two halves
       for (;;) {
         residual(t1, R_);  // state n, loads at t_{n+1}
         if (contact_damping_ > 0) add_wall_dashpot_loads(R_);
@@ -1125,7 +1171,18 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
         }
         if (open_close >= oc_limit) {
           settled = false;
-          if (cut < max_cuts) break;  // redone as two half steps
+          // Redone as two half steps while the lag could grow: ω h > 1 for the stiffest
+          // point still changing (an explicit coupling is stable below ω h ≈ 2).
+          if (cut < max_cuts && changed.omega * h > 1) {
+            if (log_)
+              log_(LogLevel::Debug, "newmark step " + std::to_string(s) + ", t = " + fmt_g(t1) + " s: " +
+                                        std::to_string(changed.modes + changed.tractions) +
+                                        " contact points still changing after " + std::to_string(oc_limit) +
+                                        " open-close iterations, the stiffest at omega h = " +
+                                        fmt_g(changed.omega * h) + ": the step " + fmt_g(h) + " s is halved");
+            redo = true;
+            break;
+          }
           if (!has_pnmm())
             throw std::runtime_error(
                 "newmark stage (line " + std::to_string(stage.line) + "): step " + std::to_string(s) +
@@ -1141,9 +1198,9 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
                                      std::to_string(s) + " at t = " + fmt_g(t1) +
                                      " s: contact states did not settle in " + std::to_string(oc_limit) +
                                      " open-close iterations (" + std::to_string(changed.modes + changed.tractions) +
-                                     " points still changing)" +
-                                     (max_cuts > 0 ? " even with the step cut to " + fmt_g(h) + " s" : "") +
-                                     "; the step is accepted with the last states. Further such steps are "
+                                     " points still changing, the stiffest at omega h = " +
+                                     fmt_g(changed.omega * h) + " with h = " + fmt_g(h) +
+                                     " s); the step is accepted with the last states. Further such steps are "
                                      "counted in summary.json (unsettled_contact_steps)");
           // One more solve with the accepted states, so that the step's displacement is
           // the one those states give (not the solve before their last update).
@@ -1164,7 +1221,7 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
       }
       report.max_open_close = std::max(report.max_open_close, open_close);
       report.total_open_close += open_close;
-      if (!settled && cut < max_cuts) {
+      if (redo) {
         // Back to the states at the start of the sub-step (nothing else moved yet).
         trial_ = committed_;
         contact_trial_ = contact_committed_;

@@ -294,10 +294,19 @@ class Stepper {
   /// Points whose mode changed, and sliding points whose τ changed (nmm::traction_changed).
   struct StateChanges {
     int modes = 0, tractions = 0;
+    // The largest ω = sqrt(k / m) (rad/s) among the points that changed: contact stiffness
+    // against the lighter particle's (or element's) mass, a lower bound of the mass the
+    // point moves, so an upper bound of ω (contact_omega, interface_omega).
+    double omega = 0;
     bool none() const { return modes == 0 && tractions == 0; }
   };
   /// Trial states from the committed ones at total displacement (current + dd).
   StateChanges update_interface_states(const Eigen::VectorXd& dd);
+  /// ω = sqrt(kn · area / m) of contact i (rad/s), m the mass of its lighter particle.
+  double contact_omega(size_t i) const;
+  /// The same for interface piece i (kn · length · t, the lighter element's mass); +inf
+  /// in a model without PNMM.
+  double interface_omega(size_t i) const;
   /// Open-close iterations allowed per step: contact.params max_open_close for dynamic
   /// steps, at least 32 for a static stage (which may start far from its final states).
   int interface_iteration_limit(bool static_stage) const;

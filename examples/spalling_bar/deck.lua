@@ -24,6 +24,11 @@ material.define("granite", { E = E, nu = 0, rho = rho,
                              tensile = 10e6, cohesion = 40e6, friction = 40 })
 material.assign(range.all(), "granite")
 zone.method("pnmm", range.all(), { particle_size = hp })
+-- Steps whose contacts do not settle are accepted as they are (no step cuts, -D cuts=
+-- to allow them): the spalls have formed by then, and the fragments' contacts would
+-- need sub-steps of dt / 32 and more (small particles, stiff contacts), which made this
+-- 30 s run take over 10 minutes (README).
+contact.params{ max_step_halvings = param.cuts or 0 }
 
 bc.pressure(range.boundary("loaded_end"), { {0, s0}, {tau, 0} })
 

@@ -4,8 +4,8 @@
 //
 // Elastic theory (Hondros): the loaded diameter carries a uniform tension 2P/(πDt), so the
 // disc splits along it at P = πDtσt/2 = 1570.8 kN/m, the first links near the centre.
-// Checked here (the run stops at 1.75 ms, 25 µs after the peak; the README runs on; the
-// numbers measured are in the README):
+// Checked here on the example's own run (to 1.76 ms, 35 µs after the peak; the numbers
+// measured are in the README):
 //   - the peak force of the fixed wall is within 15 % of πDtσt/2 (the bound;
 //     the flattened disc's own value, πDtσt/(2k) with Wang's k = 0.950, is 5 % above it,
 //     and the particle mesh's centre stress is a few % low, README);
@@ -49,7 +49,7 @@ const coupling::HistoryProbe& probe_named(const coupling::Model& m, const std::s
 }
 
 TEST(BrazilianDisc, SplitsAlongTheLoadedDiameterNearTheHondrosLoad) {
-  const std::map<std::string, std::string> params = {{"time", "1.75e-3"}};
+  const std::map<std::string, std::string> params = {};  // the example as it is (to 1.76 ms)
   const auto scene = std::make_unique<coupling::Scene>(
       io::load_deck(std::string(NMMKIT_SOURCE_DIR) + "/examples/brazilian_disc/deck.lua", params, {}));
   const auto model = coupling::build_model(*scene, {});
