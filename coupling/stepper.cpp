@@ -252,11 +252,10 @@ double Stepper::interface_omega(size_t i) const {
   if (!has_pnmm()) return std::numeric_limits<double>::infinity();
   const nmm::InterfacePiece& piece = m_.interfaces[i];
   const double thick = m_.scene->thickness;
-  const auto& z = m_.pnmm;
   auto mass = [&](Id e) {
     if (m_.element_method[e] != 1) return m_.element_material[e]->rho * m_.space->area(e) * thick;
     double sum = 0;
-    for (Id p : z.topology.element_particles[e]) sum += z.rho[p] * z.particles.area[p] * thick;
+    for (Id p : m_.pnmm.topology.element_particles[e]) sum += particle_mass(p);
     return sum;
   };
   const nmm::InterfaceLaw& law = m_.interface_laws.at(piece.curve);
@@ -264,13 +263,14 @@ double Stepper::interface_omega(size_t i) const {
   return std::sqrt(k / std::min(mass(piece.element_a), mass(piece.element_b)));
 }
 
+double Stepper::particle_mass(Id p) const {
+  return m_.pnmm.rho[p] * m_.pnmm.particles.area[p] * m_.scene->thickness;
+}
+
 double Stepper::contact_omega(size_t i) const {
   const auto& c = contacts_[i];
-  const auto& z = m_.pnmm;
-  const double thick = m_.scene->thickness;
-  auto mass = [&](Id p) { return z.rho[p] * z.particles.area[p] * thick; };
-  double m = mass(c.particle_a);
-  if (c.particle_b >= 0) m = std::min(m, mass(c.particle_b));
+  double m = particle_mass(c.particle_a);
+  if (c.particle_b >= 0) m = std::min(m, particle_mass(c.particle_b));
   const double k = std::max(contact_law_.kn, contact_law_.ks) * c.area;  // N/m
   return std::sqrt(k / m);
 }
@@ -889,7 +889,7 @@ void Stepper::check_bounded(const Stage& stage, long step, double t) {
     hint = "in PNMM models this is contact on very small fragments (" + std::to_string(unsettled_steps_) +
            " steps so far did not settle, summary.json unsettled_contact_steps; the build log counts the small "
            "particles): use a particle_size no larger than the cover size, a softer contact.params{ kn = ... }, "
-           "or end the stage before the blow-up";
+           "more contact.params{ max_step_halvings = ... }, or end the stage before the blow-up";
   throw std::runtime_error(std::string(is_explicit(stage) ? "explicit" : "newmark") + " stage (line " +
                            std::to_string(stage.line) + "): the solution diverged at step " +
                            std::to_string(step) + ", t = " + fmt_g(t) + " s: a velocity of " + fmt_g(vmax) +

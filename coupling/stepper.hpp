@@ -270,9 +270,9 @@ class Stepper {
   bool pairs_searched_ = false;
   std::map<std::pair<Id, Id>, double> pair_offset_;  // initial disc overlap of a pair (m)
   long fracture_events_ = 0;
-  long unsettled_steps_ = 0;
+  long unsettled_steps_ = 0;  // PNMM (sub-)steps accepted with contact states still changing
   double runaway_speed_ = -1;  // m/s, check_bounded's limit; < 0: not yet computed
-  double contact_damping_ = 0;  // β_c (s) of the contact dashpots β_c K_contact (Newmark)  // PNMM steps accepted with contact states still changing
+  double contact_damping_ = 0;  // β_c (s) of the contact dashpots β_c K_contact (Newmark)
 
   bool has_pnmm() const { return !m_.pnmm.empty(); }
   /// Finds the contact points for the state at the start of a step at time t (walls
@@ -302,6 +302,8 @@ class Stepper {
   };
   /// Trial states from the committed ones at total displacement (current + dd).
   StateChanges update_interface_states(const Eigen::VectorXd& dd);
+  /// ρ A t of particle p (kg).
+  double particle_mass(Id p) const;
   /// ω = sqrt(kn · area / m) of contact i (rad/s), m the mass of its lighter particle.
   double contact_omega(size_t i) const;
   /// The same for interface piece i (kn · length · t, the lighter element's mass); +inf
