@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "common/clock.hpp"
 #include "coupling/model.hpp"
 #include "coupling/stepper.hpp"
 #include "io/deck.hpp"
@@ -28,10 +29,6 @@
 namespace {
 
 using namespace nmmkit;
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 std::string deck(const char* name) { return std::string(NMMKIT_SOURCE_DIR) + "/bench/decks/" + name; }
 

@@ -46,6 +46,7 @@
 #include <string>
 #include <vector>
 
+#include "common/clock.hpp"
 #include "coupling/fracture.hpp"
 #include "coupling/model.hpp"
 #include "coupling/stepper.hpp"
@@ -55,14 +56,11 @@
 namespace {
 
 using namespace nmmkit;
-using Clock = std::chrono::steady_clock;
 
 constexpr double kWidth = 2.0, kHeight = 1.0;
 constexpr double kCoverFactor = 3.0;       // cover size / particle size
 constexpr double kParticlesPerArea = 0.17;  // particles ≈ area / (0.17 h²), measured (see the header)
 const std::vector<int> kBroken = {10, 100, 1000};
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 double peak_rss_mib() {
   rusage u{};

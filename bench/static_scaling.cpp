@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "common/clock.hpp"
 #include "coupling/model.hpp"
 #include "coupling/stepper.hpp"
 #include "io/deck.hpp"
@@ -23,10 +24,6 @@ double peak_rss_mib() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace

@@ -27,10 +27,6 @@ Vec2 traction_at(const LoadCondition& load, double t, const Vec2& x, const Vec2&
   return {0, 0};
 }
 
-void scatter(Eigen::VectorXd& F, const std::array<Id, 6>& dofs, const nmm::Vector6d& f) {
-  for (int i = 0; i < 6; ++i) F[dofs[i]] += f[i];
-}
-
 }  // namespace
 
 ExternalForce::ExternalForce(const Model& model) : m_(model) {
@@ -39,7 +35,7 @@ ExternalForce::ExternalForce(const Model& model) : m_(model) {
   constant_ = Eigen::VectorXd::Zero(m_.n_dofs());
   for (Id e = 0; e < m_.n_elements(); ++e) {
     const Eigen::Vector3d& g = m_.element_body_force[e];
-    if (g.x() != 0 || g.y() != 0) scatter(constant_, space.dofs(e), nmm::body_force(space, e, Vec2(g.x(), g.y()), thick));
+    if (g.x() != 0 || g.y() != 0) nmm::scatter_add(constant_, space.dofs(e), nmm::body_force(space, e, Vec2(g.x(), g.y()), thick));
   }
 
   // The unit vectors of one condition, element by element: g[c] is the force of value c = 1.
@@ -129,7 +125,7 @@ void ExternalForce::add(double t, Eigen::VectorXd& F) const {
   for (const LoadCondition* load : position_loads_)
     for (const auto& piece : load->pieces) {
       const Vec2 n = outward_normal(piece);
-      scatter(F, space.dofs(piece.element),
+      nmm::scatter_add(F, space.dofs(piece.element),
               nmm::segment_load(space, piece.element, piece.a, piece.b,
                                 [&](const Vec2& x) { return traction_at(*load, t, x, n); }, thick));
     }
@@ -139,7 +135,7 @@ void ExternalForce::add(double t, Eigen::VectorXd& F) const {
       auto u_bar = [&](const Vec2& x) {
         return Vec2(p->ux ? (*p->ux)(t, x.x(), x.y()) : 0.0, p->uy ? (*p->uy)(t, x.x(), x.y()) : 0.0);
       };
-      scatter(F, space.dofs(piece.element),
+      nmm::scatter_add(F, space.dofs(piece.element),
               nmm::segment_penalty_rhs(space, piece.element, piece.a, piece.b, p->stiffness[i], p->x, p->y, u_bar,
                                        thick));
     }

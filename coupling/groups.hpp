@@ -4,7 +4,7 @@
 
 #include "coupling/range.hpp"
 #include "coupling/scene.hpp"
-#include "geometry/error.hpp"
+#include "common/input_error.hpp"
 
 namespace nmmkit::coupling {
 

@@ -6,25 +6,16 @@
 #include <set>
 #include <stdexcept>
 
+#include "common/clock.hpp"
+#include "common/format.hpp"
 #include "coupling/groups.hpp"
 #include "coupling/pnmm_build.hpp"
-#include "geometry/error.hpp"
+#include "common/input_error.hpp"
 #include "geometry/polygon.hpp"
 #include "nmm/elasticity.hpp"
 
 namespace nmmkit::coupling {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-std::string fmt_point(const Vec2& p) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "(%g, %g)", p.x(), p.y());
-  return buf;
-}
 
 void require_kind(const Range& r, Range::Kind kind, const std::string& what, int line) {
   if (r.kind() == kind) return;

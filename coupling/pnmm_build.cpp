@@ -6,7 +6,7 @@
 #include <map>
 
 #include "coupling/model.hpp"
-#include "geometry/error.hpp"
+#include "common/input_error.hpp"
 #include "geometry/particle_mesh.hpp"
 #include "nmm/elasticity.hpp"
 #include "pnmm/weibull.hpp"

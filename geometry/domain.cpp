@@ -19,7 +19,7 @@
 #include <list>
 #include <sstream>
 
-#include "geometry/error.hpp"
+#include "common/input_error.hpp"
 #include "geometry/polygon.hpp"
 
 namespace nmmkit::geometry {

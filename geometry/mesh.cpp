@@ -15,7 +15,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "geometry/error.hpp"
+#include "common/input_error.hpp"
 #include "geometry/polygon.hpp"
 
 namespace nmmkit::geometry {

@@ -17,7 +17,7 @@
 #include <sstream>
 #include <utility>
 
-#include "geometry/error.hpp"
+#include "common/input_error.hpp"
 #include "geometry/polygon.hpp"
 
 namespace nmmkit::geometry {

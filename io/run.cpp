@@ -5,9 +5,10 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "common/clock.hpp"
 #include "coupling/model.hpp"
 #include "coupling/stepper.hpp"
-#include "geometry/error.hpp"
+#include "common/input_error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/deck.hpp"
 #include "io/history_csv.hpp"
@@ -22,11 +23,6 @@
 
 namespace nmmkit::io {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 /// An InputError from the model layers, located in the deck.
 DeckError located(const std::string& deck_path, const InputError& e) {

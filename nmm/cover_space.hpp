@@ -88,4 +88,9 @@ class CoverSpace {
   Id n_covers_ = 0;
 };
 
+/// F[dofs[i]] += f[i] for an element's six dofs: the transpose of CoverSpace::gather.
+inline void scatter_add(Eigen::VectorXd& F, const std::array<Id, 6>& dofs, const Eigen::Matrix<double, 6, 1>& f) {
+  for (int i = 0; i < 6; ++i) F[dofs[i]] += f[i];
+}
+
 }  // namespace nmmkit::nmm

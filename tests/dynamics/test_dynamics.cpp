@@ -14,7 +14,7 @@
 
 #include "coupling/model.hpp"
 #include "coupling/stepper.hpp"
-#include "geometry/error.hpp"
+#include "common/input_error.hpp"
 #include "io/deck.hpp"
 #include "nmm/element_integrals.hpp"
 #include "nmm/sparse_assembler.hpp"

@@ -7,7 +7,7 @@
 
 #include "fixtures.hpp"
 #include "geometry/domain.hpp"
-#include "geometry/error.hpp"
+#include "common/input_error.hpp"
 #include "geometry/polygon.hpp"
 
 namespace nmmkit::geometry {

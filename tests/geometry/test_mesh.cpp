@@ -11,7 +11,7 @@
 #include <utility>
 
 #include "fixtures.hpp"
-#include "geometry/error.hpp"
+#include "common/input_error.hpp"
 #include "geometry/mesh.hpp"
 #include "geometry/point_locator.hpp"
 #include "geometry/polygon.hpp"

@@ -16,7 +16,7 @@
 
 #include "coupling/model.hpp"
 #include "coupling/stepper.hpp"
-#include "geometry/error.hpp"
+#include "common/input_error.hpp"
 #include "io/deck.hpp"
 
 namespace nmmkit::testing {

@@ -10,7 +10,7 @@
 
 #include "geometry/cut.hpp"
 #include "geometry/domain.hpp"
-#include "geometry/error.hpp"
+#include "common/input_error.hpp"
 #include "geometry/mesh.hpp"
 #include "geometry/particle_mesh.hpp"
 #include "geometry/polygon.hpp"

@@ -1,5 +1,6 @@
 #pragma once
-// The one exception type for bad input. `line` is the deck line that made the bad item
+// The one exception type for bad input, shared by every layer (common/ sits below
+// geometry/: header only, no dependencies). `line` is the deck line that made the bad item
 // (0 when unknown); io/ prefixes the deck file name, so messages read
 // "deck.lua:12: hole 'tunnel' lies outside the domain".
 #include <stdexcept>

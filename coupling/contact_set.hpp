@@ -1,0 +1,79 @@
+#pragma once
+// The particle contacts of a PNMM model during a run (pnmm/contact.hpp): wall contacts
+// and pairs of particles of different blocks, each with a committed state (the last
+// accepted step) and a trial state (the step in progress). Contacts are found for the
+// state at the start of each step: walls every step, particle pairs when some cover moved
+// by more than a quarter of the search margin since the last search. A point found again
+// (wall: the same particle, wall and vertex; pair: the same particles) keeps its states.
+#include <Eigen/Core>
+#include <map>
+#include <utility>
+#include <vector>
+
+#include "coupling/model.hpp"
+#include "nmm/sparse_assembler.hpp"
+#include "pnmm/contact.hpp"
+
+namespace nmmkit::coupling {
+
+/// ρ A t of particle p (kg).
+double particle_mass(const Model& m, Id p);
+
+class ContactSet {
+ public:
+  ContactSet() = default;
+  /// The contact law of the model: kn from contact.params or particle_contact_kn, ks = kn
+  /// unless given, the contact friction angle.
+  explicit ContactSet(const Model& m);
+
+  const std::vector<pnmm::ContactPoint>& points() const { return points_; }
+  const std::vector<pnmm::ContactState>& committed() const { return committed_; }
+  const std::vector<pnmm::ContactState>& trial() const { return trial_; }
+  std::vector<pnmm::ContactState>& trial() { return trial_; }
+  const nmm::InterfaceLaw& law() const { return law_; }
+  bool empty() const { return points_.empty(); }
+  size_t size() const { return points_.size(); }
+
+  struct Found {
+    bool pattern_changed = false;  // the set of particle pairs changed
+    bool points_changed = false;   // some point is new or gone (the stiffness values change)
+  };
+  /// The contacts at total displacement d_total and time t (refreshes the blocks).
+  Found find(Model& m, const Eigen::VectorXd& d_total, double t);
+  /// After a fracture event: points follow their particles into the split elements.
+  void follow_split(const Model& m);
+
+  void commit() { committed_ = trial_; }
+  void reset_trial() { trial_ = committed_; }
+
+  /// Adds the stiffness of every contact for its trial state: a wall contact to its
+  /// element's slot, pair k to slot pair_slot + k.
+  void add_stiffness(const Model& m, const Eigen::VectorXd& d_total, double t, Id pair_slot,
+                     nmm::SparseAssembler& K) const;
+  /// R −= f (the contacts' internal force for the trial states).
+  void add_forces(const Model& m, const Eigen::VectorXd& d_total, double t, Eigen::VectorXd& R) const;
+  /// R −= β_c ∂f/∂t of the wall contacts (Newmark contact dashpots β_c K: they act on the
+  /// velocity relative to the wall, so a moving wall's velocity enters as a load).
+  void add_wall_dashpot_loads(const Model& m, const Eigen::VectorXd& d_total, double t, double beta_c,
+                              Eigen::VectorXd& R) const;
+  /// PnmmState::wall_force from the committed states (N, the walls' force on the model).
+  void record_wall_forces(Model& m, const Eigen::VectorXd& d_total, double t) const;
+
+  /// Trial state of contact i from its committed one at d_total, t; returns 1 if its
+  /// mode changed (pnmm::update_contact), and counts a changed sliding τ in *tractions.
+  int update(const Model& m, size_t i, const Eigen::VectorXd& d_total, double t, int* tractions);
+  /// ω = sqrt(k · area / m) of contact i (rad/s), k = max(kn, ks), m the mass of its
+  /// lighter particle: an upper bound of the frequency of the point.
+  double omega(const Model& m, size_t i) const;
+
+ private:
+  std::vector<pnmm::ContactPoint> points_;
+  std::vector<pnmm::ContactState> committed_, trial_;
+  nmm::InterfaceLaw law_;
+  std::vector<Id> pair_keys_a_, pair_keys_b_;  // particle pairs in the pattern
+  Eigen::VectorXd d_at_pairs_;                 // displacement when the pairs were last searched
+  bool pairs_searched_ = false;
+  std::map<std::pair<Id, Id>, double> pair_offset_;  // initial disc overlap of a pair (m)
+};
+
+}  // namespace nmmkit::coupling

@@ -1,0 +1,65 @@
+#include "coupling/critical_step.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "nmm/element_integrals.hpp"
+
+namespace nmmkit::coupling {
+
+FrequencyBound gershgorin_bound(const SystemMatrices& sys, const Eigen::VectorXd& k, const Eigen::VectorXd& m) {
+  const int* outer = sys.A.outerIndexPtr();
+  const int* inner = sys.A.innerIndexPtr();
+  const Eigen::Index n = sys.A.cols();
+  FrequencyBound best{-1, -1};
+  for (const double p : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+    const Eigen::VectorXd mp = m.array().pow(-p);  // m_j^(−p)
+    double worst = 0;
+    Id worst_dof = 0;
+    for (Eigen::Index j = 0; j < n; ++j) {  // column j = row j (symmetric)
+      double s = 0;
+      for (int q = outer[j]; q < outer[j + 1]; ++q) s += std::abs(k[q]) * mp[inner[q]];
+      const double r = s / (m[j] * mp[j]);  // m_j^(p−1) = 1 / (m_j · m_j^(−p))
+      if (r > worst) worst = r, worst_dof = static_cast<Id>(j);
+    }
+    if (best.omega < 0 || std::sqrt(worst) < best.omega) best = {std::sqrt(worst), worst_dof};
+  }
+  return best;
+}
+
+CriticalStep critical_step(const Model& m, const FrequencyBound& bound, double damping_beta) {
+  const auto& space = *m.space;
+  CriticalStep c;
+  c.omega_max = bound.omega;
+  // Rayleigh stiffness damping acts explicitly (at v_{n+½}): Δt = 2/ω (√(1+ξ²) − ξ).
+  const double xi = damping_beta * c.omega_max / 2;
+  c.dt = c.omega_max > 0 ? 2 / c.omega_max * (std::sqrt(1 + xi * xi) - xi) : 1e300;
+  // The limiting element: of the elements on that dof, the one adding most to its row.
+  double best = -1;
+  const double thick = m.scene->thickness;
+  for (Id e = 0; e < m.n_elements(); ++e) {
+    const auto dofs = space.dofs(e);
+    for (int l = 0; l < 6; ++l)
+      if (dofs[l] == bound.dof) {
+        const nmm::Matrix6d Ke = nmm::stiffness(space, e, m.element_D[e], thick);
+        const double s = Ke.row(l).cwiseAbs().sum();
+        if (s > best) best = s, c.element = e;
+      }
+  }
+  if (c.element >= 0) c.centroid = m.element_centroid(c.element);
+  // For comparison: the usual CST rule h_min / c_p with h_min the smallest altitude.
+  c.h_over_cp = 1e300;
+  const auto& mesh = m.cut.mesh;
+  for (Id e = 0; e < m.n_elements(); ++e) {
+    const auto& tri = mesh.triangles[space.triangle(e)];
+    const Vec2 &p0 = mesh.nodes[tri[0]], &p1 = mesh.nodes[tri[1]], &p2 = mesh.nodes[tri[2]];
+    const Vec2 a = p1 - p0, b = p2 - p0;
+    const double area2 = std::abs(a.x() * b.y() - a.y() * b.x());
+    const double longest = std::max({(p1 - p0).norm(), (p2 - p1).norm(), (p0 - p2).norm()});
+    const double cp = p_wave_speed(*m.element_material[e], m.scene->plane);
+    if (cp > 0) c.h_over_cp = std::min(c.h_over_cp, area2 / longest / cp);
+  }
+  return c;
+}
+
+}  // namespace nmmkit::coupling

@@ -1,0 +1,41 @@
+#pragma once
+// The per-step element pass (DESIGN.md "Integration": order-0 covers, constant strain
+// per element): stress update and internal force, the hot loop of every dynamic scheme.
+// With B from the element's weight gradients g_k = ∇w_k,
+//   Δε = (Σ gx Δu, Σ gy Δv, Σ gy Δu + gx Δv),   σ_e += D_e Δε,
+//   f_k = t A (gx σxx + gy σxy, gy σyy + gx σxy)   (f_int = ∫ Bᵀ σ dA·t).
+// The data it reads are packed per element (about 90 bytes instead of the cover space's
+// and the model's scattered arrays).
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+#include "coupling/model.hpp"
+
+namespace nmmkit::coupling {
+
+class ElementForces {
+ public:
+  /// Packs the model's current elements (after a build or a fracture event).
+  void setup(const Model& m);
+
+  /// d += dd, σ_e += D_e B_e dd_e for every element, and f = ∫ Bᵀ σ dA·t of the new
+  /// stress (N), in one pass; no allocation.
+  void apply_increment(Model& m, const Eigen::VectorXd& dd, Eigen::VectorXd& f) const;
+  /// f = ∫ Bᵀ σ dA·t (N) of the model's current stress; no allocation.
+  void internal_force(const Model& m, Eigen::VectorXd& f) const;
+
+  const std::array<Id, 6>& dofs(Id e) const { return dofs_[e]; }
+
+ private:
+  struct Pack {
+    double g[6];  // (∂w_k/∂x, ∂w_k/∂y) for k = 0..2, 1/m
+    double tA;    // thickness × area, m³
+    int d;        // index into D_
+  };
+  std::vector<Pack> pack_;
+  std::vector<std::array<Id, 6>> dofs_;
+  std::vector<Eigen::Matrix3d> D_;  // the distinct material matrices
+};
+
+}  // namespace nmmkit::coupling

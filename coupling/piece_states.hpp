@@ -1,0 +1,42 @@
+#pragma once
+// The open / stick / slide states of the joint and crack interface pieces of a model
+// (Model::interfaces, nmm/interface.hpp) during a run: committed (the last accepted step)
+// and trial (the step in progress). Fracture appends crack pieces; the states of the
+// pieces that existed are kept.
+#include <Eigen/Core>
+#include <vector>
+
+#include "coupling/model.hpp"
+#include "nmm/interface.hpp"
+#include "nmm/sparse_assembler.hpp"
+
+namespace nmmkit::coupling {
+
+class PieceStates {
+ public:
+  /// One state per piece of the model (new pieces start closed and intact).
+  void resize(size_t n);
+  size_t size() const { return committed_.size(); }
+  const std::vector<nmm::InterfaceState>& committed() const { return committed_; }
+  const std::vector<nmm::InterfaceState>& trial() const { return trial_; }
+  std::vector<nmm::InterfaceState>& committed() { return committed_; }
+  std::vector<nmm::InterfaceState>& trial() { return trial_; }
+  void commit() { committed_ = trial_; }
+  void reset_trial() { trial_ = committed_; }
+
+  /// Adds the stiffness of piece i for its trial state to slot interface_slot + i.
+  void add_stiffness(const Model& m, const Eigen::VectorXd& d_total, Id interface_slot, nmm::SparseAssembler& K) const;
+  /// R −= f (the pieces' internal force for the trial states at d_total).
+  void add_forces(const Model& m, const Eigen::VectorXd& d_total, Eigen::VectorXd& R) const;
+  /// Trial state of piece i from its committed one at d_total (nmm::update_state): the
+  /// number of points whose mode changed; changed sliding τ counted in *tractions.
+  int update(const Model& m, size_t i, const Eigen::VectorXd& d_total, int* tractions);
+  /// ω = sqrt(k · length · t / m) of piece i (rad/s), k = max(kn, ks), m the lighter
+  /// element's mass (its particles' for a PNMM element); +inf in a model without PNMM.
+  double omega(const Model& m, size_t i) const;
+
+ private:
+  std::vector<nmm::InterfaceState> committed_, trial_;
+};
+
+}  // namespace nmmkit::coupling

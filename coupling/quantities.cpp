@@ -1,0 +1,54 @@
+// Energies and the point and whole-model quantities of history.add.
+#include <stdexcept>
+
+#include "coupling/fracture.hpp"
+#include "coupling/stepper.hpp"
+
+namespace nmmkit::coupling {
+
+double Stepper::strain_energy() const {
+  double energy = 0;
+  for (Id e = 0; e < m_.n_elements(); ++e) {
+    const Eigen::Vector3d eps = m_.space->strain(e, m_.displacement);
+    energy += 0.5 * eps.dot(m_.element_D[e] * eps) * m_.space->area(e) * m_.scene->thickness;
+  }
+  return energy;
+}
+
+double Stepper::kinetic_energy() const { return sys_.kinetic_energy(last_mass_lumped_, m_.velocity); }
+
+double Stepper::spring_energy() const { return sys_.spring_energy(m_.displacement); }
+
+double Stepper::probe(const HistoryProbe& p) const {
+  const std::string& q = p.quantity;
+  if (p.element >= 0) {
+    auto component = [&](const Eigen::VectorXd& field) {
+      const Vec2 u = m_.space->displacement(p.element, p.point, field);
+      return q.back() == 'x' ? u.x() : u.y();
+    };
+    if (q == "displacement_x" || q == "displacement_y") return component(m_.displacement);
+    if (q == "velocity_x" || q == "velocity_y") return component(m_.velocity);
+    if (q == "acceleration_x" || q == "acceleration_y") return component(m_.acceleration);
+    if (q.rfind("stress_", 0) == 0) {
+      // A PNMM element: the stress of the particle holding the point (the nearest).
+      const Id particle = m_.element_method[p.element] == 1 ? nearest_particle(m_, p.element, p.point) : -1;
+      const Eigen::Vector3d& sigma = particle >= 0 ? m_.pnmm.stress[particle] : m_.stress[p.element];
+      if (q == "stress_xx") return sigma[0];
+      if (q == "stress_yy") return sigma[1];
+      if (q == "stress_xy") return sigma[2];
+    }
+  }
+  if (p.wall >= 0 && p.wall < static_cast<Id>(m_.pnmm.wall_force.size())) {
+    if (q == "wall_force_x") return m_.pnmm.wall_force[p.wall].x();
+    if (q == "wall_force_y") return m_.pnmm.wall_force[p.wall].y();
+  }
+  if (q == "strain_energy") return strain_energy();
+  if (q == "kinetic_energy") return kinetic_energy();
+  if (q == "broken_links_tension") return m_.pnmm.empty() ? 0.0 : static_cast<double>(m_.pnmm.links.count(pnmm::LinkState::Tension));
+  if (q == "broken_links_shear") return m_.pnmm.empty() ? 0.0 : static_cast<double>(m_.pnmm.links.count(pnmm::LinkState::Shear));
+  if (q == "broken_links")
+    return m_.pnmm.empty() ? 0.0 : static_cast<double>(m_.pnmm.links.size() - m_.pnmm.links.count(pnmm::LinkState::Intact));
+  throw std::invalid_argument("history quantity '" + q + "' is not available in this version");
+}
+
+}  // namespace nmmkit::coupling

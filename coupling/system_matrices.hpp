@@ -1,0 +1,66 @@
+#pragma once
+// The global matrices of a model over one sparse pattern (DESIGN.md "Performance
+// principles": never reallocate per step, keep the symbolic factorisation). The pattern
+// couples each element's six dofs, each joint or crack interface piece's twelve
+// (slot interface_slot + i) and each particle pair in contact's twelve (slot
+// pair_slot + k). Matrices over it are value arrays, so K, M and a Newmark K_eff share
+// one symbolic analysis:
+//   kel0   the elements' elastic stiffness,
+//   kel    kel0 + the interface and contact stiffness for the trial states,
+//   kfull  kel + the penalty springs of bc.fix and bc.displacement,
+//   mcons  the consistent mass,  cdash  the Lysmer dashpots of bc.viscous.
+// Besides: the lumped mass per dof (mlump), the penalty springs and dashpots alone as
+// compact matrices of the few boundary dofs (Kpen, Cdash), and the consistent mass per
+// cover pair (Mcover; M = W ⊗ I₂, the same weight products in x and y).
+#include <Eigen/Core>
+#include <Eigen/Sparse>
+#include <functional>
+#include <vector>
+
+#include "coupling/model.hpp"
+#include "nmm/sparse_assembler.hpp"
+
+namespace nmmkit::coupling {
+
+/// Adds the interface and contact terms (trial states) into an assembler over the pattern.
+using InterfaceAssembly = std::function<void(nmm::SparseAssembler&)>;
+
+struct SystemMatrices {
+  nmm::SparseAssembler K;          // assembly scratch; its pattern is the global one
+  Eigen::SparseMatrix<double> A;   // the matrix handed to the solver (same pattern)
+  std::vector<int> diagonal;       // value index of (i, i) in the pattern
+  Id interface_slot = -1, pair_slot = -1;
+
+  Eigen::VectorXd kel0, kel, kfull0, kfull, mcons, cdash;  // value arrays over the pattern
+  Eigen::VectorXd mlump;                                   // lumped mass per dof, kg
+  Eigen::SparseMatrix<double> Kpen, Cdash, Mcover;
+  bool assembled = false, has_mcons = false, has_mlump = false, has_cdash = false;
+  double assemble_s = 0;  // time spent assembling, s (all calls)
+
+  /// The pattern for the model's elements and interface pieces and the particle pairs
+  /// among `pairs` (every contact with element_b ≥ 0 takes the next pair slot, in
+  /// order). Drops every assembled matrix.
+  void set_pattern(const Model& m, const std::vector<pnmm::ContactPoint>& contacts);
+
+  /// kel0, kel, kfull, Kpen. add_interfaces adds the interface and contact terms.
+  void assemble_stiffness(const Model& m, const InterfaceAssembly& add_interfaces);
+  /// kel and kfull with new interface and contact terms (the elements' part is kept).
+  void refresh_interfaces(const InterfaceAssembly& add_interfaces);
+  void ensure_consistent_mass(const Model& m);
+  void ensure_lumped_mass(const Model& m);
+  void ensure_dashpots(const Model& m);
+
+  /// y += s · A(values) x over the pattern (full symmetric storage).
+  void multiply_add(const Eigen::VectorXd& values, const Eigen::VectorXd& x, Eigen::VectorXd& y, double s) const;
+  /// y += s · M x with the lumped or the consistent mass.
+  void mass_times_add(bool lumped, const Eigen::VectorXd& x, Eigen::VectorXd& y, double s) const;
+  /// ½ vᵀ M v (J) with the lumped or the consistent mass (0 when that mass is not made).
+  double kinetic_energy(bool lumped, const Eigen::VectorXd& v) const;
+  /// ½ dᵀ K_pen d (J): the energy of the fixity springs.
+  double spring_energy(const Eigen::VectorXd& d) const;
+};
+
+/// y += s · A x for a compressed column matrix A.
+void sparse_add(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& x, Eigen::VectorXd& y, double s);
+
+}  // namespace nmmkit::coupling
