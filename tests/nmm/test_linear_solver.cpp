@@ -93,11 +93,17 @@ TEST(LinearSolver, RefactorizationReusesAnalysis) {
   EXPECT_LT(relative_error(solver.solve(b), ldlt.solve(b)), 1e-12);
   EXPECT_GT(relative_error(x1, ldlt.solve(b)), 1e-6);  // it really changed
 
-  // A different pattern is analysed again.
+  // A different pattern is analysed again: one more analysis and one more numerical
+  // factorisation, each adding its (steady_clock, nanosecond-resolution) time to the sums;
+  // a real CHOLMOD factorisation takes microseconds, so the sums strictly grow.
+  const SolverStats before = solver.stats();
   Model other(6, 4, true);
   solver.factorize(other.K());
-  EXPECT_EQ(solver.stats().analyses, 2);
-  EXPECT_GE(solver.stats().factorize_s, 0.0);
+  EXPECT_EQ(solver.stats().analyses, before.analyses + 1);
+  EXPECT_EQ(solver.stats().factorizations, before.factorizations + 1);
+  EXPECT_EQ(solver.stats().solves, before.solves);
+  EXPECT_GT(solver.stats().analyse_s, before.analyse_s);
+  EXPECT_GT(solver.stats().factorize_s, before.factorize_s);
 }
 
 TEST(LinearSolver, SingularMatrixThrowsClearMessage) {
