@@ -141,8 +141,10 @@ TEST(PnmmContact, BlockStaysOnAWallSteeperInFriction) {
 // Step cutting (Stepper::newmark, contact.params max_step_halvings): the resting block
 // (φ = 35° on 30°) with the default contact stiffness, where the first step's 62 new
 // wall contacts do not settle in 8 open-close iterations. Accepted unsettled (no cuts)
-// the block blows up: the divergence guard stops the run at step 37 (measured: 1.2e4 m/s
-// against a P-wave speed of 775 m/s). Cut (default, to Δt / 256 at most), the steps
+// the block blew up when this was written: the divergence guard stopped the run at step
+// 37 (measured: 1.2e4 m/s against a P-wave speed of 775 m/s). That run is still made and
+// its outcome printed, but not required: a more stable contact may well survive it; what
+// is tested is the cut run. Cut (default, to Δt / 256 at most), the steps
 // settle or are accepted at sub-steps where the lag is harmless, and the block stays put
 // (measured 1.7e-6 m). The stage reports the cuts, the sub-steps and the smallest one,
 // and each stage still ends exactly at its end time.
@@ -150,10 +152,11 @@ TEST(PnmmContact, StepsWhoseContactsDoNotSettleAreCutIntoSubSteps) {
   {
     ModelRun r = build("examples/sliding_block/deck.lua", {{"phi", "35"}, {"cuts", "0"}});
     try {
-      r.stepper->dynamic_stage(r.scene->stages.at(0), {});
-      ADD_FAILURE() << "the uncut run did not diverge";
+      const coupling::StageReport rep = r.stepper->dynamic_stage(r.scene->stages.at(0), {});
+      std::printf("uncut: ran all %ld steps, unsettled %ld, s = %.3g m\n", rep.steps,
+                  r.stepper->unsettled_contact_steps(), r.stepper->probe(probe_named(*r.model, "ux")));
     } catch (const std::runtime_error& e) {
-      EXPECT_NE(std::string(e.what()).find("diverged"), std::string::npos) << e.what();
+      std::printf("uncut: stopped: %s\n", e.what());
     }
   }
   ModelRun r = build("examples/sliding_block/deck.lua", {{"phi", "35"}});
@@ -181,11 +184,19 @@ TEST(PnmmContact, StepsWhoseContactsDoNotSettleAreCutIntoSubSteps) {
 // right. Contact forces are internal (equal and opposite on the two particles' covers,
 // and so is the contact dashpot), and Newmark conserves Σ M v for internal forces
 // exactly, so the momentum Σ m_k v_k (particle row-sum lumped mass, exact for the linear
-// weights) is conserved to rounding: bound 1 % of m v0 as asked, measured ~1e-12. The
-// momentum moves to the right block (an elastic collision hands most of it over).
+// weights) is conserved to rounding: the sums of m v over the covers, and the solves
+// and Newmark updates of 200 steps, each round. Measured |ΔP|max / P0 = 5.6e-15
+// (OpenBLAS) and 1.2e-14 (reference BLAS) at the deck's Δt = 1e-4 s, 3.9e-14 at Δt / 2
+// (twice the steps); bound 1e-13 (about 450 ε), above those roundings and far below a
+// real leak (one contact's force missing on one side for one step: kn δn h Δt ≈ 100 N s,
+// 0.1 P0). The momentum moves to the right block (an elastic collision hands most of it
+// over).
 // Penetration: the least δn over the pair contacts (disc overlap beyond the reference)
-// with the default kn = 10 E / h stays below 1 % of the particle size h: the impact
-// stress ρ c v0 / 2 ≈ 8e5 Pa on springs of 10 E / h gives ~1e-5 h.
+// with the default kn = 10 E / h. Measured 1.10e-4 m = 2.2e-3 h (2.24e-3 h at Δt / 2,
+// 2.28e-3 h at Δt / 4: it does not come from the step). That is some 30 times what the
+// 1D wave estimate gives (impact stress ρ c v0 / 2 ≈ 7.8e5 Pa on springs of 10 E / h:
+// 3.9e-6 m = 7.8e-5 h), which does not hold on covers of 0.2 m = 4 h; bound 3e-3 h,
+// just above the measured values.
 TEST(PnmmContact, HeadOnCollisionConservesMomentumAndBarelyPenetrates) {
   ModelRun r = build("tests/pnmm_contact/decks/collide.lua", {});
   coupling::Model& m = *r.model;
@@ -241,10 +252,10 @@ TEST(PnmmContact, HeadOnCollisionConservesMomentumAndBarelyPenetrates) {
   }
   const Vec2 P1 = momentum(&right_px);
   EXPECT_GT(contact_steps, 5);                                  // they did collide
-  EXPECT_LT(max_dev, 0.01 * P0.norm());
-  EXPECT_LT((P1 - P0).norm(), 0.01 * P0.norm());
+  EXPECT_LT(max_dev, 1e-13 * P0.norm());                        // rounding only (above)
+  EXPECT_LT((P1 - P0).norm(), 1e-13 * P0.norm());
   EXPECT_GT(right_px, 0.5 * P0.x());                            // momentum handed over
-  EXPECT_LT(-min_dn, 0.01 * h);
+  EXPECT_LT(-min_dn, 3e-3 * h);                                 // measured 2.2e-3 h (above)
   EXPECT_EQ(z.links.count(pnmm::LinkState::Intact), z.links.size());
   RecordProperty("momentum_dev", std::to_string(max_dev / P0.norm()));
   RecordProperty("penetration_over_h", std::to_string(-min_dn / h));
