@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -77,16 +78,26 @@ DeckRun run_deck(const std::string& deck, const Params& params = {},
 }
 
 /// Time of the extreme (sign = -1: minimum, +1: maximum) of v over t in [t0, t1],
-/// refined by a parabola through the extreme sample and its neighbours.
+/// refined by a parabola through the extreme sample and its neighbours. No interior
+/// sample in [t0, t1] (or v not as long as t) fails the test and gives NaN for both,
+/// which fails any comparison the caller makes, instead of reading outside v.
 struct Peak {
   double time, value;
 };
 Peak peak(const std::vector<double>& t, const std::vector<double>& v, double t0, double t1, int sign) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  if (v.size() != t.size()) {
+    ADD_FAILURE() << "peak: " << v.size() << " values for " << t.size() << " times";
+    return {nan, nan};
+  }
   size_t best = 0;
   bool found = false;
   for (size_t i = 1; i + 1 < t.size(); ++i)
     if (t[i] >= t0 && t[i] <= t1 && (!found || sign * v[i] > sign * v[best])) best = i, found = true;
-  EXPECT_TRUE(found);
+  if (!found) {
+    ADD_FAILURE() << "peak: no interior sample of " << t.size() << " in [" << t0 << ", " << t1 << "] s";
+    return {nan, nan};
+  }
   const double ym = v[best - 1], y0 = v[best], yp = v[best + 1], dt = t[best + 1] - t[best];
   const double denom = ym - 2 * y0 + yp;
   const double s = denom != 0 ? 0.5 * (ym - yp) / denom : 0;
