@@ -24,7 +24,8 @@ std::map<std::string, std::string> parse_params(const std::vector<std::string>& 
   for (const auto& d : defs) {
     const auto eq = d.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw CLI::ValidationError("-D", "expected key=value, got '" + d + "'");
+      // A bad deck parameter is an input error (exit 1), not a CLI11 usage error (105).
+      throw nmmkit::io::DeckError("-D: expected key=value, got '" + d + "'");
     params[d.substr(0, eq)] = d.substr(eq + 1);
   }
   return params;

@@ -34,6 +34,9 @@ set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "nmmkit ${PR
 add_test(NAME cli_check COMMAND nmmkit check examples/kirsch/deck.lua -D h=0.2
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_check PROPERTIES PASS_REGULAR_EXPRESSION "ok: [0-9]+ covers" LABELS cli)
-add_test(NAME cli_bad_param COMMAND nmmkit run examples/kirsch/deck.lua -D novalue
+# A -D without '=': an input error (status 1, not CLI11's 105 nor a crash), no deck line.
+add_test(NAME cli_bad_param
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh $<TARGET_FILE:nmmkit>
+          examples/kirsch/deck.lua 1 - "error: -D: expected key=value, got 'novalue'" -D novalue
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli_bad_param PROPERTIES WILL_FAIL TRUE LABELS cli)
+set_tests_properties(cli_bad_param PROPERTIES LABELS cli)
