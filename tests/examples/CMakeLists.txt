@@ -1,7 +1,12 @@
 # The example decks (examples/<case>/deck.lua) as tests, label "examples":
 #   example_<case>_check  `nmmkit check` on the deck with its default parameters;
+#   example_<case>_clean  removes that run's old output folder (a fixture of the run);
 #   example_<case>_run    the deck shortened (coarse -D parameters, well under 10 s),
 #                         output in <build>/tests/examples/<case>/;
+#   example_<case>_outputs check_outputs.sh on that output (needs the run: a fixture):
+#                         summary.json parses, history.csv has its header and at least
+#                         <rows> rows (1 for a static-only deck, 2 for a dynamic one),
+#                         the .pvd lists frames whose files are there;
 #   example_<case>_plot   examples/<case>/plot.py on that output, figure.png next to it
 #                         (needs the run: a fixture). Only when /usr/bin/python3 can
 #                         import matplotlib; otherwise the plot tests are left out.
@@ -22,17 +27,29 @@ else()
   message(STATUS "examples: ${examples_python} cannot import matplotlib; the example_*_plot tests are skipped")
 endif()
 
-# nmmkit_example(<case> <-D key=value ...>): the three tests of examples/<case>.
-function(nmmkit_example case)
+# nmmkit_example(<case> <rows> <-D key=value ...>): the tests of examples/<case>; <rows>
+# is the least number of history.csv rows its shortened run must write.
+function(nmmkit_example case rows)
   set(deck ${examples_dir}/${case}/deck.lua)
   set(out ${CMAKE_CURRENT_BINARY_DIR}/${case})
 
   add_test(NAME example_${case}_check COMMAND $<TARGET_FILE:nmmkit> check ${deck})
   set_tests_properties(example_${case}_check PROPERTIES LABELS examples TIMEOUT 60)
 
+  # The old output goes first (nmmkit run overwrites, it does not empty the folder), so
+  # that the output check sees only what this run wrote.
+  add_test(NAME example_${case}_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${out})
+  set_tests_properties(example_${case}_clean PROPERTIES LABELS examples
+                       FIXTURES_SETUP example_${case}_clean)
+
   add_test(NAME example_${case}_run COMMAND $<TARGET_FILE:nmmkit> run ${deck} --out ${out} ${ARGN})
   set_tests_properties(example_${case}_run PROPERTIES LABELS examples TIMEOUT 60
-                       FIXTURES_SETUP example_${case})
+                       FIXTURES_REQUIRED example_${case}_clean FIXTURES_SETUP example_${case})
+
+  add_test(NAME example_${case}_outputs
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.sh ${out} ${rows})
+  set_tests_properties(example_${case}_outputs PROPERTIES LABELS examples TIMEOUT 60
+                       FIXTURES_REQUIRED example_${case})
 
   if(examples_plot)
     add_test(NAME example_${case}_plot
@@ -43,10 +60,10 @@ function(nmmkit_example case)
   endif()
 endfunction()
 
-nmmkit_example(kirsch -D h=0.1)
-nmmkit_example(cantilever -D h=1.5)
-nmmkit_example(griffith_crack -D h=0.08)
-nmmkit_example(cavern_wave -D h=1.5 -D time=0.004)
-nmmkit_example(sliding_block -D time=0.2)
-nmmkit_example(spalling_bar -D h=0.025 -D hp=0.025)
-nmmkit_example(brazilian_disc -D time=2e-4 -D every=20)
+nmmkit_example(kirsch 1 -D h=0.1)
+nmmkit_example(cantilever 1 -D h=1.5)
+nmmkit_example(griffith_crack 1 -D h=0.08)
+nmmkit_example(cavern_wave 2 -D h=1.5 -D time=0.004)
+nmmkit_example(sliding_block 2 -D time=0.2)
+nmmkit_example(spalling_bar 2 -D h=0.025 -D hp=0.025)
+nmmkit_example(brazilian_disc 2 -D time=2e-4 -D every=20)
