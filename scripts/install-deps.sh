@@ -8,6 +8,8 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev
   libsuitesparse-dev
+  libopenblas0-pthread  # becomes the libblas.so.3 / liblapack.so.3 alternative (priority 100
+                        # over the reference BLAS's 10): CHOLMOD's supernodal kernels use it
   libvtk9-dev
   liblua5.4-dev
   libcli11-dev libspdlog-dev libfmt-dev

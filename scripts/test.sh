@@ -4,6 +4,9 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/install-deps.sh"
+# OpenBLAS (pthread) would start one thread per core inside CHOLMOD; the timings and the
+# tests were measured with one BLAS thread, and ctest -j already fills the cores.
+export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
 dir="$("$root/scripts/build.sh" | tail -n 1)"
 cd "$dir"
 ctest --output-on-failure --timeout 900 -j "${NMMKIT_JOBS:-$(nproc)}" "$@"
