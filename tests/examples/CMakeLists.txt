@@ -67,3 +67,34 @@ nmmkit_example(cavern_wave 2 -D h=1.5 -D time=0.004)
 nmmkit_example(sliding_block 2 -D time=0.2)
 nmmkit_example(spalling_bar 2 -D h=0.025 -D hp=0.025)
 nmmkit_example(brazilian_disc 2 -D time=2e-4 -D every=20)
+
+# The spall position the spalling bar's README states ("Result"), against
+# δ = σt λ / (2 σ0) = 0.100 m within 15 % (the issue's tolerance): check_spall.py measures
+# it from the run's cracks and particles .vtp as plot.py does, both the mean distance of
+# the first broken links from the free end and the first spall plane (the free-end
+# fragment's area / H). The deck's default sizes (hp = h = 0.01 m), run for 130 of the
+# full run's 170 steps of dt = hp / c (time = 130 hp / c = 273 µs, so that the steps are
+# the full run's): the first links break at 246 µs and the fragments have formed by
+# 270 µs; measured +7.6 % and -8.0 %, as the full run (450 links at 0.089-0.126 m,
+# plane 0.092 m); about 9 s on 2 cores. Needs /usr/bin/python3 with vtk (python3-vtk9,
+# which libvtk9-dev depends on).
+execute_process(COMMAND ${examples_python} -c "import vtk"
+                RESULT_VARIABLE examples_vtk_rc OUTPUT_QUIET ERROR_QUIET)
+if(examples_vtk_rc EQUAL 0)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/spalling_bar_spall)
+  add_test(NAME example_spalling_bar_spall_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${out})
+  set_tests_properties(example_spalling_bar_spall_clean PROPERTIES LABELS examples
+                       FIXTURES_SETUP example_spalling_bar_spall_clean)
+  add_test(NAME example_spalling_bar_spall_run
+           COMMAND $<TARGET_FILE:nmmkit> run ${examples_dir}/spalling_bar/deck.lua --out ${out}
+                   -D time=2.7320627127990063e-4 -D every=1000)
+  set_tests_properties(example_spalling_bar_spall_run PROPERTIES LABELS examples TIMEOUT 120
+                       FIXTURES_REQUIRED example_spalling_bar_spall_clean
+                       FIXTURES_SETUP example_spalling_bar_spall)
+  add_test(NAME example_spalling_bar_spall
+           COMMAND ${examples_python} ${CMAKE_CURRENT_SOURCE_DIR}/check_spall.py ${out} 0.15)
+  set_tests_properties(example_spalling_bar_spall PROPERTIES LABELS examples TIMEOUT 60
+                       FIXTURES_REQUIRED example_spalling_bar_spall)
+else()
+  message(STATUS "examples: ${examples_python} cannot import vtk; example_spalling_bar_spall is skipped")
+endif()
