@@ -3,6 +3,7 @@
 #include <cmath>
 #include <tuple>
 
+#include "coupling/critical_step.hpp"
 #include "coupling/fracture.hpp"
 #include "coupling/pnmm_build.hpp"
 #include "nmm/element_integrals.hpp"
@@ -11,6 +12,10 @@ namespace nmmkit::coupling {
 
 double particle_mass(const Model& m, Id p) {
   return m.pnmm.rho[p] * m.pnmm.particles.area[p] * m.scene->thickness;
+}
+
+double element_mass(const Model& m, Id e) {
+  return m.element_material[e]->rho * m.space->area(e) * m.scene->thickness;
 }
 
 ContactSet::ContactSet(const Model& m) {
@@ -166,6 +171,41 @@ double ContactSet::omega(const Model& m, size_t i) const {
   if (c.particle_b >= 0) mass = std::min(mass, particle_mass(m, c.particle_b));
   const double k = std::max(law_.kn, law_.ks) * c.area;  // N/m
   return std::sqrt(k / mass);
+}
+
+void ContactSet::explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen::VectorXd& v, double t,
+                                 double damping, Eigen::VectorXd& R, Eigen::VectorXd& rows,
+                                 nmm::ExplicitTotals& totals) {
+  auto& z = m.pnmm;
+  std::fill(z.wall_force.begin(), z.wall_force.end(), Vec2(0, 0));
+  nmm::Vector12d f;
+  for (size_t i = 0; i < points_.size(); ++i) {
+    const auto& c = points_[i];
+    const bool pair = c.element_b >= 0;
+    double dashpot = 0;  // Pa·s/m: 2 ζ sqrt(k m) / area with k = kn · area
+    if (damping > 0) {
+      double mass = particle_mass(m, c.particle_a);
+      if (pair) mass = std::min(mass, particle_mass(m, c.particle_b));
+      dashpot = 2 * damping * std::sqrt(law_.kn * mass / c.area);
+    }
+    const nmm::ExplicitPoint p =
+        pnmm::explicit_contact_force(*m.space, c, law_, committed_[i], d, v, z.walls, t, dashpot, f);
+    const auto dofs = pnmm::contact_dofs(*m.space, c);
+    if (committed_[i].mode != nmm::InterfaceState::Open) {
+      const int nk = pair ? 12 : 6;
+      for (int k = 0; k < nk; ++k) R[dofs[k]] -= f[k];
+      totals.stored += c.area * p.stored;
+      totals.dashpot_power += c.area * p.dashpot_power;
+      totals.friction_work += c.area * p.tau * p.slip;
+      if (!pair && c.wall >= 0)
+        z.wall_force[c.wall] += c.area * ((p.sigma_n + p.sigma_d) * c.n + p.tau * pnmm::contact_tangent(c.n));
+    }
+    // Every contact found counts for the step, open ones too: they may close in it.
+    const auto wa = m.space->weights(c.element_a, c.xa);
+    const auto wb = pair ? m.space->weights(c.element_b, c.xb) : wa;
+    add_point_rows(rows, dofs, wa, wb, pair, c.area, law_.kn, law_.ks, c.n);
+  }
+  trial_ = committed_;
 }
 
 }  // namespace nmmkit::coupling

@@ -18,6 +18,8 @@ namespace nmmkit::coupling {
 
 /// ρ A t of particle p (kg).
 double particle_mass(const Model& m, Id p);
+/// ρ A t of element e with its material's density (kg).
+double element_mass(const Model& m, Id e);
 
 class ContactSet {
  public:
@@ -65,6 +67,14 @@ class ContactSet {
   /// ω = sqrt(k · area / m) of contact i (rad/s), k = max(kn, ks), m the mass of its
   /// lighter particle: an upper bound of the frequency of the point.
   double omega(const Model& m, size_t i) const;
+
+  /// Explicit scheme: R −= f of every contact at total displacement d, velocity v and time
+  /// t, the committed states updated at once (pnmm::explicit_contact_force) with a normal
+  /// dashpot of `damping` × the critical one (kn · area on the lighter particle). Also the
+  /// walls' forces (PnmmState::wall_force), the energies into totals, and each contact's
+  /// Gershgorin row bound into rows (N/m per dof).
+  void explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen::VectorXd& v, double t, double damping,
+                       Eigen::VectorXd& R, Eigen::VectorXd& rows, nmm::ExplicitTotals& totals);
 
  private:
   std::vector<pnmm::ContactPoint> points_;

@@ -1,6 +1,7 @@
 #include "coupling/critical_step.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "nmm/element_integrals.hpp"
@@ -25,6 +26,66 @@ FrequencyBound gershgorin_bound(const SystemMatrices& sys, const Eigen::VectorXd
     if (best.omega < 0 || std::sqrt(worst) < best.omega) best = {std::sqrt(worst), worst_dof};
   }
   return best;
+}
+
+Eigen::VectorXd row_sums(const SystemMatrices& sys, const Eigen::VectorXd& k) {
+  const int* outer = sys.A.outerIndexPtr();
+  const Eigen::Index n = sys.A.cols();
+  Eigen::VectorXd r(n);
+  for (Eigen::Index j = 0; j < n; ++j) {  // column j = row j (symmetric)
+    double s = 0;
+    for (int q = outer[j]; q < outer[j + 1]; ++q) s += std::abs(k[q]);
+    r[j] = s;
+  }
+  return r;
+}
+
+void add_point_rows(Eigen::VectorXd& rows, const std::array<Id, 12>& dofs, const std::array<double, 3>& wa,
+                    const std::array<double, 3>& wb, bool pair, double area, double kn, double ks, const Vec2& n) {
+  const double l1n = std::abs(n.x()) + std::abs(n.y());  // ‖n‖₁ = ‖s‖₁
+  const double dsum[2] = {kn * std::abs(n.x()) * l1n + ks * std::abs(n.y()) * l1n,
+                          kn * std::abs(n.y()) * l1n + ks * std::abs(n.x()) * l1n};
+  const double spread = pair ? 2.0 : 1.0;
+  for (int k = 0; k < 3; ++k)
+    for (int a = 0; a < 2; ++a) {
+      rows[dofs[2 * k + a]] += area * wa[k] * dsum[a] * spread;
+      if (pair) rows[dofs[6 + 2 * k + a]] += area * wb[k] * dsum[a] * spread;
+    }
+}
+
+MassScaling scale_small_covers(const Eigen::VectorXd& mass, const Eigen::VectorXd& rows, double dt_target,
+                               double max_added) {
+  MassScaling out;
+  out.mass = mass;
+  if (!(max_added > 0) || !(dt_target > 0)) return out;
+  const double total = mass.sum() / 2;  // each cover's mass is on its x and y dof
+  auto added_for = [&](double dt) {
+    const double w2 = 4 / (dt * dt);
+    double added = 0;
+    for (Eigen::Index i = 0; i < mass.size(); ++i) added += std::max(0.0, rows[i] / w2 - mass[i]);
+    return added / 2 / total;
+  };
+  // The largest step ≤ dt_target whose scaling stays within max_added (bisection on the
+  // step: the added mass grows with it).
+  double dt = dt_target;
+  if (added_for(dt) > max_added) {
+    double lo = 0, hi = dt_target;
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (added_for(mid) > max_added ? hi : lo) = mid;
+    }
+    dt = lo;
+  }
+  if (!(dt > 0)) return out;
+  const double w2 = 4 / (dt * dt);
+  for (Eigen::Index i = 0; i < mass.size(); ++i)
+    if (rows[i] / w2 > mass[i]) {
+      out.mass[i] = rows[i] / w2;
+      ++out.scaled_dofs;
+    }
+  out.added = (out.mass.sum() - mass.sum()) / 2 / total;
+  out.target_dt = dt;
+  return out;
 }
 
 CriticalStep critical_step(const Model& m, const FrequencyBound& bound, double damping_beta) {

@@ -34,6 +34,35 @@ struct FrequencyBound {
 /// mass m (per dof, kg).
 FrequencyBound gershgorin_bound(const SystemMatrices& sys, const Eigen::VectorXd& k, const Eigen::VectorXd& m);
 
+/// Σ_j |k_ij| per dof (the p = 0 Gershgorin row sums, N/m) of stiffness values over the pattern.
+Eigen::VectorXd row_sums(const SystemMatrices& sys, const Eigen::VectorXd& k);
+
+/// Adds the Gershgorin row bound of one point spring (interface Gauss point or contact)
+/// to rows: K = area Nᵀ D N with D = kn n nᵀ + ks s sᵀ and N = [−w^A I, w^B I], so row
+/// (k, a) of A's cover k sums to at most area w^A_k (Σ_b |D_ab|) (Σ_l w^A_l + Σ_l w^B_l);
+/// the weights are non-negative inside an element and sum to one, so the last factor is
+/// 2 (1 for a wall, which has no B). dofs: A's 6 then B's 6 (wb unused when !pair).
+void add_point_rows(Eigen::VectorXd& rows, const std::array<Id, 12>& dofs, const std::array<double, 3>& wa,
+                    const std::array<double, 3>& wb, bool pair, double area, double kn, double ks, const Vec2& n);
+
+/// Mass scaling of small covers (DESIGN.md "Fracture dynamics (explicit)"): a cover cut
+/// to a sliver keeps its element's stiffness on a tiny mass, and alone sets the explicit
+/// step. Each dof whose row bound rows_i / m_i exceeds ω_t² = (2 / dt_target)² gets the
+/// mass rows_i / ω_t², as long as the added mass stays within max_added (a fraction of
+/// the model's mass; the target step is lowered until it does).
+/// The step mass scaling aims at, as a fraction of the CST rule h_min / c_p of the
+/// uncut mesh: what the elements would allow if no cover were cut small.
+inline constexpr double kMassScalingTarget = 0.6;
+
+struct MassScaling {
+  Eigen::VectorXd mass;    // kg per dof
+  double added = 0;        // added mass / model mass
+  double target_dt = 0;    // s, the step the scaled rows allow (0: no scaling)
+  Id scaled_dofs = 0;
+};
+MassScaling scale_small_covers(const Eigen::VectorXd& mass, const Eigen::VectorXd& rows, double dt_target,
+                               double max_added);
+
 /// Δt_crit for the bound with Rayleigh stiffness damping β (s), the element adding most
 /// to the limiting dof's row, and the CST rule h_min / c_p for comparison.
 CriticalStep critical_step(const Model& m, const FrequencyBound& bound, double damping_beta);

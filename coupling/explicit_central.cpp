@@ -1,11 +1,78 @@
-// The explicit central-difference scheme (stepper.hpp, explicit_system.hpp).
+// The explicit central-difference scheme (stepper.hpp, explicit_system.hpp) for every
+// model: NMM, PNMM with fracture, joints, cracks, particle contact and walls (DESIGN.md
+// "Fracture dynamics (explicit)"). Per step: v_{n+½} = v_n + h/2 a_n; d += h v_{n+½};
+// stresses, link checks and splitting; contacts from the current configuration; forces;
+// A* a_{n+1} = R − C v_{n+½}; v_{n+1} = v_{n+½} + h/2 a_{n+1}. No open-close iteration
+// and no factorisation in the loop (A* is diagonal but for the small boundary system).
+//
+// Step control. The stage's step Δ (the deck's dt, or 0.9 of the critical step when dt
+// is omitted or "auto") is the grid of histories and VTK frames. Each grid step is taken
+// in 2^k sub-steps h = Δ / 2^k, the smallest k with h ≤ 0.95 Δt_crit for the current
+// contacts (the bound of the last evaluation; contacts found within the search margin
+// count before they close). Sub-steps grow back when contacts let them.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "common/clock.hpp"
+#include "common/format.hpp"
 #include "coupling/progress.hpp"
 #include "coupling/stepper.hpp"
 
 namespace nmmkit::coupling {
+namespace {
+
+constexpr double kAutoFraction = 0.9;     // dt omitted: Δ = 0.9 Δt_crit at the stage start
+constexpr double kSubstepFraction = 0.95;  // sub-steps: h ≤ 0.95 Δt_crit of the last evaluation
+constexpr int kMaxSubstepLevels = 20;     // h ≥ Δ / 2^20
+
+/// 2/ω (√(1+ξ²) − ξ): the stable step of central differences with damping ratio ξ at ω
+/// (damping taken at v_{n+½}).
+double stable_step(double omega2, double xi) {
+  if (!(omega2 > 0)) return 1e300;
+  return 2 / std::sqrt(omega2) * (std::sqrt(1 + xi * xi) - xi);
+}
+
+}  // namespace
+
+void Stepper::enter_explicit_mode(bool on) {
+  if (explicit_mode_ == on) return;
+  explicit_mode_ = on;
+  setup_system();  // the pattern with or without the particle pairs
+}
+
+void Stepper::explicit_masses(double max_added_mass) {
+  ensure_assembled();
+  sys_.ensure_lumped_mass(m_);
+  const Id n = m_.n_dofs();
+  piece_rows_.setZero(n);
+  pieces_.add_rows(m_, piece_rows_);
+  if (contact_rows_.size() != n) contact_rows_.setZero(n);
+  const Eigen::VectorXd rows = row_sums(sys_, sys_.kel0) + piece_rows_;
+  const CriticalStep plain = critical_step(m_, FrequencyBound{0, -1}, 0);
+  scaling_ = scale_small_covers(sys_.mlump, rows, kMassScalingTarget * plain.h_over_cp, max_added_mass);
+  mexp_ = scaling_.mass;
+  const FrequencyBound b = gershgorin_bound(sys_, sys_.kel0, mexp_);
+  omega_el2_ = b.omega * b.omega;
+  explicit_.invalidate();
+}
+
+double Stepper::explicit_omega2() const {
+  const Id n = m_.n_dofs();
+  double extra = 0;
+  for (Id i = 0; i < n; ++i) extra = std::max(extra, (piece_rows_[i] + contact_rows_[i]) / mexp_[i]);
+  return omega_el2_ + extra;
+}
+
+void Stepper::explicit_interface_forces(double t, Eigen::VectorXd& R) {
+  explicit_totals_ = {};
+  contact_rows_.setZero();
+  if (!has_interfaces()) return;
+  const Eigen::VectorXd& d = total();
+  const double zeta = m_.scene->contact.damping;
+  pieces_.explicit_forces(m_, d, m_.velocity, zeta, R, explicit_totals_);
+  contacts_.explicit_forces(m_, d, m_.velocity, t, zeta, R, contact_rows_, explicit_totals_);
+}
 
 StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& observe) {
   const auto t_stage = Clock::now();
@@ -13,58 +80,129 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   report.kind = Stage::Kind::Dynamic;
   report.scheme = "explicit";
   report.mass = "lumped";
-  const long n = step_count(stage);
-  const double dt = stage.time / static_cast<double>(n);
-  report.steps = n;
-  report.dt = dt;
+  report.dt_auto = stage.dt_auto;
   const double alpha = stage.damping_alpha, beta_r = stage.damping_beta;
-  const CriticalStep crit = critical_time_step(beta_r);
-  report.critical_dt = crit.dt;
-  if (log_) {
-    char buf[320];
-    std::snprintf(buf, sizeof buf,
-                  "explicit stage (line %d): dt = %.3g s, critical %.3g s (Gershgorin bound, limited at (%.4g, "
-                  "%.4g)); h_min/c_p = %.3g s",
-                  stage.line, dt, crit.dt, crit.centroid.x(), crit.centroid.y(), crit.h_over_cp);
-    log_(LogLevel::Info, buf);
-  }
-  setup_dynamic(stage, dt, &report);
+  const double zeta = has_interfaces() || has_pnmm() ? m_.scene->contact.damping : 0.0;
+  enter_explicit_mode(true);
+  contact_damping_ = 0;  // Newmark's β_c K; the explicit contacts have their own dashpots
   last_mass_lumped_ = true;
-  const bool damped = alpha != 0 || beta_r != 0 || sys_.has_cdash;
-  const int solves0 = explicit_.stats().solves;
   const double t0 = m_.time;
+  contact_time_ = t0;
+  if (has_pnmm() && find_contacts(t0)) setup_system();
+  explicit_masses(stage.max_added_mass);
+  report.added_mass = scaling_.added;
+  report.scaled_dofs = scaling_.scaled_dofs;
   Eigen::VectorXd& d_v = m_.velocity;
   Eigen::VectorXd& d_a = m_.acceleration;
   update_internal_force();
 
-  // Initial acceleration from the scheme's own equation: A* a0 = R(t0) − C v0.
-  residual(t0, R_);
-  if (damped) damping_times_add(true, alpha, beta_r, d_v, R_, -1);
+  // The contacts at the start give the first bound (and the initial acceleration).
+  residual(t0, R_, false);
+  explicit_interface_forces(t0, R_);
+  // Rayleigh ξ = β ω / 2 at the highest frequency, and the contact dashpots' ratio where
+  // pieces or contacts add to the bound.
+  auto critical = [&] {
+    const double w2 = explicit_omega2();
+    const double xi = beta_r * std::sqrt(w2) / 2;
+    return stable_step(w2, w2 > omega_el2_ ? std::max(xi, zeta) : xi);
+  };
+  const double crit0 = critical();
+  report.critical_dt = crit0;
+  double dt = stage.dt;
+  if (stage.dt_auto) {
+    dt = kAutoFraction * crit0;
+    if (!(dt > 0) || dt > stage.time) dt = stage.time;
+  }
+  const long n = std::max(1L, static_cast<long>(std::ceil(stage.time / dt * (1 - 1e-12))));
+  dt = stage.time / static_cast<double>(n);
+  report.steps = n;
+  report.dt = dt;
+  if (log_) {
+    std::string scaled;
+    if (scaling_.scaled_dofs > 0)
+      scaled = "; mass scaling added " + fmt_g(100 * scaling_.added) + " % of the mass on " +
+               std::to_string(scaling_.scaled_dofs) + " dofs of small covers (max_added_mass = " +
+               fmt_g(stage.max_added_mass) + ")";
+    log_(LogLevel::Info, "explicit stage (line " + std::to_string(stage.line) + "): dt = " + fmt_g(dt) + " s" +
+                             (stage.dt_auto ? " (auto, " + fmt_g(kAutoFraction) + " of the critical step)" : "") +
+                             ", critical " + fmt_g(crit0) + " s" + scaled);
+  }
+  int level = 0;  // sub-steps of Δ / 2^level
+  auto level_for = [&](double crit) {
+    int k = 0;
+    while (k < kMaxSubstepLevels && dt / static_cast<double>(1L << k) > kSubstepFraction * crit) ++k;
+    return k;
+  };
+  level = level_for(crit0);
+  double h = dt / static_cast<double>(1L << level);
+  setup_dynamic(stage, h, &report);
+  const bool damped = alpha != 0 || beta_r != 0 || sys_.has_cdash;
+  auto damping_force = [&](const Eigen::VectorXd& v, Eigen::VectorXd& R) {
+    // C v with C = α M + β K_el + C_dashpot (contact dashpots are in the contact forces).
+    if (alpha != 0) R.array() -= alpha * mexp_.array() * v.array();
+    if (beta_r != 0) sys_.multiply_add(sys_.kfull0, v, R, -beta_r);
+    if (sys_.has_cdash) sparse_add(sys_.Cdash, v, R, -1);
+  };
+  if (damped) damping_force(d_v, R_);
   explicit_.solve(R_, d_a);
   report.initial_acceleration = "solved";
   report.energy_start = total_energy();
+  const int solves0 = explicit_.stats().solves;
+  report.min_explicit_substep = h;
 
   ProgressMeter meter(log_, "explicit", n);
   for (long s = 1; s <= n; ++s) {
-    const double t1 = t0 + static_cast<double>(s) * dt;
-    auto tc = Clock::now();
-    u_.noalias() = d_v + (dt / 2) * d_a;  // v_{n+½}
-    dd_.noalias() = dt * u_;
-    apply_increment(dd_);
-    m_.time = t1;
-    report.update_s += seconds_since(tc);
-    tc = Clock::now();
-    residual(t1, R_);
-    if (damped) damping_times_add(true, alpha, beta_r, u_, R_, -1);
-    report.rhs_s += seconds_since(tc);
-    tc = Clock::now();
-    explicit_.solve(R_, d_a);
-    d_v.noalias() = u_ + (dt / 2) * d_a;
-    report.solve_s += seconds_since(tc);
-    tc = Clock::now();
-    check_bounded(stage, s, t1);
-    if (observe) observe({s, n, t1, dt, 0, s == n});
-    if (meter.due()) meter.report(s, t1, dt, 0, total_energy());
+    const double t_end = t0 + static_cast<double>(s) * dt;
+    // Sub-steps in ticks of Δ / 2^kMaxSubstepLevels, so the grid is met exactly.
+    const long ticks = 1L << kMaxSubstepLevels;
+    for (long pos = 0; pos < ticks;) {
+      auto tc = Clock::now();
+      // The finest level the last bound asks for; coarser again only where it fits the grid.
+      const int want = level_for(critical());
+      if (want > level) {
+        level = want;
+      } else {
+        while (level > want && pos % (ticks >> (level - 1)) == 0) --level;
+      }
+      const long len = ticks >> level;
+      const double step = dt / static_cast<double>(1L << level);
+      if (step != h) {
+        h = step;
+        setup_dynamic(stage, h, &report);
+      }
+      const double t1 = pos + len == ticks
+                            ? t_end
+                            : t0 + (static_cast<double>(s - 1) + static_cast<double>(pos + len) / ticks) * dt;
+      d_v.noalias() += (h / 2) * d_a;  // v_{n+½}
+      dd_.noalias() = h * d_v;
+      apply_increment(dd_);
+      m_.time = t1;
+      contact_time_ = t1;
+      report.update_s += seconds_since(tc);
+      tc = Clock::now();
+      if (has_pnmm()) {
+        if (fracture_after_step(h)) {
+          explicit_masses(stage.max_added_mass);
+          setup_dynamic(stage, h, &report);
+        }
+        if (find_contacts(t1)) setup_system(), explicit_masses(stage.max_added_mass), setup_dynamic(stage, h, &report);
+      }
+      residual(t1, R_, false);
+      explicit_interface_forces(t1, R_);
+      if (damped) damping_force(d_v, R_);
+      report.rhs_s += seconds_since(tc);
+      tc = Clock::now();
+      explicit_.solve(R_, d_a);
+      d_v.noalias() += (h / 2) * d_a;
+      report.solve_s += seconds_since(tc);
+      ++report.explicit_substeps;
+      report.min_explicit_substep = std::min(report.min_explicit_substep, h);
+      pos += len;
+      check_bounded(stage, s, t1);
+    }
+    const auto tc = Clock::now();
+    if (observe) observe({s, n, m_.time, dt, 0, s == n});
+    if (meter.due()) meter.report(s, m_.time, h, 0, total_energy());
     report.observe_s += seconds_since(tc);
   }
   report.solves = explicit_.stats().solves - solves0;

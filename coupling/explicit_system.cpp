@@ -4,11 +4,12 @@
 
 namespace nmmkit::coupling {
 
-bool ExplicitSystem::setup(const Model& m, const SystemMatrices& sys, const StepSettings& key) {
+bool ExplicitSystem::setup(const Model& m, const SystemMatrices& sys, const Eigen::VectorXd& mass,
+                           const StepSettings& key) {
   if (key_ && *key_ == key) return false;
   const double dt = key.dt, alpha = key.alpha, beta_r = key.beta_r;
   const Id n = m.n_dofs();
-  inv_diag_ = ((1 + alpha * dt / 2) * sys.mlump).cwiseInverse();
+  inv_diag_ = ((1 + alpha * dt / 2) * mass).cwiseInverse();
   std::vector<Eigen::Triplet<double>> trip;
   const double ck = dt * dt / 4 + dt / 2 * beta_r;
   for (Eigen::Index j = 0; j < sys.Kpen.outerSize(); ++j)
@@ -36,7 +37,7 @@ bool ExplicitSystem::setup(const Model& m, const SystemMatrices& sys, const Step
   for (auto& t : trip) t = Eigen::Triplet<double>(local[t.row()], local[t.col()], t.value());
   for (size_t l = 0; l < coupled_.size(); ++l) {
     const Id d = coupled_[l];
-    trip.emplace_back(static_cast<int>(l), static_cast<int>(l), (1 + alpha * dt / 2) * sys.mlump[d]);
+    trip.emplace_back(static_cast<int>(l), static_cast<int>(l), (1 + alpha * dt / 2) * mass[d]);
   }
   xb_.setZero(static_cast<Eigen::Index>(coupled_.size()));
   if (!coupled_.empty()) {

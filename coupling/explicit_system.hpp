@@ -23,9 +23,9 @@ class ExplicitSystem {
  public:
   explicit ExplicitSystem(nmm::SolverParams solver = {}) : solver_(solver) {}
 
-  /// Makes A* for the settings unless it is made for them already (returns false then).
-  /// Needs sys's lumped mass and Kpen.
-  bool setup(const Model& m, const SystemMatrices& sys, const StepSettings& settings);
+  /// Makes A* for the lumped mass (kg per dof) and the settings unless it is made for
+  /// them already (returns false then). Needs sys's Kpen.
+  bool setup(const Model& m, const SystemMatrices& sys, const Eigen::VectorXd& mass, const StepSettings& settings);
   /// a = A*⁻¹ r (diagonal, plus the small boundary system); no allocation.
   void solve(const Eigen::VectorXd& r, Eigen::VectorXd& a);
   /// Forget A* (the pattern or the mass changed).

@@ -8,7 +8,7 @@
 namespace nmmkit::coupling {
 
 void Stepper::add_interface_stiffness(nmm::SparseAssembler& K) const {
-  if (!has_interfaces()) return;
+  if (!has_interfaces() || explicit_mode_) return;
   const Eigen::VectorXd& d = total();
   pieces_.add_stiffness(m_, d, sys_.interface_slot, K);
   contacts_.add_stiffness(m_, d, contact_time_, sys_.pair_slot, K);

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "coupling/contact_set.hpp"
+#include "coupling/critical_step.hpp"
 
 namespace nmmkit::coupling {
 
@@ -46,7 +47,7 @@ double PieceStates::omega(const Model& m, size_t i) const {
   const nmm::InterfacePiece& piece = m.interfaces[i];
   const double thick = m.scene->thickness;
   auto mass = [&](Id e) {
-    if (m.element_method[e] != 1) return m.element_material[e]->rho * m.space->area(e) * thick;
+    if (m.element_method[e] != 1) return element_mass(m, e);
     double sum = 0;
     for (Id p : m.pnmm.topology.element_particles[e]) sum += particle_mass(m, p);
     return sum;
@@ -54,6 +55,36 @@ double PieceStates::omega(const Model& m, size_t i) const {
   const nmm::InterfaceLaw& law = m.interface_laws.at(piece.curve);
   const double k = std::max(law.kn, law.ks) * (piece.q - piece.p).norm() * thick;  // N/m
   return std::sqrt(k / std::min(mass(piece.element_a), mass(piece.element_b)));
+}
+
+void PieceStates::explicit_forces(const Model& m, const Eigen::VectorXd& d, const Eigen::VectorXd& v,
+                                  double damping, Eigen::VectorXd& R, nmm::ExplicitTotals& totals) {
+  const double thick = m.scene->thickness;
+  for (size_t i = 0; i < m.interfaces.size(); ++i) {
+    const auto& p = m.interfaces[i];
+    const nmm::InterfaceLaw& law = m.interface_laws[p.curve];
+    double dashpot = 0;  // Pa·s/m: 2 ζ sqrt(k m) / (t L) with k = kn t L
+    if (damping > 0) {
+      const double mass = std::min(element_mass(m, p.element_a), element_mass(m, p.element_b));
+      dashpot = 2 * damping * std::sqrt(law.kn * mass / (thick * (p.q - p.p).norm()));
+    }
+    const nmm::Vector12d f = nmm::explicit_interface_force(*m.space, p, law, committed_[i], d, v, thick, dashpot, totals);
+    const auto dofs = nmm::interface_dofs(*m.space, p);
+    for (int k = 0; k < 12; ++k) R[dofs[k]] -= f[k];
+  }
+  trial_ = committed_;
+}
+
+void PieceStates::add_rows(const Model& m, Eigen::VectorXd& rows) const {
+  const double thick = m.scene->thickness;
+  for (const auto& p : m.interfaces) {
+    const nmm::InterfaceLaw& law = m.interface_laws[p.curve];
+    const nmm::InterfaceFrame fr = nmm::interface_frame(p);
+    const auto dofs = nmm::interface_dofs(*m.space, p);
+    for (const Vec2& x : nmm::interface_gauss_points(p))
+      add_point_rows(rows, dofs, m.space->weights(p.element_a, x), m.space->weights(p.element_b, x), true,
+                     thick * fr.length / 2, law.kn, law.ks, fr.n);
+  }
 }
 
 }  // namespace nmmkit::coupling

@@ -35,6 +35,15 @@ class PieceStates {
   /// element's mass (its particles' for a PNMM element); +inf in a model without PNMM.
   double omega(const Model& m, size_t i) const;
 
+  /// Explicit scheme: R −= f of every piece at total displacement d and velocity v, the
+  /// committed states updated at once (nmm::explicit_interface_force) with a normal
+  /// dashpot of `damping` × the critical one of each piece (kn · t · L on the lighter
+  /// element). Energies into totals.
+  void explicit_forces(const Model& m, const Eigen::VectorXd& d, const Eigen::VectorXd& v, double damping,
+                       Eigen::VectorXd& R, nmm::ExplicitTotals& totals);
+  /// The Gershgorin row bound of every piece with both springs closed (N/m per dof).
+  void add_rows(const Model& m, Eigen::VectorXd& rows) const;
+
  private:
   std::vector<nmm::InterfaceState> committed_, trial_;
 };

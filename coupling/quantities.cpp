@@ -15,7 +15,11 @@ double Stepper::strain_energy() const {
   return energy;
 }
 
-double Stepper::kinetic_energy() const { return sys_.kinetic_energy(last_mass_lumped_, m_.velocity); }
+double Stepper::kinetic_energy() const {
+  const Eigen::VectorXd& v = m_.velocity;
+  if (explicit_mode_ && mexp_.size() == v.size()) return 0.5 * (mexp_.array() * v.array().square()).sum();
+  return sys_.kinetic_energy(last_mass_lumped_, v);
+}
 
 double Stepper::spring_energy() const { return sys_.spring_energy(m_.displacement); }
 

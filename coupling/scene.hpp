@@ -55,6 +55,10 @@ struct ContactParams {
   // Newmark steps whose contact states do not settle are redone as two half steps, down
   // to dt / 2^max_step_halvings (DDA's time-step control); 0: never.
   int max_step_halvings = 8;
+  // Explicit scheme: normal dashpots on closed contacts and crack faces, as a fraction of
+  // the critical damping 2 sqrt(k m) of the contact spring k = kn·area on the lighter
+  // particle's (or element's) mass m.
+  double damping = 0.1;
   int line = 0;                  // 0: contact.params was never called
 };
 
@@ -99,7 +103,13 @@ struct Stage {
   Kind kind = Kind::Static;
   double time = 0, dt = 0;  // s
   std::string scheme = "newmark";
+  bool scheme_given = true;   // false (a deck without scheme): the stepper picks, explicit for PNMM, joints, walls
+  bool dt_auto = false;       // dt omitted or "auto": explicit, from the critical step
   double beta = 0.25, gamma = 0.5;
+  bool newmark_params_given = false;  // beta or gamma in the deck
+  // Explicit: the most mass (a fraction of the model's) that mass scaling may add to
+  // small cut or split covers so that they do not set the step; 0: none.
+  double max_added_mass = 1e-3;
   std::string mass = "consistent";
   // Rayleigh damping C = alpha M + beta K (alpha in 1/s, beta in s); 0 = none.
   double damping_alpha = 0, damping_beta = 0;

@@ -8,8 +8,9 @@
 
 namespace nmmkit::coupling {
 
-void Stepper::check_stage(const Stage& stage) {
-  if (stage.kind != Stage::Kind::Dynamic) return;
+void Stepper::check_stage(const Stage& deck_stage) {
+  if (deck_stage.kind != Stage::Kind::Dynamic) return;
+  const Stage stage = resolved(deck_stage);
   for (Id e = 0; e < m_.n_elements(); ++e) {
     const Material& mat = *m_.element_material[e];
     if (!(mat.rho > 0))
@@ -17,22 +18,15 @@ void Stepper::check_stage(const Stage& stage) {
                            std::to_string(stage.line) + " needs a density: give it rho (kg/m^3)",
                        mat.line);
   }
-  if (stage.scheme != "explicit") return;
-  if (has_pnmm())
-    throw InputError("the explicit stage at line " + std::to_string(stage.line) +
-                         " cannot run a model with a PNMM zone yet (fracture adds crack contact, which needs the "
-                         "open-close iteration of an implicit step): use scheme = \"newmark\"",
-                     stage.line);
-  if (has_interfaces())
-    throw InputError("the explicit stage at line " + std::to_string(stage.line) +
-                         " cannot run a model with joints (interface springs and crack contact need the "
-                         "open-close iteration of an implicit step): use scheme = \"newmark\"",
-                     stage.line);
-  const CriticalStep c = critical_time_step(stage.damping_beta);
+  if (stage.scheme != "explicit" || stage.dt_auto || !stage.scheme_given) return;
+  // A deck that names the explicit scheme and a dt gets that dt or a refusal (a dt it
+  // left to the stepper is the output grid, cut into stable sub-steps as needed).
+  const CriticalStep c = critical_time_step(stage.damping_beta, stage.max_added_mass);
   if (stage.dt > c.dt)
     throw InputError("dt = " + fmt_g(stage.dt) + " s is above the critical time step " + fmt_g(c.dt) +
                          " s of the explicit scheme (element at " + fmt_point(c.centroid) +
-                         "); use dt <= " + fmt_g(c.dt * (1 - 5e-4)) + " or scheme = \"newmark\"",
+                         "); use dt <= " + fmt_g(c.dt * (1 - 5e-4)) +
+                         ", dt = \"auto\" (or no dt) for the scheme's own step, or scheme = \"newmark\"",
                      stage.line);
 }
 

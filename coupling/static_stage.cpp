@@ -11,6 +11,7 @@ namespace nmmkit::coupling {
 StageReport Stepper::static_stage() {
   StageReport report;
   report.kind = Stage::Kind::Static;
+  enter_explicit_mode(false);
   contact_time_ = m_.time;
   if (has_pnmm() && find_contacts(m_.time)) setup_system();
   double scale = 0;

@@ -24,7 +24,8 @@ void Stepper::setup_system() {
   force_ = std::make_unique<ExternalForce>(m_);
   elements_.setup(m_);
   pieces_.resize(m_.interfaces.size());  // keeps the states of the pieces that existed
-  sys_.set_pattern(m_, contacts_.points());
+  // The explicit scheme needs no matrix entries for particle pairs (no solve couples them).
+  sys_.set_pattern(m_, explicit_mode_ ? std::vector<pnmm::ContactPoint>{} : contacts_.points());
   for (auto* v : {&R_, &w_, &u_, &dd_, &tmp_, &fint_, &dtot_, &dtrial_, &prev_dd_}) v->setZero(n);
   if (reset_offset_.size() != n) reset_offset_.conservativeResize(n);  // grown by fracture_after_step
   if (m_.velocity.size() != n) m_.velocity = Eigen::VectorXd::Zero(n);
@@ -82,7 +83,7 @@ const Eigen::VectorXd& Stepper::total() const {
   return dtot_;
 }
 
-void Stepper::residual(double t, Eigen::VectorXd& R) const {
+void Stepper::residual(double t, Eigen::VectorXd& R, bool interfaces) const {
   const double thick = m_.scene->thickness;
   const auto& space = *m_.space;
   // Internal force −∫ Bᵀ σ dA·t: kept up to date by apply_increment.
@@ -106,7 +107,7 @@ void Stepper::residual(double t, Eigen::VectorXd& R) const {
         nmm::scatter_add(R, elements_.dofs(piece.element), -(Kp * space.gather(piece.element, m_.displacement)));
       }
   }
-  add_interface_forces(R);
+  if (interfaces) add_interface_forces(R);
 }
 
 Eigen::VectorXd Stepper::out_of_balance(double t) const {
@@ -139,7 +140,8 @@ void Stepper::prepare() {
   }
 }
 
-void Stepper::prepare_stage(const Stage& stage) {
+void Stepper::prepare_stage(const Stage& deck_stage) {
+  const Stage stage = resolved(deck_stage);
   if (stage.kind == Stage::Kind::Static) {
     prepare();
     return;
@@ -152,10 +154,32 @@ void Stepper::prepare_stage(const Stage& stage) {
   // factorisation of M for the initial acceleration.
 }
 
-StageReport Stepper::dynamic_stage(const Stage& stage, const StepObserver& observe) {
-  if (stage.kind != Stage::Kind::Dynamic) throw std::logic_error("dynamic_stage: not a dynamic stage");
+StageReport Stepper::dynamic_stage(const Stage& deck_stage, const StepObserver& observe) {
+  if (deck_stage.kind != Stage::Kind::Dynamic) throw std::logic_error("dynamic_stage: not a dynamic stage");
+  const Stage stage = resolved(deck_stage);
   check_stage(stage);
-  return stage.scheme == "explicit" ? explicit_central(stage, observe) : newmark(stage, observe);
+  if (stage.scheme == "explicit") return explicit_central(stage, observe);
+  enter_explicit_mode(false);
+  return newmark(stage, observe);
+}
+
+Stage Stepper::resolved(const Stage& deck_stage) const {
+  Stage s = deck_stage;
+  if (s.kind != Stage::Kind::Dynamic) return s;
+  if (!s.scheme_given) {
+    // Fracture, joints and contact run explicitly (DESIGN.md "Fracture dynamics"): no
+    // open-close iteration, no factorisation per state change.
+    const bool contact_model = has_pnmm() || !m_.interfaces.empty() || !m_.pnmm.walls.empty();
+    s.scheme = contact_model ? "explicit" : "newmark";
+    if (contact_model) s.mass = "lumped";
+  }
+  if (s.scheme == "newmark" && has_pnmm() && !s.newmark_params_given) {
+    // Fragments in contact and penalty supports ring undamped at γ = ½ and break links
+    // spuriously: PNMM models get Newmark's numerical damping unless the deck sets it.
+    s.gamma = 0.6;
+    s.beta = 0.3025;
+  }
+  return s;
 }
 
 void Stepper::setup_dynamic(const Stage& stage, double dt, StageReport* report) {
@@ -163,7 +187,8 @@ void Stepper::setup_dynamic(const Stage& stage, double dt, StageReport* report) 
   ensure_matrices(key.lumped);
   if (key.expl) {
     const int before = explicit_.stats().factorizations;
-    if (!explicit_.setup(m_, sys_, key)) report->factor_reused = true;
+    if (mexp_.size() != m_.n_dofs()) explicit_masses(stage.max_added_mass);
+    if (!explicit_.setup(m_, sys_, mexp_, key)) report->factor_reused = true;
     report->factorizations += explicit_.stats().factorizations - before;
     return;
   }
@@ -208,11 +233,18 @@ void Stepper::reset_displacement() {
   m_.acceleration.setZero();
 }
 
-CriticalStep Stepper::critical_time_step(double damping_beta) {
+CriticalStep Stepper::critical_time_step(double damping_beta, double max_added_mass) {
   ensure_assembled();
   sys_.ensure_lumped_mass(m_);
-  if (!frequency_) frequency_ = gershgorin_bound(sys_, sys_.kel, sys_.mlump);
-  return critical_step(m_, *frequency_, damping_beta);
+  if (max_added_mass <= 0 && !has_interfaces()) {
+    if (!frequency_) frequency_ = gershgorin_bound(sys_, sys_.kel, sys_.mlump);
+    return critical_step(m_, *frequency_, damping_beta);
+  }
+  // As an explicit stage sees it: the elements' bound on the scaled mass plus the pieces'.
+  explicit_masses(max_added_mass);
+  FrequencyBound b = gershgorin_bound(sys_, sys_.kel0, mexp_);
+  b.omega = std::sqrt(explicit_omega2());
+  return critical_step(m_, b, damping_beta);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -221,6 +253,7 @@ CriticalStep Stepper::critical_time_step(double damping_beta) {
 bool Stepper::find_contacts(double t) {
   if (!has_pnmm()) return false;
   const ContactSet::Found found = contacts_.find(m_, total(), t);
+  if (explicit_mode_) return false;  // no pair in the pattern, no contact stiffness in K
   // Wall contacts add to element dof sets, so only pairs change the pattern; but the
   // stiffness values change with the set of points (not when the same points and states
   // carry over, the usual case from one step to the next).

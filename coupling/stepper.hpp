@@ -68,6 +68,13 @@ struct StageReport {
   std::string initial_acceleration;  // "at rest", "kept", "solved"
   double rhs_s = 0, solve_s = 0, update_s = 0, observe_s = 0, wall_s = 0;
   double energy_start = 0, energy_end = 0;  // kinetic + strain + spring energy, J
+  // Explicit: the step of the output grid (the deck's dt, or the chosen one), the smallest
+  // sub-step contacts needed, and the mass scaling of small covers.
+  bool dt_auto = false;
+  long explicit_substeps = 0;      // sub-steps taken in all (= steps when none was cut)
+  double min_explicit_substep = 0;  // s
+  double added_mass = 0;            // added / model mass
+  long scaled_dofs = 0;
   int max_open_close = 0;         // most open-close iterations of one step (static: of the stage)
   long total_open_close = 0;      // summed over the steps (0 without joints)
   // Newmark: steps redone as two half steps because their contact states did not settle,
@@ -113,8 +120,14 @@ class Stepper {
   /// equilibrium.
   void reset_displacement();
 
-  /// The explicit scheme's stable step with Rayleigh stiffness damping β (s).
-  CriticalStep critical_time_step(double damping_beta = 0);
+  /// The explicit scheme's stable step with Rayleigh stiffness damping β (s), for the
+  /// elements and interface pieces (contacts add to it during a stage) with small covers
+  /// mass-scaled within max_added_mass (a fraction of the model's mass; 0: none).
+  CriticalStep critical_time_step(double damping_beta = 0, double max_added_mass = 0);
+  /// The stage as it runs: the scheme the deck left to the stepper chosen (explicit for
+  /// models with PNMM zones, joints or walls; Newmark with numerical damping when a PNMM
+  /// model names Newmark without gamma and beta).
+  Stage resolved(const Stage& stage) const;
 
   const nmm::SolverStats& solver_stats() const { return solver_.stats(); }
   /// The solver with the factor the last stage used (K, or a Newmark stage's K_eff):
@@ -188,8 +201,10 @@ class Stepper {
   /// unless the held factor was made for the same settings; explicit: A*).
   void setup_dynamic(const Stage& stage, double dt, StageReport* report);
 
-  /// R = out-of-balance force at time t for the current state; no allocation.
-  void residual(double t, Eigen::VectorXd& R) const;
+  /// R = out-of-balance force at time t for the current state; no allocation. The
+  /// interface and contact forces of the trial states are included unless `interfaces`
+  /// is false (the explicit scheme adds its own).
+  void residual(double t, Eigen::VectorXd& R, bool interfaces = true) const;
   Eigen::VectorXd out_of_balance(double t) const;
   /// d += dd and σ_e += D_e B_e dd_e, and the internal force of the new stress.
   void apply_increment(const Eigen::VectorXd& dd);
@@ -202,6 +217,28 @@ class Stepper {
 
   StageReport newmark(const Stage& stage, const StepObserver& observe);
   StageReport explicit_central(const Stage& stage, const StepObserver& observe);
+
+  // --- Explicit scheme (explicit_central.cpp) --------------------------------------------
+  // No matrix and no iteration in the step: joints, cracks and contacts take their force
+  // from the current displacement (return mapping onto Coulomb, committed at once), and
+  // the step is bounded by ω² ≤ ω_el² + max_i (pieces_i + contacts_i) / m_i (Weyl:
+  // λmax(A + B) ≤ λmax(A) + λmax(B)), ω_el from Gershgorin on the elements' stiffness.
+  bool explicit_mode_ = false;     // the pattern holds no particle pairs; K no interfaces
+  Eigen::VectorXd mexp_;           // lumped mass with the small covers scaled, kg
+  Eigen::VectorXd piece_rows_;     // Gershgorin rows of the interface pieces, N/m
+  Eigen::VectorXd contact_rows_;   // ... of the contacts of the current step, N/m
+  double omega_el2_ = -1;          // (rad/s)², from kel0 and mexp_
+  MassScaling scaling_;
+  nmm::ExplicitTotals explicit_totals_;  // of the last force evaluation
+  /// Masses, scaling and the elements' bound for the current pattern (stage start, and
+  /// after every fracture event that rebuilt the system).
+  void explicit_masses(double max_added_mass);
+  /// R −= f of pieces and contacts at the current state and time t; refreshes
+  /// contact_rows_ and the wall forces.
+  void explicit_interface_forces(double t, Eigen::VectorXd& R);
+  /// The bound on ω² with the current contacts (rad²/s²).
+  double explicit_omega2() const;
+  void enter_explicit_mode(bool on);
 
   // --- Open-close (open_close.cpp) ------------------------------------------------------
   // Interfaces and contacts have their stiffness for the trial modes in kel / kfull (so in

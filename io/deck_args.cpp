@@ -232,6 +232,13 @@ bool TableArg::boolean_or(const char* key, bool fallback) const {
   return v;
 }
 
+bool TableArg::is_string(const char* key) const {
+  const int at = push(key);
+  const bool yes = lua_type(L_, at) == LUA_TSTRING;
+  lua_pop(L_, 1);
+  return yes;
+}
+
 std::optional<std::string> TableArg::opt_string(const char* key) const {
   const int at = push(key);
   std::optional<std::string> v;

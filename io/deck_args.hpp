@@ -56,6 +56,8 @@ class TableArg {
            std::string prefix = "");
 
   bool has(const char* key) const;
+  /// Whether the key holds a string (not a number that Lua could convert).
+  bool is_string(const char* key) const;
   /// Pushes the field (nil when absent) and returns its absolute stack index; for
   /// readers of composite values (ranges, loads). The caller pops it.
   int push(const char* key) const;

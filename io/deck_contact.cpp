@@ -14,7 +14,7 @@ int contact_params(lua_State* L, Builder& b) {
   check_arg_count(L, 1, 1, "contact.params{ kn = 100e9, friction = 30 }");
   auto& c = b.scene.contact;
   if (c.line) fail(fmt::format("already called at line {}; give all keys in one call", c.line));
-  TableArg t(L, 1, "argument 1", {"kn", "ks", "friction", "max_open_close", "max_step_halvings"});
+  TableArg t(L, 1, "argument 1", {"kn", "ks", "friction", "max_open_close", "max_step_halvings", "damping"});
   c.kn = t.opt_number("kn");
   if (c.kn) check_positive(*c.kn, "kn", " (Pa/m)");
   c.ks = t.opt_number("ks");
@@ -29,6 +29,9 @@ int contact_params(lua_State* L, Builder& b) {
   if (c.max_step_halvings < 0 || c.max_step_halvings > 20)
     fail(fmt::format("max_step_halvings must be 0 .. 20 (the step is cut to dt / 2^n at most), got {}",
                      c.max_step_halvings));
+  c.damping = t.number_or("damping", c.damping);
+  if (!(c.damping >= 0 && c.damping < 1))
+    fail(fmt::format("damping must be in [0, 1) (a fraction of the contacts' critical damping), got {}", c.damping));
   c.line = b.line;
   return 0;
 }

@@ -44,15 +44,16 @@ int model_new(lua_State* L, Builder& b) {
 }
 
 const char* const kSolveUsage =
-    "model.solve{ static = true } or model.solve{ time = 0.01, dt = 1e-5 }";
+    "model.solve{ static = true } or model.solve{ time = 0.01, dt = 1e-5 } (dt = \"auto\" or no dt: explicit)";
 
 int model_solve(lua_State* L, Builder& b) {
   check_arg_count(L, 1, 1, kSolveUsage);
-  TableArg t(L, 1, "argument 1", {"static", "time", "dt", "scheme", "beta", "gamma", "mass", "damping"});
+  TableArg t(L, 1, "argument 1", {"static", "time", "dt", "scheme", "beta", "gamma", "mass", "damping",
+                                          "max_added_mass"});
   Stage stage;
   stage.line = b.line;
   if (t.boolean_or("static", false)) {
-    for (const char* key : {"time", "dt", "scheme", "beta", "gamma", "mass", "damping"})
+    for (const char* key : {"time", "dt", "scheme", "beta", "gamma", "mass", "damping", "max_added_mass"})
       if (t.has(key))
         fail(
             fmt::format("a static stage takes no '{}': remove it, or drop static = true for "
@@ -60,30 +61,50 @@ int model_solve(lua_State* L, Builder& b) {
                         key));
     stage.kind = Stage::Kind::Static;
   } else {
-    if (!t.has("time") && !t.has("dt"))
+    if (!t.has("time"))
       fail(std::string("a stage is static or dynamic: call ") + kSolveUsage);
     stage.kind = Stage::Kind::Dynamic;
     stage.time = t.number("time", "the stage duration in s, e.g. time = 0.01");
     check_positive(stage.time, "time", " (s)");
-    stage.dt = t.number("dt", "the time step in s, e.g. dt = 1e-5");
-    check_positive(stage.dt, "dt", " (s)");
-    if (stage.dt > stage.time)
-      fail(fmt::format("dt = {} is longer than the stage (time = {}); use dt <= time", stage.dt,
-                       stage.time));
-    stage.scheme = one_of(t.string_or("scheme", "newmark"), "scheme", {"newmark", "explicit"});
+    // The scheme: as named; Newmark when its keys are given; explicit without a dt;
+    // otherwise the stepper picks (explicit for PNMM zones, joints and walls, Newmark for
+    // the rest), which `scheme` here records as Newmark until then.
+    const bool implicit_keys = t.has("beta") || t.has("gamma") || t.has("mass");
+    if (t.is_string("dt") && *t.opt_string("dt") != "auto")
+      fail(fmt::format("dt must be a number (s) or \"auto\", got \"{}\"", *t.opt_string("dt")));
+    stage.dt_auto = !t.has("dt") || t.is_string("dt");
+    stage.scheme_given = t.has("scheme") || implicit_keys || stage.dt_auto;
+    stage.scheme = one_of(t.string_or("scheme", implicit_keys || !stage.dt_auto ? "newmark" : "explicit"), "scheme",
+                          {"newmark", "explicit"});
     const bool newmark = stage.scheme == "newmark";
+    if (!stage.dt_auto) {
+      stage.dt = t.number("dt", "the time step in s, e.g. dt = 1e-5, or dt = \"auto\" (explicit)");
+      check_positive(stage.dt, "dt", " (s)");
+      if (stage.dt > stage.time)
+        fail(fmt::format("dt = {} is longer than the stage (time = {}); use dt <= time", stage.dt,
+                         stage.time));
+    } else if (newmark) {
+      fail("the Newmark scheme needs a time step: give dt = ... (s), or use the explicit scheme, which "
+           "chooses its own (scheme = \"explicit\" or no scheme)");
+    }
     if (!newmark && (t.has("beta") || t.has("gamma")))
       fail("beta and gamma are Newmark parameters: remove them, or use scheme = \"newmark\"");
+    stage.newmark_params_given = t.has("beta") || t.has("gamma");
     stage.beta = t.number_or("beta", stage.beta);
     check_positive(stage.beta, "beta");
     stage.gamma = t.number_or("gamma", stage.gamma);
     if (!(stage.gamma >= 0.5))
       fail(fmt::format("gamma must be >= 0.5 (smaller values amplify the motion), got {}",
                        stage.gamma));
-    stage.mass = one_of(t.string_or("mass", newmark ? "consistent" : "lumped"), "mass",
-                        {"consistent", "lumped"});
+    // Without a scheme the mass follows the scheme the stepper picks (lumped for explicit).
+    stage.mass = one_of(t.string_or("mass", newmark ? "consistent" : "lumped"), "mass", {"consistent", "lumped"});
     if (!newmark && stage.mass != "lumped")
       fail("the explicit scheme needs mass = \"lumped\" (or leave mass out)");
+    stage.max_added_mass = t.number_or("max_added_mass", stage.max_added_mass);
+    if (!(stage.max_added_mass >= 0 && stage.max_added_mass <= 0.1))
+      fail(fmt::format("max_added_mass must be in [0, 0.1] (a fraction of the model's mass that mass scaling "
+                       "may add to small covers; 0: none), got {}",
+                       stage.max_added_mass));
     if (t.has("damping")) {  // Rayleigh: C = alpha M + beta K
       const int at = t.push("damping");
       TableArg d(L, at, "damping", {"alpha", "beta"}, "damping.");

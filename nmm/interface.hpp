@@ -227,4 +227,35 @@ struct PointUpdate {
 PointUpdate update_point(const InterfaceLaw& law, double committed_slip, bool committed_failed,
                          double dn, double ds);
 
+/// One point of an interface or contact in the explicit scheme (DESIGN.md "Fracture
+/// dynamics (explicit)"): the traction from the current jump, with the law of
+/// update_point applied to the state of the last step and committed at once (a return
+/// mapping onto the Coulomb limit: no open-close iteration), and a normal dashpot.
+///   σn = kn δn (closed),  τ = ks (δs − s_p) or its projection ±τmax,
+///   σd = c δ̇n on closed points, with σn + σd kept ≤ 0 when σn ≤ 0 (a dashpot may not
+///   pull contacts together), c in Pa·s/m.
+struct ExplicitPoint {
+  double sigma_n = 0, tau = 0;  // Pa, the traction of the spring (tension positive)
+  double sigma_d = 0;           // Pa, the dashpot's normal traction
+  double stored = 0;            // J/m², ½ kn δn² + ½ ks (δs − s_p)² on closed points
+  double slip = 0;              // m, the plastic slip added by this update (s_p new − old, Slide)
+  double dashpot_power = 0;     // W/m², σd δ̇n: what the dashpot takes out
+};
+/// Updates (mode, slip, failed, slide sign and τ) in place for the jump dn, ds (m) and
+/// the normal jump rate dn_rate (m/s).
+ExplicitPoint explicit_point(const InterfaceLaw& law, double dashpot, double dn, double ds, double dn_rate,
+                             InterfaceState::Mode& mode, double& shear_slip, bool& failed, std::int8_t& slide_sign,
+                             double& slide_tau);
+
+/// The explicit internal force f = t ∫ Nᵀ ((σn + σd) n + τ s) ds of one piece (N) at total
+/// displacement d and velocity v, its two points updated in `state` (explicit_point).
+/// stored += the spring energy (J), dissipated_power += the dashpot's power (W), and
+/// friction_work += τ · slip · weight (J) of sliding points.
+struct ExplicitTotals {
+  double stored = 0, dashpot_power = 0, friction_work = 0;
+};
+Vector12d explicit_interface_force(const CoverSpace& space, const InterfacePiece& piece, const InterfaceLaw& law,
+                                   InterfaceState& state, const Eigen::VectorXd& d, const Eigen::VectorXd& v,
+                                   double thickness, double dashpot, ExplicitTotals& totals);
+
 }  // namespace nmmkit::nmm

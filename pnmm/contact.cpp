@@ -180,6 +180,34 @@ Vec2 force_on_model(const ContactTerms& terms, const ContactPoint& c) {
   return c.area * (terms.sigma_n * c.n + terms.tau * tangent(c.n));
 }
 
+nmm::ExplicitPoint explicit_contact_force(const nmm::CoverSpace& space, const ContactPoint& c,
+                                          const nmm::InterfaceLaw& law, ContactState& state,
+                                          const Eigen::VectorXd& d, const Eigen::VectorXd& v,
+                                          const std::vector<WallLine>& walls, double t, double dashpot,
+                                          nmm::Vector12d& force) {
+  check_law(law);
+  const nmm::InterfaceLaw l = law_at(c, law, walls);
+  const Kinematics k = kinematics(space, c, d, walls, t);
+  // The jump rate: N v_e, plus the wall's velocity (δ0 = v_W t).
+  const auto dofs = contact_dofs(space, c);
+  nmm::Vector12d ve;
+  for (int i = 0; i < 12; ++i) ve[i] = v[dofs[i]];
+  Vec2 rate = k.N * ve;
+  if (is_wall(c)) rate += wall_of(c, walls).velocity;
+  bool failed = false;  // a contact has no bond to lose (as update_contact)
+  std::int8_t sign = 0;
+  const nmm::ExplicitPoint p = nmm::explicit_point(l, dashpot, k.dn, k.ds, c.n.dot(rate), state.mode,
+                                                   state.shear_slip, failed, sign, state.slide_tau);
+  state.slide_sign = sign;
+  if (state.mode == nmm::InterfaceState::Open) {
+    force.setZero();
+    return p;
+  }
+  const Vec2 traction = (p.sigma_n + p.sigma_d) * c.n + p.tau * tangent(c.n);
+  force.noalias() = c.area * k.N.transpose() * traction;
+  return p;
+}
+
 namespace {
 
 void check_links(const Links& links, Id n_particles) {

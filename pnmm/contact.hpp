@@ -146,4 +146,19 @@ std::vector<ContactPoint> particle_contacts(const nmm::CoverSpace& space, const 
                                             const Links& links, const Eigen::VectorXd& d, double margin,
                                             double thickness);
 
+/// The explicit force of contact c (nmm::explicit_point: the law applied to the state of
+/// the last step at the total displacement d and time t, committed at once, with a normal
+/// dashpot of `dashpot` Pa·s/m on the jump rate from the velocity v and the wall's
+/// velocity). Writes the 12 force entries (A's 6, then B's; zero for a wall's) and returns
+/// the point's tractions; the wall's reaction on the model is area (σ n + τ s) with
+/// σ = sigma_n + sigma_d. No allocation.
+nmm::ExplicitPoint explicit_contact_force(const nmm::CoverSpace& space, const ContactPoint& c,
+                                          const nmm::InterfaceLaw& law, ContactState& state,
+                                          const Eigen::VectorXd& d, const Eigen::VectorXd& v,
+                                          const std::vector<WallLine>& walls, double t, double dashpot,
+                                          nmm::Vector12d& force);
+
+/// The tangent s = (−n_y, n_x) of a contact normal.
+inline Vec2 contact_tangent(const Vec2& n) { return {-n.y(), n.x()}; }
+
 }  // namespace nmmkit::pnmm

@@ -14,7 +14,7 @@ set(cases
   "material_not_everywhere|1|5|has no material"
   "explicit_dt_too_large|1|7|is above the critical time step"
   "pnmm_no_strength|1|4|links need a strength: add cohesion"
-  "pnmm_explicit|1|8|cannot run a model with a PNMM zone yet"
+  "dt_not_a_number|1|8|dt must be a number (s) or \"auto\""
   "no_support|2|7|rigid-body mode")
 foreach(c ${cases})
   string(REPLACE "|" ";" f "${c}")

@@ -77,8 +77,9 @@ std::string num(double v) {
 }
 
 // A block pressed on a joint by sn and sheared by a slowly ramped tau (uniform stress):
-// no point slides below tau_c = c + sn tan(phi); all slide at it.
-TEST(Joints, BlockSlidesAtMohrCoulombStrength) {
+// no point slides below tau_c = c + sn tan(phi); all slide at it. Newmark finds the
+// states by open-close iteration, the explicit scheme by return mapping each step.
+void block_slides_at_mohr_coulomb_strength(const std::string& scheme) {
   const double sn = 1e6, c = 0.2e6, phi = 30, tau_end = 0.9e6, T = 0.1, t1 = 0.02;
   const double tau_c = c + sn * std::tan(phi * M_PI / 180);
   const double ks = 10e9, G = 10e9;  // joint shear stiffness; rock E/2 (nu = 0)
@@ -88,7 +89,7 @@ TEST(Joints, BlockSlidesAtMohrCoulombStrength) {
   };
   std::vector<Row> rows;
   const JointRun r = run_joint("slide.lua", {{"sn", num(sn)}, {"c", num(c)}, {"phi", num(phi)}, {"tau_end", num(tau_end)},
-                                  {"T", num(T)}, {"t1", num(t1)}},
+                                  {"T", num(T)}, {"t1", num(t1)}, {"scheme", scheme}},
                     [&](JointRun& s) {
                       const double t = s.model->time, rate = tau_end / (T - t1 / 2);
                       const double tau = t < t1 ? rate * t * t / (2 * t1) : rate * (t - t1 / 2);
@@ -97,7 +98,7 @@ TEST(Joints, BlockSlidesAtMohrCoulombStrength) {
                     });
   ASSERT_FALSE(r.model->interfaces.empty());
   const int points = 2 * static_cast<int>(r.model->interfaces.size());
-  double onset = -1;
+  double onset = -1, all = -1;
   for (const auto& row : rows) {
     if (row.tau < 0.98 * tau_c) {
       EXPECT_EQ(row.open, 0) << "tau = " << row.tau;
@@ -110,17 +111,26 @@ TEST(Joints, BlockSlidesAtMohrCoulombStrength) {
     }
     if (onset < 0 && row.sliding > 0) {
       onset = row.tau;
-      EXPECT_EQ(row.sliding, points) << "uniform stress: every point slides at once";
+      // Uniform stress: every point slides at once. The explicit step resolves the waves
+      // that the joint's release sends through the block, so its points follow within a
+      // few steps (checked below).
+      if (scheme == "newmark") EXPECT_EQ(row.sliding, points) << "uniform stress: every point slides at once";
     }
+    if (all < 0 && row.sliding == points) all = row.tau;
   }
   ASSERT_GT(onset, 0) << "never slid";
-  std::printf("slide onset: tau = %.5g Pa, c + sn tan(phi) = %.5g Pa (ratio %.4f); open-close max %d, total %ld\n",
-              onset, tau_c, onset / tau_c, r.reports.back().max_open_close, r.reports.back().total_open_close);
+  EXPECT_LT(all, 1.01 * tau_c) << "every point slides within 1 % of the strength";
+  std::printf("%s: slide onset: tau = %.5g Pa, c + sn tan(phi) = %.5g Pa (ratio %.4f); open-close max %d, total %ld\n",
+              scheme.c_str(), onset, tau_c, onset / tau_c, r.reports.back().max_open_close,
+              r.reports.back().total_open_close);
   EXPECT_NEAR(onset / tau_c, 1.0, 0.02);
   // Beyond the strength the block runs away: slip far above the elastic value.
   EXPECT_GT(rows.back().slip, 20 * tau_end / ks);
-  EXPECT_GE(r.reports.back().max_open_close, 2);  // the step where the states changed
+  if (scheme == "newmark") EXPECT_GE(r.reports.back().max_open_close, 2);  // the step where the states changed
 }
+
+TEST(Joints, BlockSlidesAtMohrCoulombStrength) { block_slides_at_mohr_coulomb_strength("newmark"); }
+TEST(Joints, BlockSlidesAtMohrCoulombStrengthExplicit) { block_slides_at_mohr_coulomb_strength("explicit"); }
 
 // Transmission across a joint of normal stiffness kn: |T| = [1 + (omega Z / 2 kn)^2]^(-1/2),
 // from the Fourier component at omega of the transmitted stress over that of the same run
@@ -135,7 +145,7 @@ std::complex<double> fourier(const std::vector<double>& t, const std::vector<dou
   return s;
 }
 
-TEST(Joints, WaveTransmissionAcrossNormalSpring) {
+void wave_transmission_across_normal_spring(const std::string& scheme) {
   const double f = 5000, omega = 2 * M_PI * f, rho = 2650, E = 60e9;
   const double Z = rho * std::sqrt(E / rho);
   auto record = [&](const Params& p, JointRun* out = nullptr) {
@@ -147,23 +157,31 @@ TEST(Joints, WaveTransmissionAcrossNormalSpring) {
     if (out) *out = std::move(r);
     return std::abs(fourier(t, s, omega));
   };
-  const double reference = record({{"f", num(f)}});
+  const double reference = record({{"f", num(f)}, {"scheme", scheme}});
   for (const double ratio : {0.25, 0.5, 1.0, 2.0}) {
     const double kn = ratio * omega * Z;
     JointRun r;
-    const double a = record({{"f", num(f)}, {"kn", num(kn)}}, &r);
+    const double a = record({{"f", num(f)}, {"kn", num(kn)}, {"scheme", scheme}}, &r);
     ASSERT_FALSE(r.model->interfaces.empty());
     const double x = omega * Z / (2 * kn);
     const double theory = 1 / std::sqrt(1 + x * x);
-    std::printf("kn/(omega Z) = %.2f: |T| = %.4f, theory %.4f (error %+.2f%%); solves %d, factorisations %d\n",
-                ratio, a / reference, theory, 100 * (a / reference / theory - 1), r.reports.back().solves,
-                r.reports.back().factorizations);
-    EXPECT_NEAR(a / reference / theory, 1.0, 0.03) << "kn/(omega Z) = " << ratio;
-    // A linear joint that stays in stick: one open-close iteration a step, factorised once.
-    EXPECT_EQ(r.reports.back().max_open_close, 1);
-    EXPECT_EQ(r.reports.back().factorizations, 1);
+    std::printf("%s: kn/(omega Z) = %.2f: |T| = %.4f, theory %.4f (error %+.2f%%); steps %ld, solves %d, "
+                "factorisations %d\n",
+                scheme.c_str(), ratio, a / reference, theory, 100 * (a / reference / theory - 1),
+                r.reports.back().steps, r.reports.back().solves, r.reports.back().factorizations);
+    EXPECT_NEAR(a / reference / theory, 1.0, 0.03) << scheme << ", kn/(omega Z) = " << ratio;
+    if (scheme == "newmark") {
+      // A linear joint that stays in stick: one open-close iteration a step, factorised once.
+      EXPECT_EQ(r.reports.back().max_open_close, 1);
+      EXPECT_EQ(r.reports.back().factorizations, 1);
+    } else {
+      EXPECT_EQ(r.reports.back().max_open_close, 0);  // no iteration
+    }
   }
 }
+
+TEST(Joints, WaveTransmissionAcrossNormalSpring) { wave_transmission_across_normal_spring("newmark"); }
+TEST(Joints, WaveTransmissionAcrossNormalSpringExplicit) { wave_transmission_across_normal_spring("explicit"); }
 
 /// The least face gap δn over the Gauss points of the crack's pieces (m; < 0: overlap).
 double min_gap(const JointRun& r) {
@@ -204,20 +222,5 @@ TEST(Joints, CrackContactClosedAndOpen) {
 }
 
 // The explicit scheme refuses joints with a message that names the way out.
-TEST(Joints, ExplicitRefusesJoints) {
-  auto scene = std::make_unique<coupling::Scene>(io::load_deck(deck_path("wave.lua"), {{"kn", "1e12"}}, {}));
-  auto model = coupling::build_model(*scene, {});
-  coupling::Stepper stepper(*model, Logger{});
-  Stage stage = scene->stages.back();
-  stage.scheme = "explicit";
-  stage.dt = 1e-8;
-  try {
-    stepper.check_stage(stage);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("newmark"), std::string::npos) << e.what();
-  }
-}
-
 }  // namespace
 }  // namespace nmmkit::testing

@@ -78,13 +78,16 @@ TEST(PnmmModel, NeverBreakingZoneGivesTheNmmStaticSolution) {
 // construction for one density per element, and the histories agree to rounding. The
 // bound 1e-9 of the peak leaves room for 200 Newmark steps of rounding and is far below
 // the per-cent differences a one-point (centroid) mass rule would give.
-TEST(PnmmModel, NeverBreakingZoneGivesTheNmmDynamicHistories) {
+void never_breaking_zone_gives_the_nmm_dynamic_histories(const std::string& scheme) {
   ModelRun nmm = build({{"pnmm", "0"}, {"dynamic", "1"}});
   ModelRun pnmm = build({{"dynamic", "1"}});
   coupling::Stage stage;
   stage.kind = coupling::Stage::Kind::Dynamic;
   stage.time = 2e-3;
   stage.dt = 1e-5;
+  stage.scheme = scheme;
+  stage.newmark_params_given = true;  // the same (undamped) Newmark for both, not the PNMM default
+  if (scheme == "explicit") stage.dt_auto = true, stage.mass = "lumped";
   std::vector<std::vector<double>> hn, hp;
   nmm.stepper->dynamic_stage(stage, [&](const coupling::StepInfo&) {
     std::vector<double> row;
@@ -96,7 +99,7 @@ TEST(PnmmModel, NeverBreakingZoneGivesTheNmmDynamicHistories) {
     for (const auto& p : pnmm.model->probes) row.push_back(pnmm.stepper->probe(p));
     hp.push_back(row);
   });
-  ASSERT_EQ(hn.size(), hp.size());
+  ASSERT_EQ(hn.size(), hp.size()) << scheme;
   for (size_t k = 0; k < nmm.model->probes.size(); ++k) {
     double pk = 0, diff = 0;
     for (size_t s = 0; s < hn.size(); ++s) {
@@ -104,9 +107,18 @@ TEST(PnmmModel, NeverBreakingZoneGivesTheNmmDynamicHistories) {
       diff = std::max(diff, std::abs(hn[s][k] - hp[s][k]));
     }
     ASSERT_GT(pk, 0) << nmm.model->probes[k].name;
-    EXPECT_LT(diff, 1e-9 * pk) << nmm.model->probes[k].name;
+    EXPECT_LT(diff, 1e-9 * pk) << scheme << ": " << nmm.model->probes[k].name;
   }
   EXPECT_GT(pnmm.model->pnmm.links.count(pnmm::LinkState::Intact), 0);
+}
+
+TEST(PnmmModel, NeverBreakingZoneGivesTheNmmDynamicHistories) {
+  never_breaking_zone_gives_the_nmm_dynamic_histories("newmark");
+}
+// The explicit scheme (its own step from the critical one of each model; the lumped
+// masses agree to rounding, so the steps do).
+TEST(PnmmModel, NeverBreakingZoneGivesTheNmmDynamicHistoriesExplicit) {
+  never_breaking_zone_gives_the_nmm_dynamic_histories("explicit");
 }
 
 // Breaking every link that crosses the line x = x0 inside the ring separates it: the

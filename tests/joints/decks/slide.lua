@@ -28,4 +28,6 @@ end })
 history.add("ux_above", "displacement_x", {L / 2, H / 2 + 0.05})
 history.add("ux_below", "displacement_x", {L / 2, H / 2 - 0.05})
 model.solve{ static = true }
-model.solve{ time = T, dt = param.dt or 5e-4 }
+-- param.scheme: "newmark" (the default here) or "explicit" (with dt = "auto" unless param.dt)
+local explicit = param.scheme == "explicit"
+model.solve{ time = T, dt = param.dt or (explicit and "auto" or 5e-4), scheme = param.scheme or "newmark" }

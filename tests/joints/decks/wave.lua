@@ -22,4 +22,6 @@ bc.pressure(range.boundary("left"), function(t)
 end)
 bc.viscous(range.boundary("right"))
 history.add("sxx", "stress_xx", {J + 0.4, H / 2})
-model.solve{ time = param.time or 2.9e-3, dt = param.dt or 1e-5 }
+-- param.scheme: "newmark" (the default here) or "explicit" (dt = "auto" unless param.dt)
+local explicit = param.scheme == "explicit"
+model.solve{ time = param.time or 2.9e-3, dt = param.dt or (explicit and "auto" or 1e-5), scheme = param.scheme or "newmark" }

@@ -5,4 +5,4 @@ material.define("rock", { E = 10e9, nu = 0.25, rho = 2500, tensile = 5e6, cohesi
 material.assign(range.all(), "rock")
 zone.method("pnmm", range.all(), { particle_size = 0.25 })
 bc.fix(range.boundary("bottom"), "xy")
-model.solve{ time = 1e-3, dt = 1e-6, scheme = "explicit" }
+model.solve{ time = 1e-3, dt = "fast" }

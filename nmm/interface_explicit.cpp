@@ -1,0 +1,66 @@
+// The explicit interface law (nmm/interface.hpp, explicit_point): the interface and
+// contact points of the explicit scheme take their traction from the current jump.
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "nmm/interface.hpp"
+
+namespace nmmkit::nmm {
+
+ExplicitPoint explicit_point(const InterfaceLaw& law, double dashpot, double dn, double ds, double dn_rate,
+                             InterfaceState::Mode& mode, double& shear_slip, bool& failed, std::int8_t& slide_sign,
+                             double& slide_tau) {
+  const PointUpdate u = update_point(law, shear_slip, failed, dn, ds);
+  ExplicitPoint p;
+  if (u.mode == InterfaceState::Slide) p.slip = u.shear_slip - shear_slip;
+  mode = u.mode;
+  shear_slip = u.shear_slip;
+  failed = u.failed;
+  const double r = ds - u.shear_slip;
+  slide_sign = u.mode == InterfaceState::Slide ? static_cast<std::int8_t>(r > 0 ? 1 : r < 0 ? -1 : 0) : 0;
+  slide_tau = u.mode == InterfaceState::Slide ? u.shear_stress : 0.0;
+  if (u.mode == InterfaceState::Open) return p;
+  p.sigma_n = law.kn * dn;
+  p.tau = u.shear_stress;
+  p.stored = 0.5 * law.kn * dn * dn + (law.ks > 0 ? 0.5 * p.tau * p.tau / law.ks : 0.0);
+  if (dashpot > 0) {
+    p.sigma_d = dashpot * dn_rate;
+    if (p.sigma_n <= 0) p.sigma_d = std::min(p.sigma_d, -p.sigma_n);  // σn + σd ≤ 0
+    p.dashpot_power = p.sigma_d * dn_rate;
+  }
+  return p;
+}
+
+Vector12d explicit_interface_force(const CoverSpace& space, const InterfacePiece& piece, const InterfaceLaw& law,
+                                   InterfaceState& state, const Eigen::VectorXd& d, const Eigen::VectorXd& v,
+                                   double thickness, double dashpot, ExplicitTotals& totals) {
+  if (!(law.kn > 0) || !(law.ks >= 0))
+    throw std::invalid_argument("interface law: kn must be > 0 and ks >= 0, got kn = " + std::to_string(law.kn) +
+                                ", ks = " + std::to_string(law.ks));
+  const InterfaceFrame fr = interface_frame(piece);
+  const auto x = interface_gauss_points(piece);
+  const auto dofs = interface_dofs(space, piece);
+  Vector12d de, ve;
+  for (int i = 0; i < 12; ++i) de[i] = d[dofs[i]], ve[i] = v[dofs[i]];
+  const double w = thickness * fr.length / 2;  // t × Gauss weight (m²)
+  Vector12d f = Vector12d::Zero();
+  for (int g = 0; g < 2; ++g) {
+    const Matrix2x12d N = jump_matrix(space, piece, x[g]);
+    const Vec2 delta = N * de, rate = N * ve;
+    bool failed = state.failed[g];
+    const ExplicitPoint p = explicit_point(law, dashpot, fr.n.dot(delta), fr.s.dot(delta), fr.n.dot(rate),
+                                           state.mode[g], state.shear_slip[g], failed, state.slide_sign[g],
+                                           state.slide_tau[g]);
+    state.failed[g] = failed;
+    if (state.mode[g] == InterfaceState::Open) continue;
+    const Vec2 traction = (p.sigma_n + p.sigma_d) * fr.n + p.tau * fr.s;
+    f.noalias() += w * N.transpose() * traction;
+    totals.stored += w * p.stored;
+    totals.dashpot_power += w * p.dashpot_power;
+    totals.friction_work += w * p.tau * p.slip;
+  }
+  return f;
+}
+
+}  // namespace nmmkit::nmm
