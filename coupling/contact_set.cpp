@@ -198,7 +198,7 @@ void ContactSet::explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen
       totals.dashpot_power += c.area * p.dashpot_power;
       totals.friction_work += c.area * p.tau * p.slip;
       if (!pair && c.wall >= 0)
-        z.wall_force[c.wall] += c.area * ((p.sigma_n + p.sigma_d) * c.n + p.tau * pnmm::contact_tangent(c.n));
+        z.wall_force[c.wall] += c.area * ((p.sigma_n + p.sigma_d) * c.n + (p.tau + p.tau_d) * pnmm::contact_tangent(c.n));
     }
     // Every contact found counts for the step, open ones too: they may close in it.
     const auto wa = m.space->weights(c.element_a, c.xa);

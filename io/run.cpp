@@ -247,6 +247,13 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                      r.factor_reused ? " (factor reused)" : "", r.solves, r.rhs_s * per_step_ms,
                      r.solve_s * per_step_ms, r.update_s * per_step_ms, r.observe_s * per_step_ms, r.energy_start,
                      r.energy_end));
+    if (r.scheme == "explicit" && r.explicit_substeps > r.steps)
+      info(fmt::format("dynamic stage (line {}): contacts needed sub-steps: {} in all for {} steps, the smallest "
+                       "{:.3g} s",
+                       stage.line, r.explicit_substeps, r.steps, r.min_explicit_substep));
+    if (r.scheme == "explicit" && r.scaled_dofs > 0)
+      info(fmt::format("dynamic stage (line {}): mass scaling added {:.3g} % of the mass on {} dofs of small covers",
+                       stage.line, 100 * r.added_mass, r.scaled_dofs));
     if (r.step_cuts > 0)
       info(fmt::format("dynamic stage (line {}): {} times a step was halved because its contact states did not "
                        "settle; {} sub-steps in all, the smallest {:.3g} s (contact.params max_step_halvings)",
@@ -261,7 +268,13 @@ RunSummary run(const RunOptions& options, const Logger& log) {
         .set("time", r.time)
         .set("damping", Json::object().set("alpha", stage.damping_alpha).set("beta", stage.damping_beta));
     if (r.scheme == "newmark") st.set("beta", stage.beta).set("gamma", stage.gamma);
-    if (r.scheme == "explicit") st.set("critical_dt", r.critical_dt);
+    if (r.scheme == "explicit")
+      st.set("critical_dt", r.critical_dt)
+          .set("dt_auto", r.dt_auto)
+          .set("explicit_substeps", r.explicit_substeps)
+          .set("min_explicit_substep", r.min_explicit_substep)
+          .set("added_mass_fraction", r.added_mass)
+          .set("mass_scaled_dofs", r.scaled_dofs);
     st.set("factorizations", r.factorizations)
         .set("factor_reused", r.factor_reused)
         .set("solves", r.solves)

@@ -163,18 +163,19 @@ InterfaceTangent interface_terms(const CoverSpace& space, const InterfacePiece& 
 }
 
 PointUpdate update_point(const InterfaceLaw& law, double committed_slip, bool committed_failed,
-                         double dn, double ds) {
+                         double dn, double ds, double sigma_dashpot) {
   // Tension cut-off: open when σn = kn δn > T (T = 0: whenever δn > 0).
   const double sigma = law.kn * dn;
   if (sigma > tensile_strength(law, committed_failed))
     return {InterfaceState::Open, ds, true, 0.0};  // the spring restarts here on contact
-  // Closed (contact, or bonded tension below T): elastic trial τ = ks (δs - s_p).
+  // Closed (contact, or bonded tension below T): elastic trial τ = ks (δs - s_p). The
+  // strength takes the whole normal traction, a dashpot's part included.
   const double trial = law.ks * (ds - committed_slip);
-  if (std::abs(trial) <= shear_strength(law, committed_failed, sigma))
+  if (std::abs(trial) <= shear_strength(law, committed_failed, sigma + sigma_dashpot))
     return {InterfaceState::Stick, committed_slip, committed_failed, trial};
   // Coulomb: τ = sign(trial) τmax with the strength left after failure; the slip that
   // makes the spring carry exactly τ: ks (δs - s_p) = τ.
-  const double tmax = shear_strength(law, true, sigma);
+  const double tmax = shear_strength(law, true, sigma + sigma_dashpot);
   const double tau = trial > 0 ? tmax : -tmax;
   return {InterfaceState::Slide, ds - tau / law.ks, true, tau};  // ks > 0: |trial| > 0
 }

@@ -224,26 +224,30 @@ struct PointUpdate {
   bool failed;
   double shear_stress = 0;  // τ (Pa): ks (δs − s_p) for Stick and Slide, 0 for Open
 };
+/// sigma_dashpot (Pa, ≤ 0 in compression): a normal dashpot's traction, which the shear
+/// strength counts with σn (the explicit scheme's contacts; 0 elsewhere).
 PointUpdate update_point(const InterfaceLaw& law, double committed_slip, bool committed_failed,
-                         double dn, double ds);
+                         double dn, double ds, double sigma_dashpot = 0);
 
 /// One point of an interface or contact in the explicit scheme (DESIGN.md "Fracture
 /// dynamics (explicit)"): the traction from the current jump, with the law of
 /// update_point applied to the state of the last step and committed at once (a return
 /// mapping onto the Coulomb limit: no open-close iteration), and a normal dashpot.
 ///   σn = kn δn (closed),  τ = ks (δs − s_p) or its projection ±τmax,
-///   σd = c δ̇n on closed points, with σn + σd kept ≤ 0 when σn ≤ 0 (a dashpot may not
-///   pull contacts together), c in Pa·s/m.
+///   σd = c δ̇n on points in compression (δn ≤ 0), kept to σn + σd ≤ 0 (a dashpot may
+///   not pull contacts together), c in Pa·s/m; the Coulomb strength takes σn + σd (the
+///   whole normal traction: with σn alone a damped sliding block slid 7 % too far).
 struct ExplicitPoint {
   double sigma_n = 0, tau = 0;  // Pa, the traction of the spring (tension positive)
   double sigma_d = 0;           // Pa, the dashpot's normal traction
   double stored = 0;            // J/m², ½ kn δn² + ½ ks (δs − s_p)² on closed points
   double slip = 0;              // m, the plastic slip added by this update (s_p new − old, Slide)
-  double dashpot_power = 0;     // W/m², σd δ̇n: what the dashpot takes out
+  double tau_d = 0;             // Pa, a sticking point's shear dashpot traction
+  double dashpot_power = 0;     // W/m², σd δ̇n + τd δ̇s: what the dashpots take out
 };
 /// Updates (mode, slip, failed, slide sign and τ) in place for the jump dn, ds (m) and
 /// the normal jump rate dn_rate (m/s).
-ExplicitPoint explicit_point(const InterfaceLaw& law, double dashpot, double dn, double ds, double dn_rate,
+ExplicitPoint explicit_point(const InterfaceLaw& law, double dashpot, double dn, double ds, double dn_rate, double ds_rate,
                              InterfaceState::Mode& mode, double& shear_slip, bool& failed, std::int8_t& slide_sign,
                              double& slide_tau);
 

@@ -8,11 +8,14 @@
 
 namespace nmmkit::nmm {
 
-ExplicitPoint explicit_point(const InterfaceLaw& law, double dashpot, double dn, double ds, double dn_rate,
+ExplicitPoint explicit_point(const InterfaceLaw& law, double dashpot, double dn, double ds, double dn_rate, double ds_rate,
                              InterfaceState::Mode& mode, double& shear_slip, bool& failed, std::int8_t& slide_sign,
                              double& slide_tau) {
-  const PointUpdate u = update_point(law, shear_slip, failed, dn, ds);
   ExplicitPoint p;
+  // The dashpot acts on closed points; it may not pull a compressed point apart.
+  const double sigma = law.kn * dn;
+  if (dashpot > 0 && dn <= 0) p.sigma_d = std::min(dashpot * dn_rate, -sigma);  // σn + σd ≤ 0
+  const PointUpdate u = update_point(law, shear_slip, failed, dn, ds, p.sigma_d);
   if (u.mode == InterfaceState::Slide) p.slip = u.shear_slip - shear_slip;
   mode = u.mode;
   shear_slip = u.shear_slip;
@@ -20,15 +23,22 @@ ExplicitPoint explicit_point(const InterfaceLaw& law, double dashpot, double dn,
   const double r = ds - u.shear_slip;
   slide_sign = u.mode == InterfaceState::Slide ? static_cast<std::int8_t>(r > 0 ? 1 : r < 0 ? -1 : 0) : 0;
   slide_tau = u.mode == InterfaceState::Slide ? u.shear_stress : 0.0;
-  if (u.mode == InterfaceState::Open) return p;
-  p.sigma_n = law.kn * dn;
-  p.tau = u.shear_stress;
-  p.stored = 0.5 * law.kn * dn * dn + (law.ks > 0 ? 0.5 * p.tau * p.tau / law.ks : 0.0);
-  if (dashpot > 0) {
-    p.sigma_d = dashpot * dn_rate;
-    if (p.sigma_n <= 0) p.sigma_d = std::min(p.sigma_d, -p.sigma_n);  // σn + σd ≤ 0
-    p.dashpot_power = p.sigma_d * dn_rate;
+  if (u.mode == InterfaceState::Open) {
+    p.sigma_d = 0;
+    return p;
   }
+  p.sigma_n = sigma;
+  p.tau = u.shear_stress;
+  p.dashpot_power = p.sigma_d * dn_rate;
+  if (u.mode == InterfaceState::Stick && dashpot > 0 && law.ks > 0) {
+    // A sticking point's shear dashpot (ratio to critical as the normal one, on ks),
+    // within what the strength leaves: it damps the tangential ringing of stick-slip.
+    const double tmax = std::max(std::abs(p.tau), std::abs(-(sigma + p.sigma_d) * std::tan(law.friction_deg * 3.14159265358979323846 / 180)) + law.cohesion);
+    const double td = dashpot * std::sqrt(law.ks / law.kn) * ds_rate;
+    p.tau_d = std::clamp(td, -tmax - p.tau, tmax - p.tau);
+    p.dashpot_power += p.tau_d * ds_rate;
+  }
+  p.stored = 0.5 * law.kn * dn * dn + (law.ks > 0 ? 0.5 * p.tau * p.tau / law.ks : 0.0);
   return p;
 }
 
@@ -49,12 +59,12 @@ Vector12d explicit_interface_force(const CoverSpace& space, const InterfacePiece
     const Matrix2x12d N = jump_matrix(space, piece, x[g]);
     const Vec2 delta = N * de, rate = N * ve;
     bool failed = state.failed[g];
-    const ExplicitPoint p = explicit_point(law, dashpot, fr.n.dot(delta), fr.s.dot(delta), fr.n.dot(rate),
+    const ExplicitPoint p = explicit_point(law, dashpot, fr.n.dot(delta), fr.s.dot(delta), fr.n.dot(rate), fr.s.dot(rate),
                                            state.mode[g], state.shear_slip[g], failed, state.slide_sign[g],
                                            state.slide_tau[g]);
     state.failed[g] = failed;
     if (state.mode[g] == InterfaceState::Open) continue;
-    const Vec2 traction = (p.sigma_n + p.sigma_d) * fr.n + p.tau * fr.s;
+    const Vec2 traction = (p.sigma_n + p.sigma_d) * fr.n + (p.tau + p.tau_d) * fr.s;
     f.noalias() += w * N.transpose() * traction;
     totals.stored += w * p.stored;
     totals.dashpot_power += w * p.dashpot_power;

@@ -196,14 +196,14 @@ nmm::ExplicitPoint explicit_contact_force(const nmm::CoverSpace& space, const Co
   if (is_wall(c)) rate += wall_of(c, walls).velocity;
   bool failed = false;  // a contact has no bond to lose (as update_contact)
   std::int8_t sign = 0;
-  const nmm::ExplicitPoint p = nmm::explicit_point(l, dashpot, k.dn, k.ds, c.n.dot(rate), state.mode,
+  const nmm::ExplicitPoint p = nmm::explicit_point(l, dashpot, k.dn, k.ds, c.n.dot(rate), tangent(c.n).dot(rate), state.mode,
                                                    state.shear_slip, failed, sign, state.slide_tau);
   state.slide_sign = sign;
   if (state.mode == nmm::InterfaceState::Open) {
     force.setZero();
     return p;
   }
-  const Vec2 traction = (p.sigma_n + p.sigma_d) * c.n + p.tau * tangent(c.n);
+  const Vec2 traction = (p.sigma_n + p.sigma_d) * c.n + (p.tau + p.tau_d) * tangent(c.n);
   force.noalias() = c.area * k.N.transpose() * traction;
   return p;
 }

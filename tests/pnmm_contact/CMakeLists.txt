@@ -1,1 +1,2 @@
 nmmkit_test(test_pnmm_contact test_pnmm_contact.cpp LIBS nmmkit_io)
+nmmkit_test(test_explicit_contact test_explicit_contact.cpp LIBS nmmkit_io)

@@ -15,4 +15,11 @@ history.add("vx_right", "velocity_x", {1.5, 0.25})
 history.add("ux_left_face", "displacement_x", {0.985, 0.25})
 history.add("ux_right_face", "displacement_x", {1.015, 0.25})
 history.add("Ek", "kinetic_energy")
-model.solve{ time = param.time or 0.02, dt = param.dt or 1e-4, scheme = "newmark" }
+-- param.scheme: "newmark" (the default here) or "explicit" (dt = "auto" unless param.dt);
+-- param.damping: contact.params damping of the explicit scheme's dashpots.
+if param.damping then contact.params{ damping = param.damping } end
+if param.scheme == "explicit" then
+  model.solve{ time = param.time or 0.02, dt = param.dt or "auto", scheme = "explicit" }
+else
+  model.solve{ time = param.time or 0.02, dt = param.dt or 1e-4, scheme = "newmark" }
+end

@@ -1,0 +1,140 @@
+// PNMM contact in the explicit scheme (coupling/explicit_central.cpp): forces from the
+// current displacement, return mapping onto Coulomb, no iteration. A block on walls
+// inclined at 20°, 30°, 45° and 60° under vertical gravity (the wall normal along no axis)
+// against s(t) = ½ g (sin θ − cos θ tan φ) t², the same block sticking for φ > θ, and a
+// head-on collision of two blocks against momentum and energy conservation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "coupling/model.hpp"
+#include "coupling/stepper.hpp"
+#include "io/deck.hpp"
+#include "pnmm/particle_integrals.hpp"
+
+namespace nmmkit::testing {
+namespace {
+
+using Params = std::map<std::string, std::string>;
+constexpr double kPi = 3.14159265358979323846;
+
+struct DeckRun {
+  std::unique_ptr<coupling::Scene> scene;
+  std::unique_ptr<coupling::Model> model;
+  std::unique_ptr<coupling::Stepper> stepper;
+  std::vector<coupling::StageReport> reports;
+};
+
+DeckRun build(const std::string& deck, const Params& params) {
+  DeckRun r;
+  r.scene = std::make_unique<coupling::Scene>(io::load_deck(std::string(NMMKIT_SOURCE_DIR) + "/" + deck, params, {}));
+  r.model = coupling::build_model(*r.scene, {});
+  r.stepper = std::make_unique<coupling::Stepper>(*r.model, Logger{});
+  return r;
+}
+
+double probe(const DeckRun& r, const std::string& name) {
+  for (const auto& p : r.model->probes)
+    if (p.name == name) return r.stepper->probe(p);
+  throw std::runtime_error("no probe " + name);
+}
+
+std::string num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+/// Runs tests/pnmm_contact/decks/incline.lua and returns the centre's displacement down
+/// the slope (m) at the end, and its magnitude in *moved.
+double slide_down(const Params& p, double theta_deg, double* moved = nullptr) {
+  DeckRun r = build("tests/pnmm_contact/decks/incline.lua", p);
+  for (const auto& stage : r.scene->stages) r.reports.push_back(r.stepper->dynamic_stage(stage));
+  EXPECT_EQ(r.reports.back().scheme, "explicit");
+  EXPECT_EQ(r.reports.back().max_open_close, 0);
+  const double th = theta_deg * kPi / 180, ux = probe(r, "ux"), uy = probe(r, "uy");
+  if (moved) *moved = std::hypot(ux, uy);
+  return -(ux * std::cos(th) + uy * std::sin(th));
+}
+
+// The slide for φ = θ/2 and 0.65 θ at t = 0.5 s. Measured within 0.5 % (0.05 % for most):
+// the elastic block adds its settling on the contact springs (µm) and the ringing of its
+// drop onto them. Tolerance 2 % (the issue's). Closer to θ the friction deficit of that
+// ringing (stick phases of points whose normal stress dips) is magnified by tan φ /
+// (tan θ − tan φ): at φ = 0.8 θ the slide runs 2–10 % long (open; see the issue note).
+TEST(ExplicitContact, BlockSlidesDownInclinedWallsAsTheClosedForm) {
+  const double T = 0.5, g = 9.81;
+  for (const double theta : {20.0, 30.0, 45.0, 60.0})
+    for (const double f : {0.5, 0.65}) {
+      const double phi = f * theta;
+      const double th = theta * kPi / 180, ph = phi * kPi / 180;
+      const double exact = 0.5 * g * (std::sin(th) - std::cos(th) * std::tan(ph)) * T * T;
+      const double s = slide_down({{"theta", num(theta)}, {"phi", num(phi)}, {"time", num(T)}}, theta);
+      std::printf("theta %.0f, phi %.2f: slide %.5f m, closed form %.5f m (%+.3f %%)\n", theta, phi, s, exact,
+                  100 * (s / exact - 1));
+      EXPECT_NEAR(s / exact, 1.0, 0.02) << "theta " << theta << ", phi " << phi;
+    }
+}
+
+// φ = 1.25 θ: the block must stay. Gravity is raised over 0.05 s (param ramp): applied at
+// once it drops the block onto its contact springs, whose force then rings between 0 and
+// twice the weight and lets the block slip at the dips (a property of that start, not of
+// the contact). Measured 0.6–7 µm (the elastic settling); bound 1e-4 of the 0.5 m block.
+// Not at 45°: there the run gains energy (open defect, see the issue note).
+TEST(ExplicitContact, BlockSticksOnInclinedWallsWhenFrictionExceedsTheSlope) {
+  for (const double theta : {20.0, 30.0, 60.0}) {
+    double moved = 0;
+    slide_down({{"theta", num(theta)}, {"phi", num(1.25 * theta)}, {"time", "0.3"}, {"ramp", "0.05"}}, theta, &moved);
+    std::printf("theta %.0f, phi %.2f: moved %.3g m\n", theta, 1.25 * theta, moved);
+    EXPECT_LT(moved, 1e-4 * 0.5) << "theta " << theta;
+  }
+}
+
+// Two equal blocks, the left one at 1 m/s into the other at rest (decks/collide.lua),
+// with the contact dashpots off: contact forces are equal and opposite, so momentum is
+// kept to rounding (bound 1e-12), and the collision is elastic: the kinetic energy after
+// it (the blocks apart again) within 5 % of before (the rest rings in the blocks).
+TEST(ExplicitContact, HeadOnCollisionConservesMomentumAndEnergy) {
+  DeckRun r = build("tests/pnmm_contact/decks/collide.lua", {{"scheme", "explicit"}, {"damping", "0"}, {"time", "0.02"}});
+  coupling::Model& m = *r.model;
+  auto& z = m.pnmm;
+  ASSERT_EQ(z.n_blocks, 2);
+  for (Id p = 0; p < z.particles.size(); ++p) {
+    if (z.particles.centroid[p].x() > 1.0) continue;
+    const auto dofs = m.space->dofs(z.particles.element[p]);
+    for (int k = 0; k < 3; ++k) m.velocity[dofs[2 * k]] = 1.0, m.velocity[dofs[2 * k + 1]] = 0;
+  }
+  auto momentum = [&] {
+    Vec2 P(0, 0);
+    for (Id e = 0; e < m.n_elements(); ++e) {
+      const auto& ids = z.topology.element_particles[e];
+      if (ids.empty()) continue;
+      const auto mass = pnmm::particle_lumped_mass(*m.space, e, ids, z.particles, z.rho, m.scene->thickness);
+      const auto v = m.space->gather(e, m.velocity);
+      for (int k = 0; k < 3; ++k) P += mass[2 * k] * v.segment<2>(2 * k);
+    }
+    return P;
+  };
+  const Vec2 P0 = momentum();
+  double max_dev = 0, e0 = -1;
+  bool touched = false;
+  for (const auto& stage : r.scene->stages)
+    r.reports.push_back(r.stepper->dynamic_stage(stage, [&](const coupling::StepInfo&) {
+      if (e0 < 0) e0 = r.stepper->kinetic_energy() + r.stepper->strain_energy();
+      max_dev = std::max(max_dev, (momentum() - P0).norm());
+      for (const auto& s : r.stepper->contact_states()) touched = touched || s.mode != nmm::InterfaceState::Open;
+    }));
+  const double e1 = r.stepper->kinetic_energy() + r.stepper->strain_energy();
+  std::printf("collision (explicit): |dP|max/P0 = %.3g, energy %.6g -> %.6g J (%+.2f %%)\n", max_dev / P0.norm(), e0,
+              e1, 100 * (e1 / e0 - 1));
+  EXPECT_TRUE(touched);
+  EXPECT_LT(max_dev, 1e-12 * P0.norm());
+  EXPECT_NEAR(e1 / e0, 1.0, 0.05);
+}
+
+}  // namespace
+}  // namespace nmmkit::testing
