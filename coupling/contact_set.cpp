@@ -37,8 +37,10 @@ ContactSet::Found ContactSet::find(Model& m, const Eigen::VectorXd& d_total, dou
   std::map<Key, pnmm::ContactState> old;
   for (size_t i = 0; i < points_.size(); ++i) old[key_of(points_[i])] = committed_[i];
   std::vector<pnmm::ContactPoint> next;
-  if (!z.walls.empty())
-    next = pnmm::wall_contacts(*m.space, z.particles, z.links, z.walls, d_total, t, margin, thick);
+  if (!z.walls.empty()) {
+    if (!free_valid_) free_ = pnmm::free_edges(z.particles, z.links), free_valid_ = true;
+    next = pnmm::wall_contacts(*m.space, z.particles, free_, z.walls, d_total, t, margin, thick);
+  }
   Found found;
   std::vector<pnmm::ContactPoint> pairs;
   if (z.n_blocks > 1) {

@@ -45,6 +45,9 @@ class ContactSet {
   /// After a fracture event: points follow their particles into the split elements.
   void follow_split(const Model& m);
 
+  /// Links broke: the free edges (wall contact candidates) are found again.
+  void links_changed() { free_valid_ = false; }
+
   void commit() { committed_ = trial_; }
   void reset_trial() { trial_ = committed_; }
 
@@ -84,6 +87,8 @@ class ContactSet {
   Eigen::VectorXd d_at_pairs_;                 // displacement when the pairs were last searched
   bool pairs_searched_ = false;
   std::map<std::pair<Id, Id>, double> pair_offset_;  // initial disc overlap of a pair (m)
+  pnmm::FreeEdges free_;  // kept between fracture events
+  bool free_valid_ = false;
 };
 
 }  // namespace nmmkit::coupling

@@ -267,6 +267,7 @@ bool Stepper::fracture_after_step(double dt) {
   const std::vector<Id> broken = fail_links(m_, m_.time);
   if (broken.empty()) return false;
   ++fracture_events_;
+  contacts_.links_changed();
   const FractureChange change = apply_fracture(m_, broken);
   if (!change.pattern_changed()) return false;
   const Id n = m_.n_dofs();

@@ -231,7 +231,11 @@ Id link_between(const Links& links, Id i, Id j) {
 /// bonded to a neighbour by an intact link: no other particle has it, or the two
 /// particles that share it are not joined by an intact link (the link broke, or there is
 /// none because a joint or a block boundary runs along it).
-std::vector<std::array<bool, 3>> free_edges(const Particles& particles, const Links& links) {
+
+}  // namespace
+
+FreeEdges free_edges(const Particles& particles, const Links& links) {
+  check_links(links, particles.size());
   const Id n = particles.size();
   struct Edge {
     Id lo, hi, particle;
@@ -255,26 +259,34 @@ std::vector<std::array<bool, 3>> free_edges(const Particles& particles, const Li
     const bool bonded = l >= 0 && links.intact(l);
     free[x.particle][x.k] = free[y.particle][y.k] = !bonded;
   }
-  return free;
+  FreeEdges out;
+  for (Id i = 0; i < n; ++i)
+    if (free[i][0] || free[i][1] || free[i][2]) out.surface.push_back(i);
+  out.free = std::move(free);
+  return out;
 }
-
-}  // namespace
 
 std::vector<ContactPoint> wall_contacts(const nmm::CoverSpace& space, const Particles& particles,
                                         const Links& links, const std::vector<WallLine>& walls,
+                                        const Eigen::VectorXd& d, double t, double margin, double thickness) {
+  if (walls.empty() || particles.size() == 0) return {};
+  check_links(links, particles.size());
+  return wall_contacts(space, particles, free_edges(particles, links), walls, d, t, margin, thickness);
+}
+
+std::vector<ContactPoint> wall_contacts(const nmm::CoverSpace& space, const Particles& particles,
+                                        const FreeEdges& free, const std::vector<WallLine>& walls,
                                         const Eigen::VectorXd& d, double t, double margin, double thickness) {
   for (std::size_t w = 0; w < walls.size(); ++w)
     if (!(std::abs(walls[w].normal.norm() - 1) <= 1e-9))
       throw std::invalid_argument("wall_contacts: wall " + std::to_string(w) + " normal is not a unit vector");
   std::vector<ContactPoint> out;
   if (walls.empty() || particles.size() == 0) return out;
-  check_links(links, particles.size());
-  const auto free = free_edges(particles, links);
   for (Id w = 0; w < static_cast<Id>(walls.size()); ++w) {
     const WallLine& wall = walls[w];
     const Vec2& m = wall.normal;
     const Vec2 p_now = wall.point + wall.velocity * t;
-    for (Id i = 0; i < particles.size(); ++i) {
+    for (const Id i : free.surface) {
       const auto& nodes = particles.nodes[i];
       // Tributary length of each vertex: half of each free edge at it, projected on the
       // wall line, for edges that face the wall (outward normal o with o·m < 0). For an
@@ -283,7 +295,7 @@ std::vector<ContactPoint> wall_contacts(const nmm::CoverSpace& space, const Part
       // exactly its bottom length in total.
       std::array<double, 3> tributary{0, 0, 0};
       for (int k = 0; k < 3; ++k) {
-        if (!free[i][k]) continue;
+        if (!free.free[i][k]) continue;
         const Vec2 e = particles.vertices[nodes[(k + 1) % 3]] - particles.vertices[nodes[k]];
         const Vec2 o_len(e.y(), -e.x());  // outward normal × length (counter-clockwise)
         const double half = std::max(0.0, -o_len.dot(m)) / 2;

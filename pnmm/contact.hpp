@@ -138,6 +138,19 @@ std::vector<ContactPoint> wall_contacts(const nmm::CoverSpace& space, const Part
                                         const Links& links, const std::vector<WallLine>& walls,
                                         const Eigen::VectorXd& d, double t, double margin, double thickness);
 
+/// free[i][k]: edge k (vertices k → k+1) of particle i is a free surface (no intact link
+/// bonds it to a neighbour); surface: the particles with a free edge, ascending. It
+/// changes only when links break, so a stepper keeps it between fracture events.
+struct FreeEdges {
+  std::vector<std::array<bool, 3>> free;
+  std::vector<Id> surface;
+};
+FreeEdges free_edges(const Particles& particles, const Links& links);
+/// wall_contacts with the free edges given.
+std::vector<ContactPoint> wall_contacts(const nmm::CoverSpace& space, const Particles& particles,
+                                        const FreeEdges& free, const std::vector<WallLine>& walls,
+                                        const Eigen::VectorXd& d, double t, double margin, double thickness);
+
 /// Particle-particle candidates: pairs of particles of different blocks (Particles::block)
 /// whose displaced discs are within `margin`, excluding pairs joined by a link (a broken
 /// facet is an interface of its own). Uses a CellGrid; order by particle_a, then

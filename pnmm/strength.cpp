@@ -36,18 +36,21 @@ LinkCheck decide(double ratio_t, double ratio_s, LinkCheck c) {
 }
 
 /// Centre and radius of the Mohr circle of a Voigt tensor whose third entry is
-/// `shear_scale` times the tensor's off-diagonal component.
+/// `shear_scale` times the tensor's off-diagonal component (√ rather than hypot: stresses
+/// and rates are far from overflow, and this runs for every link every step).
 std::pair<double, double> mohr_circle(const Eigen::Vector3d& v, double shear_scale) {
-  const double centre = (v[0] + v[1]) / 2;
-  return {centre, std::hypot((v[0] - v[1]) / 2, v[2] / shear_scale)};
+  const double centre = (v[0] + v[1]) / 2, a = (v[0] - v[1]) / 2, b = v[2] / shear_scale;
+  return {centre, std::sqrt(a * a + b * b)};
 }
 
 LinkCheck check_principal(const Eigen::Vector3d& sigma, const Eigen::Vector3d& strain_rate, const Strength& s) {
   const auto [centre, radius] = mohr_circle(sigma, 1.0);
-  // σ1 acts on the plane with normal n1 at angle θ1 = ½ atan2(2σxy, σxx − σyy).
-  const double theta = 0.5 * std::atan2(2 * sigma[2], sigma[0] - sigma[1]);
-  const double c1 = std::cos(theta), s1 = std::sin(theta);
-  const double rate_n = strain_rate[0] * c1 * c1 + strain_rate[1] * s1 * s1 + strain_rate[2] * c1 * s1;
+  // σ1 acts on the plane with normal n1 at angle θ1 = ½ atan2(2σxy, σxx − σyy), so
+  // cos 2θ1 = (σxx − σyy) / (2R) and sin 2θ1 = σxy / R (θ1 = 0 for R = 0), and the
+  // normal strain rate there, ε̇xx cos²θ1 + ε̇yy sin²θ1 + γ̇ cosθ1 sinθ1, needs no angle.
+  const double c2 = radius > 0 ? (sigma[0] - sigma[1]) / (2 * radius) : 1.0;
+  const double s2 = radius > 0 ? sigma[2] / radius : 0.0;
+  const double rate_n = strain_rate[0] * (1 + c2) / 2 + strain_rate[1] * (1 - c2) / 2 + strain_rate[2] * s2 / 2;
   const double rate_s = mohr_circle(strain_rate, 2.0).second;  // γ̇/2 is the tensor component
 
   LinkCheck c;
