@@ -25,6 +25,7 @@ namespace {
 constexpr double kAutoFraction = 0.9;     // dt omitted: Δ = 0.9 Δt_crit at the stage start
 constexpr double kSubstepFraction = 0.95;  // sub-steps: h ≤ 0.95 Δt_crit of the last evaluation
 constexpr int kMaxSubstepLevels = 20;     // h ≥ Δ / 2^20
+constexpr int kRescaleLevel = 3;          // contacts needing h < Δ / 4 trigger mass scaling
 
 /// 2/ω (√(1+ξ²) − ξ): the stable step of central differences with damping ratio ξ at ω
 /// (damping taken at v_{n+½}).
@@ -48,7 +49,9 @@ void Stepper::explicit_masses(double max_added_mass) {
   piece_rows_.setZero(n);
   pieces_.add_rows(m_, piece_rows_);
   if (contact_rows_.size() != n) contact_rows_.setZero(n);
-  const Eigen::VectorXd rows = row_sums(sys_, sys_.kel0) + piece_rows_;
+  // The contacts of the last step count too: a sliver fragment in contact would
+  // otherwise set the step through its contact springs alone.
+  const Eigen::VectorXd rows = row_sums(sys_, sys_.kel0) + piece_rows_ + contact_rows_;
   const CriticalStep plain = critical_step(m_, FrequencyBound{0, -1}, 0);
   scaling_ = scale_small_covers(sys_.mlump, rows, kMassScalingTarget * plain.h_over_cp, max_added_mass);
   mexp_ = scaling_.mass;
@@ -90,8 +93,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   contact_time_ = t0;
   if (has_pnmm() && find_contacts(t0)) setup_system();
   explicit_masses(stage.max_added_mass);
-  report.added_mass = scaling_.added;
-  report.scaled_dofs = scaling_.scaled_dofs;
+
   Eigen::VectorXd& d_v = m_.velocity;
   Eigen::VectorXd& d_a = m_.acceleration;
   update_internal_force();
@@ -128,6 +130,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
                              ", critical " + fmt_g(crit0) + " s" + scaled);
   }
   int level = 0;  // sub-steps of Δ / 2^level
+  long rescaled_at = -1;  // the grid step of the last mass scaling for contacts
   auto level_for = [&](double crit) {
     int k = 0;
     while (k < kMaxSubstepLevels && dt / static_cast<double>(1L << k) > kSubstepFraction * crit) ++k;
@@ -158,7 +161,15 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
     for (long pos = 0; pos < ticks;) {
       auto tc = Clock::now();
       // The finest level the last bound asks for; coarser again only where it fits the grid.
-      const int want = level_for(critical());
+      int want = level_for(critical());
+      if (want > level && want >= kRescaleLevel && stage.max_added_mass > 0 && rescaled_at != s) {
+        // Contacts ask for a much finer step: scale the masses again with them (at most
+        // once per grid step; the added mass stays within max_added_mass).
+        explicit_masses(stage.max_added_mass);
+        setup_dynamic(stage, h, &report);
+        rescaled_at = s;
+        want = level_for(critical());
+      }
       if (want > level) {
         level = want;
       } else {
@@ -205,6 +216,8 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
     if (meter.due()) meter.report(s, m_.time, h, 0, total_energy());
     report.observe_s += seconds_since(tc);
   }
+  report.added_mass = scaling_.added;
+  report.scaled_dofs = scaling_.scaled_dofs;
   report.solves = explicit_.stats().solves - solves0;
   report.energy_end = total_energy();
   report.time = m_.time;

@@ -47,9 +47,14 @@ zone.method("pnmm", range.all(), { particle_size = hp })
 
 wall.add{ name = "top", point = {0, y1}, normal = {0, -1}, velocity = {0, -v}, friction = param.mu_wall or param.mu or 30 }
 wall.add{ name = "bottom", point = {0, y0}, normal = {0, 1}, friction = param.mu_wall or param.mu or 30 }
--- Contact: the library's defaults (kn = 10 E / hp) unless -D kn= is given.
-contact.params{ friction = param.mu_contact or param.mu or 30, kn = param.kn, ks = param.ks,
-                max_open_close = param.oc, max_step_halvings = param.cuts }
+-- Contact stiffness E / hp (one particle layer of rock), a tenth of the default 10 E / hp:
+-- a cushioned platen. With the default the rigid flat's edge concentrates the contact
+-- stress (a flat punch's edge stress is singular) and a few links there fail first, in
+-- shear (README). Steps whose contacts do not settle are cut to dt / 2^cuts at most:
+-- dt / 32 = 0.16 us is enough here (omega h ~ 1 on the smallest fragments); the library's
+-- default, dt / 256, took 130 s per step once the disc fragments.
+contact.params{ friction = param.mu_contact or param.mu or 30, max_open_close = param.oc or 8,
+                kn = param.kn or E / hp, ks = param.ks, max_step_halvings = param.cuts or 5 }
 if (param.hold or 0) == 1 then bc.fix(range.boundary("base"), "x") end
 
 history.add("F_top", "wall_force_y", "top")
@@ -62,11 +67,12 @@ history.add("broken", "broken_links")
 history.add("Ek", "kinetic_energy")
 output.vtk{ every = param.every or 10 }
 
--- The default scheme: explicit (a PNMM model with walls), the histories and VTK frames
--- every dt = 5 us, each step cut into the sub-steps the contacts need. -D scheme=newmark
--- runs the implicit scheme (with numerical damping, gamma = 0.6, beta = 0.3025).
-if param.scheme == "newmark" then
-  model.solve{ time = param.time or 1.76e-3, dt = param.dt or 5e-6, scheme = "newmark", gamma = 0.6, beta = 0.3025 }
+-- Newmark with numerical damping (gamma = 0.6): see docs/deck.md, zone.method. With
+-- -D scheme=explicit the library's explicit scheme runs instead (histories every dt,
+-- sub-steps as the contacts need); it is correct but not yet fast here (README).
+if param.scheme == "explicit" then
+  model.solve{ time = param.time or 1.76e-3, dt = param.dt or 5e-6, scheme = "explicit" }
 else
-  model.solve{ time = param.time or 1.76e-3, dt = param.dt or 5e-6 }
+  model.solve{ time = param.time or 1.76e-3, dt = param.dt or 5e-6,
+               scheme = "newmark", gamma = 0.6, beta = 0.3025 }
 end

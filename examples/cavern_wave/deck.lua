@@ -3,7 +3,8 @@
 -- 60 m x 30 m plane-strain rock. The P wave reaches points above the crown at
 -- (d - 3 m) / c_p. Viscous (Lysmer) side and top boundaries keep reflections out.
 -- Parameters: -D h=<cover size> (m), -D viscous=0|1, -D scheme=newmark|explicit,
--- -D time=<duration> (s), -D dt=<step> (s).
+-- -D time=<duration> (s), -D dt=<step> (s, or "auto" for the explicit scheme), -D refine=0
+-- (uniform covers of size h).
 local E, nu, rho = 10e9, 0.25, 2500
 local R = 3.0
 local h = param.h or 0.5
@@ -14,7 +15,11 @@ model.new{ title = "cavern wave", plane = "strain" }
 geom.domain{ polygon = {{-30, 0}, {30, 0}, {30, 30}, {-30, 30}},
              edges = {"bottom", "right", "top", "left"} }
 geom.hole{ circle = {center = {0, 0}, radius = R}, segments = 96, name = "cavern" }
-cover.mesh{ size = h, refine = { {range = range.circle{center = {0, 0}, radius = 2 * R}, size = h / 2} } }
+if (param.refine or 1) == 1 then
+  cover.mesh{ size = h, refine = { {range = range.circle{center = {0, 0}, radius = 2 * R}, size = h / 2} } }
+else
+  cover.mesh{ size = h }  -- -D refine=0: uniform covers
+end
 material.define("rock", { E = E, nu = nu, rho = rho })
 material.assign(range.all(), "rock")
 

@@ -431,6 +431,43 @@ TEST(CriticalStep, ExplicitRefusesTooLargeStep) {
   EXPECT_NO_THROW(r.stepper->check_stage(s));
 }
 
+// Covers cut small at the cavern wall (examples/cavern_wave) set the explicit step far
+// below h_min/c_p of the mesh; mass scaling (max_added_mass, default 1e-3) lifts it to at
+// least half of that (measured 0.80 and 0.83 h_min/c_p), and the histories stay within
+// 1 % of the unscaled run (measured 4e-5 of the peak; the same dt for both, 0.95 of the
+// unscaled critical step).
+TEST(CriticalStep, MassScalingLiftsTheStepOfCutCovers) {
+  for (const char* refine : {"1", "0"}) {
+    const Params p = {{"scheme", "explicit"}, {"time", "1e-5"}, {"dt", "1e-6"}, {"refine", refine},
+                      {"h", refine[0] == '1' ? "0.5" : "0.25"}};
+    const DeckRun probe = run_deck("examples/cavern_wave/deck.lua", p);
+    const coupling::CriticalStep plain = probe.stepper->critical_time_step(0, 0);
+    const coupling::CriticalStep scaled = probe.stepper->critical_time_step(0, 1e-3);
+    std::printf("cavern (%s): critical step %.3g s unscaled, %.3g s scaled; h_min/c_p = %.3g s\n",
+                refine[0] == '1' ? "graded 0.5/0.25 m" : "uniform 0.25 m", plain.dt, scaled.dt, plain.h_over_cp);
+    EXPECT_LT(plain.dt, 0.5 * plain.h_over_cp);  // the cut covers do set it
+    EXPECT_GE(scaled.dt, 0.5 * plain.h_over_cp);
+    // Histories: the same step (0.95 of the unscaled limit) with and without scaling.
+    std::map<std::string, std::vector<double>> runs[2];
+    for (int k = 0; k < 2; ++k) {
+      const DeckRun r = run_deck("examples/cavern_wave/deck.lua",
+                                 {{"scheme", "explicit"}, {"time", "0.006"}, {"dt", std::to_string(0.95 * plain.dt)},
+                                  {"refine", refine}, {"h", p.at("h")}},
+                                 [&](coupling::Scene& s) { s.stages.back().max_added_mass = k == 0 ? 0 : 1e-3; });
+      runs[k] = r.h;
+      if (k == 1) EXPECT_GT(r.reports.back().scaled_dofs, 0);
+    }
+    for (const char* name : {"uy_10m", "vy_10m"}) {  // the pulse has passed 10 m by 6 ms
+      const auto &a = runs[0].at(name), &b = runs[1].at(name);
+      ASSERT_EQ(a.size(), b.size());
+      double peak = 0, diff = 0;
+      for (size_t i = 0; i < a.size(); ++i) peak = std::max(peak, std::abs(a[i])), diff = std::max(diff, std::abs(a[i] - b[i]));
+      std::printf("  %s: max difference %.3g of the peak\n", name, diff / peak);
+      EXPECT_LT(diff, 0.01 * peak) << name;
+    }
+  }
+}
+
 // --- Deck ------------------------------------------------------------------------------
 
 TEST(Deck, DampingKeyAndItsChecks) {

@@ -1,7 +1,7 @@
 -- A PNMM bar (1 m x 0.2 m, plane stress, nu = 0 so the stress is uniaxial and uniform)
 -- pulled at a constant strain rate, with a weaker band across its middle where it must
 -- break. Parameters: rate (1/s), T, dt (s), hp (particle size, m), C and ref (JHB),
--- criterion ("principal", the default, or "facet").
+-- criterion ("principal", the default, or "facet"), scheme ("newmark" unless "explicit").
 local L, H = 1.0, 0.2
 local rate = param.rate or 0.01
 model.new{ title = "PNMM bar in tension", plane = "stress" }
@@ -22,5 +22,9 @@ bc.fix(range.boundary("left") * range.box{min = {-1, -1e-9}, max = {1e-9, 0.02}}
 bc.displacement(range.boundary("right"), { x = function(t) return rate * L * t end })
 history.add("sxx", "stress_xx", {0.2, 0.1})
 history.add("broken", "broken_links")
-model.solve{ time = param.T or 0.024, dt = param.dt or 2e-5, scheme = "newmark",
-             gamma = param.gamma or 0.6, beta = param.beta or 0.3025 }  -- numerical damping: see the test
+if param.scheme == "explicit" then  -- the library's explicit scheme, its own step unless dt
+  model.solve{ time = param.T or 0.024, dt = param.dt or "auto", scheme = "explicit" }
+else
+  model.solve{ time = param.T or 0.024, dt = param.dt or 2e-5, scheme = "newmark",
+               gamma = param.gamma or 0.6, beta = param.beta or 0.3025 }  -- numerical damping: see the test
+end
