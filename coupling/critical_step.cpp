@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <vector>
 
 #include "nmm/element_integrals.hpp"
 
@@ -111,6 +112,8 @@ CriticalStep critical_step(const Model& m, const FrequencyBound& bound, double d
   // For comparison: the usual CST rule h_min / c_p with h_min the smallest altitude.
   c.h_over_cp = 1e300;
   const auto& mesh = m.cut.mesh;
+  std::vector<double> steps;
+  steps.reserve(static_cast<size_t>(m.n_elements()));
   for (Id e = 0; e < m.n_elements(); ++e) {
     const auto& tri = mesh.triangles[space.triangle(e)];
     const Vec2 &p0 = mesh.nodes[tri[0]], &p1 = mesh.nodes[tri[1]], &p2 = mesh.nodes[tri[2]];
@@ -118,7 +121,13 @@ CriticalStep critical_step(const Model& m, const FrequencyBound& bound, double d
     const double area2 = std::abs(a.x() * b.y() - a.y() * b.x());
     const double longest = std::max({(p1 - p0).norm(), (p2 - p1).norm(), (p0 - p2).norm()});
     const double cp = p_wave_speed(*m.element_material[e], m.scene->plane);
-    if (cp > 0) c.h_over_cp = std::min(c.h_over_cp, area2 / longest / cp);
+    if (cp > 0) steps.push_back(area2 / longest / cp), c.h_over_cp = std::min(c.h_over_cp, steps.back());
+  }
+  c.h_over_cp_1 = c.h_over_cp;
+  if (!steps.empty()) {
+    const auto k = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 100);
+    std::nth_element(steps.begin(), k, steps.end());
+    c.h_over_cp_1 = *k;
   }
   return c;
 }

@@ -22,6 +22,7 @@ struct CriticalStep {
   Id element = -1;        // the element that limits it
   Vec2 centroid{0, 0};
   double h_over_cp = 0;   // min over elements of (smallest triangle altitude / c_p), s: for comparison
+  double h_over_cp_1 = 0;  // the same, 1st percentile: the mesh's step without its worst 1 % triangles, s
 };
 
 /// The bound on ω and the dof whose row gives it.
@@ -50,8 +51,9 @@ void add_point_rows(Eigen::VectorXd& rows, const std::array<Id, 12>& dofs, const
 /// step. Each dof whose row bound rows_i / m_i exceeds ω_t² = (2 / dt_target)² gets the
 /// mass rows_i / ω_t², as long as the added mass stays within max_added (a fraction of
 /// the model's mass; the target step is lowered until it does).
-/// The step mass scaling aims at, as a fraction of the CST rule h_min / c_p of the
-/// uncut mesh: what the elements would allow if no cover were cut small.
+/// The step mass scaling aims at, as a fraction of the CST rule h / c_p of the uncut mesh
+/// (1st percentile of its triangles, so that a few slivers of the mesher do not set it):
+/// what the elements would allow if no cover were cut small.
 inline constexpr double kMassScalingTarget = 0.6;
 
 struct MassScaling {

@@ -53,7 +53,7 @@ void Stepper::explicit_masses(double max_added_mass) {
   // otherwise set the step through its contact springs alone.
   const Eigen::VectorXd rows = row_sums(sys_, sys_.kel0) + piece_rows_ + contact_rows_;
   const CriticalStep plain = critical_step(m_, FrequencyBound{0, -1}, 0);
-  scaling_ = scale_small_covers(sys_.mlump, rows, kMassScalingTarget * plain.h_over_cp, max_added_mass);
+  scaling_ = scale_small_covers(sys_.mlump, rows, kMassScalingTarget * plain.h_over_cp_1, max_added_mass);
   mexp_ = scaling_.mass;
   const FrequencyBound b = gershgorin_bound(sys_, sys_.kel0, mexp_);
   omega_el2_ = b.omega * b.omega;
