@@ -150,6 +150,20 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   explicit_.solve(R_, d_a);
   report.initial_acceleration = "solved";
   report.energy_start = total_energy();
+  // The budget (StageReport::Energy): works by the trapezoid rule over each step's Δd,
+  // dissipation from each point's power (exact for the explicit part at v_{n+½}).
+  StageReport::Energy& E = report.budget;
+  E.start = kinetic_energy() + explicit_totals_.stored + spring_energy();
+  Eigen::VectorXd f_ext = Eigen::VectorXd::Zero(m_.n_dofs()), f_ext_prev, fint_prev;
+  auto external_force = [&](double t, Eigen::VectorXd& f) {
+    f = m_.locked_penalty_force;
+    force_->add(t, f);
+  };
+  external_force(t0, f_ext);
+  std::vector<Vec2> wall_prev = m_.pnmm.wall_force;
+  auto grown = [&](Eigen::VectorXd& v) {  // fracture added covers: they start from zero
+    if (v.size() < m_.n_dofs()) v.conservativeResize(m_.n_dofs()), v.tail(m_.n_dofs() - v.size()).setZero();
+  };
   const int solves0 = explicit_.stats().solves;
   report.min_explicit_substep = h;
 
@@ -186,7 +200,12 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
                             : t0 + (static_cast<double>(s - 1) + static_cast<double>(pos + len) / ticks) * dt;
       d_v.noalias() += (h / 2) * d_a;  // v_{n+½}
       dd_.noalias() = h * d_v;
+      fint_prev = fint_;
       apply_increment(dd_);
+      E.internal += 0.5 * dd_.dot(fint_prev + fint_);
+      f_ext_prev.swap(f_ext);
+      external_force(t1, f_ext);
+      E.external += 0.5 * dd_.dot(f_ext_prev + f_ext);
       m_.time = t1;
       contact_time_ = t1;
       report.update_s += seconds_since(tc);
@@ -195,12 +214,25 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
         if (fracture_after_step(h)) {
           explicit_masses(stage.max_added_mass);
           setup_dynamic(stage, h, &report);
+          update_internal_force();  // the split elements' stresses (work vectors were remade)
+          grown(f_ext);             // new covers: their share of the load comes next step
         }
         if (find_contacts(t1)) setup_system(), explicit_masses(stage.max_added_mass), setup_dynamic(stage, h, &report);
       }
       residual(t1, R_, false);
       explicit_interface_forces(t1, R_);
-      if (damped) damping_force(d_v, R_);
+      if (damped) {
+        tmp_ = R_;
+        damping_force(d_v, R_);
+        E.damping += (tmp_ - R_).dot(d_v) * h;  // C v½ · v½ h
+      }
+      // Moving walls work on the model through their contacts: ½ (F_n + F_{n+1}) · v_W h.
+      for (size_t w = 0; w < m_.pnmm.walls.size(); ++w) {
+        E.external += 0.5 * (wall_prev[w] + m_.pnmm.wall_force[w]).dot(m_.pnmm.walls[w].velocity) * h;
+        wall_prev[w] = m_.pnmm.wall_force[w];
+      }
+      E.friction += explicit_totals_.friction_work;
+      E.contact_dashpots += explicit_totals_.dashpot_power * h;
       report.rhs_s += seconds_since(tc);
       tc = Clock::now();
       explicit_.solve(R_, d_a);
@@ -220,6 +252,11 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   report.scaled_dofs = scaling_.scaled_dofs;
   report.solves = explicit_.stats().solves - solves0;
   report.energy_end = total_energy();
+  E.kinetic = kinetic_energy();
+  E.contact = explicit_totals_.stored;
+  E.fixity = spring_energy();
+  E.closing = E.start + E.external -
+              (E.kinetic + E.internal + E.contact + E.fixity + E.friction + E.contact_dashpots + E.damping);
   report.time = m_.time;
   report.assemble_s = sys_.assemble_s;
   report.wall_s = seconds_since(t_stage);

@@ -75,6 +75,15 @@ struct StageReport {
   double min_explicit_substep = 0;  // s
   double added_mass = 0;            // added / model mass
   long scaled_dofs = 0;
+  // Explicit: the energy budget of the stage (J). Stored: kinetic, internal (the work of
+  // the stresses, the initial stress included), contact and joint springs, fixity springs;
+  // taken out: friction, contact dashpots, viscous boundaries and Rayleigh damping; put in:
+  // the external loads. closing = start + external − (stored + taken out) at the end.
+  struct Energy {
+    double kinetic = 0, internal = 0, contact = 0, fixity = 0;
+    double friction = 0, contact_dashpots = 0, damping = 0, external = 0, start = 0;
+    double closing = 0;  // J
+  } budget;
   int max_open_close = 0;         // most open-close iterations of one step (static: of the stage)
   long total_open_close = 0;      // summed over the steps (0 without joints)
   // Newmark: steps redone as two half steps because their contact states did not settle,

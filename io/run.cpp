@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
@@ -251,6 +252,15 @@ RunSummary run(const RunOptions& options, const Logger& log) {
       info(fmt::format("dynamic stage (line {}): contacts needed sub-steps: {} in all for {} steps, the smallest "
                        "{:.3g} s",
                        stage.line, r.explicit_substeps, r.steps, r.min_explicit_substep));
+    if (r.scheme == "explicit") {
+      const auto& e = r.budget;
+      const double scale = std::max({std::abs(e.start + e.external), e.kinetic + e.internal, 1e-300});
+      info(fmt::format("dynamic stage (line {}): energy (J): start {:.6g} + external work {:.6g} = kinetic {:.6g} + "
+                       "internal {:.6g} + contact springs {:.6g} + fixity springs {:.6g} + friction {:.6g} + contact "
+                       "dashpots {:.6g} + damping {:.6g} + closing error {:.3g} ({:.2g} %)",
+                       stage.line, e.start, e.external, e.kinetic, e.internal, e.contact, e.fixity, e.friction,
+                       e.contact_dashpots, e.damping, e.closing, 100 * e.closing / scale));
+    }
     if (r.scheme == "explicit" && r.scaled_dofs > 0)
       info(fmt::format("dynamic stage (line {}): mass scaling added {:.3g} % of the mass on {} dofs of small covers",
                        stage.line, 100 * r.added_mass, r.scaled_dofs));
@@ -274,7 +284,18 @@ RunSummary run(const RunOptions& options, const Logger& log) {
           .set("explicit_substeps", r.explicit_substeps)
           .set("min_explicit_substep", r.min_explicit_substep)
           .set("added_mass_fraction", r.added_mass)
-          .set("mass_scaled_dofs", r.scaled_dofs);
+          .set("mass_scaled_dofs", r.scaled_dofs)
+          .set("energy_budget", Json::object()
+                                    .set("start", r.budget.start)
+                                    .set("external_work", r.budget.external)
+                                    .set("kinetic", r.budget.kinetic)
+                                    .set("internal", r.budget.internal)
+                                    .set("contact_springs", r.budget.contact)
+                                    .set("fixity_springs", r.budget.fixity)
+                                    .set("friction", r.budget.friction)
+                                    .set("contact_dashpots", r.budget.contact_dashpots)
+                                    .set("damping", r.budget.damping)
+                                    .set("closing_error", r.budget.closing));
     st.set("factorizations", r.factorizations)
         .set("factor_reused", r.factor_reused)
         .set("solves", r.solves)
