@@ -25,6 +25,8 @@ find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+# Threads for the element, particle and link loops (GCC's libgomp).
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 # Flags for our own targets only (third-party headers are included as SYSTEM).
 add_library(nmmkit_warnings INTERFACE)
@@ -58,7 +60,7 @@ nmmkit_layer(pnmm)
 target_link_libraries(nmmkit_pnmm PUBLIC nmmkit_nmm)
 
 nmmkit_layer(coupling)
-target_link_libraries(nmmkit_coupling PUBLIC nmmkit_pnmm)
+target_link_libraries(nmmkit_coupling PUBLIC nmmkit_pnmm OpenMP::OpenMP_CXX)
 
 nmmkit_layer(io)
 target_include_directories(nmmkit_io SYSTEM PRIVATE ${LUA_INCLUDE_DIR})

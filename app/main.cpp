@@ -60,6 +60,8 @@ int main(int argc, char** argv) {
   run->add_option("--out", options.out_dir, "output folder (default out/<deck name>)");
   run->add_option("-D", defines, "deck parameter key=value, read in the deck as param.key");
   run->add_flag("-v,--verbose", verbose, "debug log lines");
+  run->add_option("--threads", options.threads, "threads of the step loops (default: all cores; the results are the same)")
+      ->check(CLI::PositiveNumber);
 
   auto* check = app.add_subcommand("check", "read the deck and build the model; solve nothing");
   check->add_option("deck", options.deck_path, "the Lua deck")->required()->check(CLI::ExistingFile);

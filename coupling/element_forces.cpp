@@ -26,14 +26,26 @@ void ElementForces::setup(const Model& m) {
       D_.push_back(m.element_D[e]);
     }
   }
+  // dof → slots, in element order (a counting sort).
+  const Id n = m.n_dofs();
+  dof_start_.assign(static_cast<size_t>(n) + 1, 0);
+  for (const auto& dofs : dofs_)
+    for (Id d : dofs) ++dof_start_[static_cast<size_t>(d) + 1];
+  for (Id d = 0; d < n; ++d) dof_start_[d + 1] += dof_start_[d];
+  dof_slots_.resize(6 * static_cast<size_t>(ne));
+  std::vector<int> fill(dof_start_.begin(), dof_start_.end() - 1);
+  for (Id e = 0; e < ne; ++e)
+    for (int k = 0; k < 6; ++k) dof_slots_[fill[dofs_[e][k]]++] = 6 * e + k;
+  slot_force_.assign(6 * static_cast<size_t>(ne), 0.0);
 }
 
 void ElementForces::apply_increment(Model& m, const Eigen::VectorXd& dd, Eigen::VectorXd& f_int) const {
   m.displacement += dd;
-  f_int.setZero();
   const double* x = dd.data();
-  double* f = f_int.data();
-  for (size_t e = 0; e < pack_.size(); ++e) {
+  double* slots = slot_force_.data();
+  const auto ne = static_cast<Id>(pack_.size());
+#pragma omp parallel for schedule(static)
+  for (Id e = 0; e < ne; ++e) {
     const Pack& p = pack_[e];
     const Id* dofs = dofs_[e].data();
     double exx = 0, eyy = 0, gxy = 0;
@@ -46,11 +58,20 @@ void ElementForces::apply_increment(Model& m, const Eigen::VectorXd& dd, Eigen::
     Eigen::Vector3d& sigma = m.stress[e];
     sigma += D_[p.d] * Eigen::Vector3d(exx, eyy, gxy);
     const double sxx = p.tA * sigma[0], syy = p.tA * sigma[1], sxy = p.tA * sigma[2];
+    double* f = slots + 6 * static_cast<size_t>(e);
     for (int k = 0; k < 3; ++k) {
       const double gx = p.g[2 * k], gy = p.g[2 * k + 1];
-      f[dofs[2 * k]] += gx * sxx + gy * sxy;
-      f[dofs[2 * k + 1]] += gy * syy + gx * sxy;
+      f[2 * k] = gx * sxx + gy * sxy;
+      f[2 * k + 1] = gy * syy + gx * sxy;
     }
+  }
+  const auto n = static_cast<Id>(f_int.size());
+  double* out = f_int.data();
+#pragma omp parallel for schedule(static)
+  for (Id d = 0; d < n; ++d) {
+    double sum = 0;
+    for (int q = dof_start_[d]; q < dof_start_[d + 1]; ++q) sum += slots[dof_slots_[q]];
+    out[d] = sum;
   }
 }
 

@@ -5,7 +5,10 @@
 //   Δε = (Σ gx Δu, Σ gy Δv, Σ gy Δu + gx Δv),   σ_e += D_e Δε,
 //   f_k = t A (gx σxx + gy σxy, gy σyy + gx σxy)   (f_int = ∫ Bᵀ σ dA·t).
 // The data it reads are packed per element (about 90 bytes instead of the cover space's
-// and the model's scattered arrays).
+// and the model's scattered arrays). Threads: each element writes its stress and its six
+// force entries into its own slots, then each dof sums its slots in element order (a
+// gather over a dof → slot list): the same sums in the same order as a serial scatter,
+// so the result is the same bits for any number of threads.
 #include <Eigen/Core>
 #include <array>
 #include <vector>
@@ -36,6 +39,8 @@ class ElementForces {
   std::vector<Pack> pack_;
   std::vector<std::array<Id, 6>> dofs_;
   std::vector<Eigen::Matrix3d> D_;  // the distinct material matrices
+  mutable std::vector<double> slot_force_;  // 6 per element: its force entries, N
+  std::vector<int> dof_start_, dof_slots_;  // dof d sums slot_force_[dof_slots_[dof_start_[d] ..]]
 };
 
 }  // namespace nmmkit::coupling

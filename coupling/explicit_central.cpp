@@ -162,7 +162,8 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   external_force(t0, f_ext);
   std::vector<Vec2> wall_prev = m_.pnmm.wall_force;
   auto grown = [&](Eigen::VectorXd& v) {  // fracture added covers: they start from zero
-    if (v.size() < m_.n_dofs()) v.conservativeResize(m_.n_dofs()), v.tail(m_.n_dofs() - v.size()).setZero();
+    const Eigen::Index old = v.size();
+    if (old < m_.n_dofs()) v.conservativeResize(m_.n_dofs()), v.tail(m_.n_dofs() - old).setZero();
   };
   const int solves0 = explicit_.stats().solves;
   report.min_explicit_substep = h;

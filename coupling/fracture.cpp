@@ -49,6 +49,8 @@ nmm::InterfacePiece crack_piece(const Model& m, Id l) {
 void update_particles(Model& m, const Eigen::VectorXd& d_total, double dt) {
   PnmmState& z = m.pnmm;
   const auto& topo = z.topology;
+  // Each element updates its own particles: no two iterations share an entry.
+#pragma omp parallel for schedule(static)
   for (Id e = 0; e < topo.n_elements(); ++e) {
     const auto& ids = topo.element_particles[e];
     if (ids.empty()) continue;
@@ -65,15 +67,23 @@ void update_particles(Model& m, const Eigen::VectorXd& d_total, double dt) {
 std::vector<Id> fail_links(Model& m, double time) {
   PnmmState& z = m.pnmm;
   auto& L = z.links;
-  std::vector<Id> broken;
+  // Checked in parallel into one flag per link, collected in link order after.
+  auto& mode = z.link_check_scratch;
+  mode.assign(static_cast<size_t>(L.size()), static_cast<std::uint8_t>(pnmm::LinkState::Intact));
+#pragma omp parallel for schedule(static)
   for (Id l = 0; l < L.size(); ++l) {
     if (!L.intact(l)) continue;
     const Id a = L.a[l], b = L.b[l];
     const Eigen::Vector3d sigma = 0.5 * (z.stress[a] + z.stress[b]);
     const Eigen::Vector3d rate = 0.5 * (z.strain_rate[a] + z.strain_rate[b]);
     const pnmm::LinkCheck c = pnmm::check_link(sigma, rate, L.normal[l], z.link_strength[l]);
-    if (c.mode == pnmm::LinkState::Intact) continue;
-    L.state[l] = c.mode;
+    mode[static_cast<size_t>(l)] = static_cast<std::uint8_t>(c.mode);
+  }
+  std::vector<Id> broken;
+  for (Id l = 0; l < L.size(); ++l) {
+    const auto state = static_cast<pnmm::LinkState>(mode[static_cast<size_t>(l)]);
+    if (state == pnmm::LinkState::Intact) continue;
+    L.state[l] = state;
     L.failure_time[l] = time;
     broken.push_back(l);
   }

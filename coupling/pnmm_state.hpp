@@ -11,6 +11,7 @@
 // are exact (Model::element_D and Model::stress hold D̄_e and σ̄_e). The mass and the
 // gravity load use the particle sums (pnmm/particle_integrals.hpp).
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,7 @@ struct PnmmState {
   // Model::interfaces of its crack piece (-1 while it has none; empty until a crack).
   std::vector<Id> link_interface;
   std::vector<pnmm::Strength> link_strength;
+  std::vector<std::uint8_t> link_check_scratch;  // fail_links' flags, kept to spare the allocation
 
   // Counts and events.
   Id n_blocks = 0;

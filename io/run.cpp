@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "common/clock.hpp"
+#include "common/parallel.hpp"
 #include "coupling/model.hpp"
 #include "coupling/stepper.hpp"
 #include "common/input_error.hpp"
@@ -89,6 +90,8 @@ RunSummary run(const RunOptions& options, const Logger& log) {
     if (log) log(LogLevel::Info, s);
   };
 
+  if (options.threads > 0) set_threads(options.threads);
+  info(fmt::format("threads: {}", max_threads()));
   auto t0 = Clock::now();
   const coupling::Scene scene = load_deck(options.deck_path, options.params, log);
   const double deck_s = seconds_since(t0);

@@ -15,6 +15,7 @@ struct RunOptions {
   std::filesystem::path out_dir;  // empty: out/<deck name>
   std::map<std::string, std::string> params;  // -D key=value
   bool check_only = false;  // parse and build, print counts, solve nothing
+  int threads = 0;          // threads of the step loops; 0: all cores (results do not depend on it)
 };
 
 struct RunSummary {

@@ -5,6 +5,7 @@
 // head-on collision of two blocks against momentum and energy conservation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -56,6 +57,11 @@ double slide_down(const Params& p, double theta_deg, double* moved = nullptr) {
   for (const auto& stage : r.scene->stages) r.reports.push_back(r.stepper->dynamic_stage(stage));
   EXPECT_EQ(r.reports.back().scheme, "explicit");
   EXPECT_EQ(r.reports.back().max_open_close, 0);
+  // The energy budget closes: gravity's work = kinetic + internal + springs + friction +
+  // dashpots (measured 0.004 % of the work; the bound 0.1 % is the trapezoid rule's
+  // O(h²) error on the force groups with room).
+  const auto& e = r.reports.back().budget;
+  EXPECT_LT(std::abs(e.closing), 1e-3 * std::max(e.external, 1e-12)) << "closing " << e.closing << " J of " << e.external;
   const double th = theta_deg * kPi / 180, ux = probe(r, "ux"), uy = probe(r, "uy");
   if (moved) *moved = std::hypot(ux, uy);
   return -(ux * std::cos(th) + uy * std::sin(th));

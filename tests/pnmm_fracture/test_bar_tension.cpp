@@ -21,6 +21,7 @@
 #include <string>
 
 #include "coupling/fracture.hpp"
+#include "common/parallel.hpp"
 #include "coupling/model.hpp"
 #include "coupling/stepper.hpp"
 #include "io/deck.hpp"
@@ -186,6 +187,38 @@ TEST(PnmmBarTension, StrengthFollowsTheJhbRateLaw) {
     std::printf("rate %g x ref: strength ratio %s, 1 + C ln = %s\n", ratio, fmt(s / base).c_str(), fmt(f).c_str());
     EXPECT_NEAR(s / base / f, 1.0, 0.05) << "rate ratio " << ratio;
   }
+}
+
+// Threads do not change the result: the bar pulled fast (2 /s, explicit defaults)
+// fragments within 0.15 ms (hundreds of broken links, hundreds of blocks, contacts
+// active), and its histories and final state are the same bits with 1 and 2 threads.
+TEST(PnmmBarTension, FragmentingRunIsBitIdenticalWithOneAndTwoThreads) {
+  std::vector<std::vector<double>> rows[2];
+  long broken[2] = {0, 0};
+  Eigen::VectorXd d[2];
+  for (int k = 0; k < 2; ++k) {
+    set_threads(k + 1);
+    BarRun r;
+    r.scene = std::make_unique<coupling::Scene>(io::load_deck(
+        std::string(NMMKIT_SOURCE_DIR) + "/tests/pnmm_fracture/decks/bar.lua",
+        {{"scheme", "explicit"}, {"rate", "2"}, {"T", "1.5e-4"}}, {}));
+    r.model = coupling::build_model(*r.scene, {});
+    r.stepper = std::make_unique<coupling::Stepper>(*r.model, Logger{});
+    r.stepper->dynamic_stage(r.scene->stages.at(0), [&](const coupling::StepInfo&) {
+      std::vector<double> row;
+      for (const auto& p : r.model->probes) row.push_back(r.stepper->probe(p));
+      rows[k].push_back(row);
+    });
+    broken[k] = static_cast<long>(r.model->pnmm.links.size() - r.model->pnmm.links.count(pnmm::LinkState::Intact));
+    d[k] = r.model->displacement;
+  }
+  set_threads(max_threads());
+  std::printf("broken links %ld and %ld\n", broken[0], broken[1]);
+  EXPECT_GT(broken[0], 100);  // it does fragment
+  EXPECT_EQ(broken[0], broken[1]);
+  EXPECT_EQ(rows[0], rows[1]);  // exact equality of every history value
+  ASSERT_EQ(d[0].size(), d[1].size());
+  EXPECT_TRUE(d[0] == d[1]);
 }
 
 }  // namespace
