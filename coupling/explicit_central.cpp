@@ -91,7 +91,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   last_mass_lumped_ = true;
   const double t0 = m_.time;
   contact_time_ = t0;
-  if (has_pnmm() && find_contacts(t0)) setup_system();
+  find_contacts(t0);  // in explicit mode the pattern holds no pairs: it never changes here
   explicit_masses(stage.max_added_mass);
 
   Eigen::VectorXd& d_v = m_.velocity;
@@ -115,7 +115,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
     dt = kAutoFraction * crit0;
     if (!(dt > 0) || dt > stage.time) dt = stage.time;
   }
-  const long n = std::max(1L, static_cast<long>(std::ceil(stage.time / dt * (1 - 1e-12))));
+  const long n = step_count(stage.time, dt);
   dt = stage.time / static_cast<double>(n);
   report.steps = n;
   report.dt = dt;
@@ -129,14 +129,13 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
                              (stage.dt_auto ? " (auto, " + fmt_g(kAutoFraction) + " of the critical step)" : "") +
                              ", critical " + fmt_g(crit0) + " s" + scaled);
   }
-  int level = 0;  // sub-steps of Δ / 2^level
   long rescaled_at = -1;  // the grid step of the last mass scaling for contacts
   auto level_for = [&](double crit) {
     int k = 0;
     while (k < kMaxSubstepLevels && dt / static_cast<double>(1L << k) > kSubstepFraction * crit) ++k;
     return k;
   };
-  level = level_for(crit0);
+  int level = level_for(crit0);  // sub-steps of Δ / 2^level
   double h = dt / static_cast<double>(1L << level);
   setup_dynamic(stage, h, &report);
   const bool damped = alpha != 0 || beta_r != 0 || sys_.has_cdash;
@@ -218,7 +217,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
           update_internal_force();  // the split elements' stresses (work vectors were remade)
           grown(f_ext);             // new covers: their share of the load comes next step
         }
-        if (find_contacts(t1)) setup_system(), explicit_masses(stage.max_added_mass), setup_dynamic(stage, h, &report);
+        find_contacts(t1);
       }
       residual(t1, R_, false);
       explicit_interface_forces(t1, R_);

@@ -32,8 +32,9 @@ struct StepSettings {
 
 /// Steps of a stage: time / dt rounded up (a dt that does not divide the stage is made
 /// slightly smaller so the stage ends exactly at its time).
-inline long step_count(const Stage& s) {
-  return std::max(1L, static_cast<long>(std::ceil(s.time / s.dt * (1 - 1e-12))));
+inline long step_count(double time, double dt) {
+  return std::max(1L, static_cast<long>(std::ceil(time / dt * (1 - 1e-12))));
 }
+inline long step_count(const Stage& s) { return step_count(s.time, s.dt); }
 
 }  // namespace nmmkit::coupling

@@ -455,7 +455,9 @@ TEST(CriticalStep, MassScalingLiftsTheStepOfCutCovers) {
                                   {"refine", refine}, {"h", p.at("h")}},
                                  [&](coupling::Scene& s) { s.stages.back().max_added_mass = k == 0 ? 0 : 1e-3; });
       runs[k] = r.h;
-      if (k == 1) EXPECT_GT(r.reports.back().scaled_dofs, 0);
+      if (k == 1) {
+        EXPECT_GT(r.reports.back().scaled_dofs, 0);
+      }
     }
     for (const char* name : {"uy_10m", "vy_10m"}) {  // the pulse has passed 10 m by 6 ms
       const auto &a = runs[0].at(name), &b = runs[1].at(name);

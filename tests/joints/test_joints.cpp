@@ -114,7 +114,9 @@ void block_slides_at_mohr_coulomb_strength(const std::string& scheme) {
       // Uniform stress: every point slides at once. The explicit step resolves the waves
       // that the joint's release sends through the block, so its points follow within a
       // few steps (checked below).
-      if (scheme == "newmark") EXPECT_EQ(row.sliding, points) << "uniform stress: every point slides at once";
+      if (scheme == "newmark") {
+        EXPECT_EQ(row.sliding, points) << "uniform stress: every point slides at once";
+      }
     }
     if (all < 0 && row.sliding == points) all = row.tau;
   }
@@ -126,7 +128,9 @@ void block_slides_at_mohr_coulomb_strength(const std::string& scheme) {
   EXPECT_NEAR(onset / tau_c, 1.0, 0.02);
   // Beyond the strength the block runs away: slip far above the elastic value.
   EXPECT_GT(rows.back().slip, 20 * tau_end / ks);
-  if (scheme == "newmark") EXPECT_GE(r.reports.back().max_open_close, 2);  // the step where the states changed
+  if (scheme == "newmark") {
+    EXPECT_GE(r.reports.back().max_open_close, 2);  // the step where the states changed
+  }
 }
 
 TEST(Joints, BlockSlidesAtMohrCoulombStrength) { block_slides_at_mohr_coulomb_strength("newmark"); }
