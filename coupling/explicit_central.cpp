@@ -145,6 +145,17 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
     if (beta_r != 0) sys_.multiply_add(sys_.kfull0, v, R, -beta_r);
     if (sys_.has_cdash) sparse_add(sys_.Cdash, v, R, -1);
   };
+  // The fixity springs act at the displacement the step will reach (explicit_system.hpp):
+  // R += P(t + h) − P(t) − h K_pen v.
+  auto forward_springs = [&](double t, const Eigen::VectorXd& v, Eigen::VectorXd& R) {
+    if (!sys_.assembled || sys_.Kpen.nonZeros() == 0) return;
+    sparse_add(sys_.Kpen, v, R, -h);
+    if (force_->has_pull()) {
+      force_->add_pull(t + h, R);
+      force_->add_pull(t, R, -1);
+    }
+  };
+  forward_springs(t0, d_v, R_);
   if (damped) damping_force(d_v, R_);
   explicit_.solve(R_, d_a);
   report.initial_acceleration = "solved";
@@ -153,12 +164,19 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   // dissipation from each point's power (exact for the explicit part at v_{n+½}).
   StageReport::Energy& E = report.budget;
   E.start = kinetic_energy() + explicit_totals_.stored + spring_energy();
+  // The fixity springs' energy ½ (D − ū)ᵀ K (D − ū) (spring_energy) counts their pull and
+  // the force they held through reset_displacement; bc.displacement works on them by
+  // −∫ Dᵀ dP + Δ(½ t ∫ k ū² ds), the moving supports' work.
   Eigen::VectorXd f_ext = Eigen::VectorXd::Zero(m_.n_dofs()), f_ext_prev, fint_prev;
   auto external_force = [&](double t, Eigen::VectorXd& f) {
-    f = m_.locked_penalty_force;
-    force_->add(t, f);
+    f.setZero(m_.n_dofs());
+    force_->add_loads(t, f);
   };
   external_force(t0, f_ext);
+  const bool pulled = force_->has_pull();
+  Eigen::VectorXd pull = Eigen::VectorXd::Zero(m_.n_dofs()), pull_prev;
+  double pull_energy = 0;
+  if (pulled) force_->add_pull(t0, pull), pull_energy = force_->pull_energy(t0);
   std::vector<Vec2> wall_prev = m_.pnmm.wall_force;
   auto grown = [&](Eigen::VectorXd& v) {  // fracture added covers: they start from zero
     const Eigen::Index old = v.size();
@@ -206,6 +224,15 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
       f_ext_prev.swap(f_ext);
       external_force(t1, f_ext);
       E.external += 0.5 * dd_.dot(f_ext_prev + f_ext);
+      if (pulled) {
+        pull_prev.swap(pull);
+        pull.setZero(m_.n_dofs());
+        force_->add_pull(t1, pull);
+        const double pull_energy_prev = pull_energy;
+        pull_energy = force_->pull_energy(t1);
+        const Eigen::VectorXd& D = total();  // D_{n+1}; ½ (D_n + D_{n+1}) = D_{n+1} − ½ Δd
+        E.external += pull_energy - pull_energy_prev - (D - 0.5 * dd_).dot(pull - pull_prev);
+      }
       m_.time = t1;
       contact_time_ = t1;
       report.update_s += seconds_since(tc);
@@ -216,11 +243,13 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
           setup_dynamic(stage, h, &report);
           update_internal_force();  // the split elements' stresses (work vectors were remade)
           grown(f_ext);             // new covers: their share of the load comes next step
+          if (pulled) grown(pull);
         }
         find_contacts(t1);
       }
       residual(t1, R_, false);
       explicit_interface_forces(t1, R_);
+      forward_springs(t1, d_v, R_);
       if (damped) {
         tmp_ = R_;
         damping_force(d_v, R_);

@@ -11,7 +11,7 @@ bool ExplicitSystem::setup(const Model& m, const SystemMatrices& sys, const Eige
   const Id n = m.n_dofs();
   inv_diag_ = ((1 + alpha * dt / 2) * mass).cwiseInverse();
   std::vector<Eigen::Triplet<double>> trip;
-  const double ck = dt * dt / 4 + dt / 2 * beta_r;
+  const double ck = dt * dt + dt / 2 * beta_r;  // springs at the predicted d_{n+2}, β K at v_{n+1}
   for (Eigen::Index j = 0; j < sys.Kpen.outerSize(); ++j)
     for (Eigen::SparseMatrix<double>::InnerIterator it(sys.Kpen, j); it; ++it)
       trip.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), ck * it.value());

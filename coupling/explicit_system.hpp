@@ -1,13 +1,18 @@
 #pragma once
 // The system of the explicit central-difference scheme (velocity form, lumped M):
 //     A* a_{n+1} = R_{n+1} − C v_{n+½},
-//     A* = M (1 + α Δt/2) + Δt/2 (C_dashpot + β K_pen) + Δt²/4 K_pen.
+//     A* = M (1 + α Δt/2) + Δt/2 (C_dashpot + β K_pen) + Δt² K_pen.
 // The boundary terms (penalty springs of bc.fix / bc.displacement, Lysmer dashpots, and
-// the β K part of Rayleigh damping on the springs) are integrated implicitly, as in an
-// implicit-explicit partition (Hughes & Liu 1978): springs by the average acceleration
-// rule (unconditionally stable), dashpots at v_{n+1}. A* is diagonal except on the few
-// dofs those terms couple, which form one small system factorised once per step size.
-// So the penalty (1e4 E/h) does not limit the time step; the elastic stiffness does.
+// the β K part of Rayleigh damping on the springs) are integrated implicitly: dashpots at
+// v_{n+1}, springs at the displacement the step will reach, d_{n+2} = d_{n+1} + Δt v_{n+½}
+// + Δt² a_{n+1} (the forward-increment form of Carpenter, Taylor & Katona 1991 for
+// constraints; the stepper adds −Δt K_pen v_{n+½} and the pull toward ū(t + Δt) to R).
+// For a stiff spring this drives d_{n+2} onto ū: its error decays by 1/(1 + kΔt²/m) per
+// step, so the penalty (1e4 E/h) neither limits the step nor rings. (Evaluating the
+// springs at d_{n+1} with Δt²/4 K in A*, the trapezoid's matrix, leaves them at
+// ω Δt → 2, undamped: a bar pulled at its end rang there until links broke.)
+// A* is diagonal except on the few dofs those terms couple, which form one small system
+// factorised once per step size.
 #include <Eigen/Core>
 #include <optional>
 #include <vector>

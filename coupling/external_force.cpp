@@ -107,19 +107,23 @@ ExternalForce::ExternalForce(const Model& model) : m_(model) {
                                         [&](const Vec2&) { return u; }, thick);
       };
       push(c, space.dofs(piece.element), {unit(true, Vec2(1, 0)), unit(false, Vec2(0, 1)), zero});
+      const double spring = p.stiffness[i] * (piece.b - piece.a).norm() * thick;
+      if (c.values[0]) c.spring_length[0] += spring;
+      if (c.values[1]) c.spring_length[1] += spring;
     }
-    time_conditions_.push_back(std::move(c));
+    pulls_.push_back(std::move(c));
   }
 }
 
-void ExternalForce::add(double t, Eigen::VectorXd& F) const {
+void ExternalForce::add_terms(const TimeCondition& c, double t, double scale, Eigen::VectorXd& F) {
+  double v[3];
+  for (int k = 0; k < 3; ++k) v[k] = c.values[k] ? scale * (*c.values[k])(t) : 0.0;  // once per step
+  for (const auto& term : c.terms) F[term.dof] += term.coef[0] * v[0] + term.coef[1] * v[1] + term.coef[2] * v[2];
+}
+
+void ExternalForce::add_loads(double t, Eigen::VectorXd& F) const {
   F += constant_;
-  for (const auto& c : time_conditions_) {
-    double v[3];
-    for (int k = 0; k < 3; ++k) v[k] = c.values[k] ? (*c.values[k])(t) : 0.0;  // once per step
-    for (const auto& term : c.terms)
-      F[term.dof] += term.coef[0] * v[0] + term.coef[1] * v[1] + term.coef[2] * v[2];
-  }
+  for (const auto& c : time_conditions_) add_terms(c, t, 1, F);
   const auto& space = *m_.space;
   const double thick = m_.scene->thickness;
   for (const LoadCondition* load : position_loads_)
@@ -129,16 +133,52 @@ void ExternalForce::add(double t, Eigen::VectorXd& F) const {
               nmm::segment_load(space, piece.element, piece.a, piece.b,
                                 [&](const Vec2& x) { return traction_at(*load, t, x, n); }, thick));
     }
+}
+
+namespace {
+Vec2 prescribed(const PenaltyCondition& p, double t, const Vec2& x) {
+  return Vec2(p.ux ? (*p.ux)(t, x.x(), x.y()) : 0.0, p.uy ? (*p.uy)(t, x.x(), x.y()) : 0.0);
+}
+}  // namespace
+
+void ExternalForce::add_pull(double t, Eigen::VectorXd& F, double scale) const {
+  for (const auto& c : pulls_) add_terms(c, t, scale, F);
+  const auto& space = *m_.space;
+  const double thick = m_.scene->thickness;
   for (const PenaltyCondition* p : position_penalties_)
     for (size_t i = 0; i < p->pieces.size(); ++i) {
       const auto& piece = p->pieces[i];
-      auto u_bar = [&](const Vec2& x) {
-        return Vec2(p->ux ? (*p->ux)(t, x.x(), x.y()) : 0.0, p->uy ? (*p->uy)(t, x.x(), x.y()) : 0.0);
-      };
+      auto u_bar = [&](const Vec2& x) { return Vec2(scale * prescribed(*p, t, x)); };
       nmm::scatter_add(F, space.dofs(piece.element),
               nmm::segment_penalty_rhs(space, piece.element, piece.a, piece.b, p->stiffness[i], p->x, p->y, u_bar,
                                        thick));
     }
+}
+
+double ExternalForce::pull_energy(double t) const {
+  double e = 0;
+  for (const auto& c : pulls_)
+    for (int k = 0; k < 2; ++k)
+      if (c.values[k]) {
+        const double u = (*c.values[k])(t);
+        e += 0.5 * c.spring_length[k] * u * u;
+      }
+  // Position-dependent values: 3-point Gauss along each piece, as the pull itself.
+  static constexpr double kGaussX[3] = {-0.7745966692414834, 0, 0.7745966692414834};
+  static constexpr double kGaussW[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
+  const double thick = m_.scene->thickness;
+  for (const PenaltyCondition* p : position_penalties_)
+    for (size_t i = 0; i < p->pieces.size(); ++i) {
+      const auto& piece = p->pieces[i];
+      const double half = 0.5 * (piece.b - piece.a).norm();
+      for (int g = 0; g < 3; ++g) {
+        const Vec2 x = 0.5 * (piece.a + piece.b) + 0.5 * kGaussX[g] * (piece.b - piece.a);
+        const Vec2 u = prescribed(*p, t, x);
+        const double u2 = (p->x ? u.x() * u.x() : 0.0) + (p->y ? u.y() * u.y() : 0.0);
+        e += 0.5 * p->stiffness[i] * u2 * kGaussW[g] * half * thick;
+      }
+    }
+  return e;
 }
 
 }  // namespace nmmkit::coupling

@@ -20,8 +20,21 @@ class ExternalForce {
  public:
   explicit ExternalForce(const Model& model);
 
-  /// F += F_ext(t) (N). Allocates nothing for time-only conditions.
-  void add(double t, Eigen::VectorXd& F) const;
+  /// F += F_ext(t) (N): the loads and the penalty pull. Allocates nothing for time-only
+  /// conditions.
+  void add(double t, Eigen::VectorXd& F) const {
+    add_loads(t, F);
+    add_pull(t, F);
+  }
+  /// F += the loads at t (gravity, load.body, bc.traction, bc.stress, bc.pressure).
+  void add_loads(double t, Eigen::VectorXd& F) const;
+  /// F += scale · P(t), P = t ∫ k w ū ds: the penalty pull toward bc.displacement values.
+  void add_pull(double t, Eigen::VectorXd& F, double scale = 1) const;
+  /// ½ t ∫ k |ū(t)|² ds (J) over the fixed directions: with it the fixity springs store
+  /// ½ (d − ū)ᵀ K (d − ū) = ½ dᵀ K d − dᵀ P(t) + pull_energy(t).
+  double pull_energy(double t) const;
+  /// Whether any bc.displacement pulls (a non-zero ū).
+  bool has_pull() const { return !pulls_.empty() || !position_penalties_.empty(); }
 
  private:
   /// F[dof] += Σ_c coef[c] v_c(t).
@@ -32,10 +45,12 @@ class ExternalForce {
   struct TimeCondition {
     std::array<const Value*, 3> values{nullptr, nullptr, nullptr};  // null: absent (0)
     std::vector<Term> terms;
+    std::array<double, 2> spring_length{0, 0};  // pulls: t ∫ k ds (N/m) in x and in y
   };
+  static void add_terms(const TimeCondition& c, double t, double scale, Eigen::VectorXd& F);
   const Model& m_;
   Eigen::VectorXd constant_;  // gravity (ρ g), N
-  std::vector<TimeCondition> time_conditions_;
+  std::vector<TimeCondition> time_conditions_, pulls_;
   std::vector<const LoadCondition*> position_loads_;        // integrated per call
   std::vector<const PenaltyCondition*> position_penalties_;  // integrated per call
 };

@@ -1,6 +1,7 @@
 // Energies and the point and whole-model quantities of history.add.
 #include <stdexcept>
 
+#include "coupling/external_force.hpp"
 #include "coupling/fracture.hpp"
 #include "coupling/stepper.hpp"
 
@@ -21,7 +22,18 @@ double Stepper::kinetic_energy() const {
   return sys_.kinetic_energy(last_mass_lumped_, v);
 }
 
-double Stepper::spring_energy() const { return sys_.spring_energy(m_.displacement); }
+double Stepper::spring_energy() const {
+  // ½ (D − ū)ᵀ K (D − ū) = ½ Dᵀ K D − Dᵀ P(t) + ½ t ∫ k ū² ds over the total displacement
+  // D (the springs held their force through reset_displacement).
+  const Eigen::VectorXd& D = total();
+  double e = sys_.spring_energy(D);
+  if (force_) {
+    pull_.setZero(D.size());
+    force_->add_pull(m_.time, pull_);
+    e += force_->pull_energy(m_.time) - D.dot(pull_);
+  }
+  return e;
+}
 
 double Stepper::probe(const HistoryProbe& p) const {
   const std::string& q = p.quantity;

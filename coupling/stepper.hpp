@@ -160,7 +160,7 @@ class Stepper {
   double probe(const HistoryProbe& p) const;
   double strain_energy() const;   // ½ Σ εᵀ D ε A t over the displacement since the last reset, J
   double kinetic_energy() const;  // ½ vᵀ M v with the mass of the last dynamic stage, J
-  double spring_energy() const;   // ½ dᵀ K_penalty d: the fixity springs, J
+  double spring_energy() const;   // ½ (d − ū)ᵀ K_penalty (d − ū): the fixity springs, J
   double total_energy() const { return kinetic_energy() + strain_energy() + spring_energy(); }
   /// The displacement since the model was built: the current one plus those that
   /// reset_displacement took away (m).
@@ -194,6 +194,7 @@ class Stepper {
   // Work vectors of the step loops, sized once per pattern.
   Eigen::VectorXd R_, w_, u_, dd_, tmp_, dtrial_, prev_dd_;
   mutable Eigen::VectorXd dtot_;  // total displacement scratch
+  mutable Eigen::VectorXd pull_;  // penalty pull P(t) scratch (spring_energy)
 
   bool has_pnmm() const { return !m_.pnmm.empty(); }
   bool has_interfaces() const { return !m_.interfaces.empty() || !contacts_.empty(); }

@@ -7,7 +7,7 @@
 -- strength of the particle lattice (above the link strength by the lattice factor).
 -- Parameters: -D hp=<particle size> (m), -D s0=<peak pressure> (Pa), -D tau=<pulse
 -- duration> (s), -D L=<bar length> (m), -D time=<duration> (s), -D dt=<step> (s),
--- -D every=<VTK output every n steps>.
+-- -D every=<VTK output every n steps>, -D scheme=explicit (below).
 local L, H = param.L or 1.0, 0.1
 local hp = param.hp or 0.01
 local h = param.h or 0.01                           -- cover (NMM) mesh size
@@ -40,6 +40,12 @@ history.add("Ek", "kinetic_energy")
 output.vtk{ every = param.every or 10 }
 
 -- Newmark with numerical damping (gamma = 0.6): see docs/deck.md, zone.method.
+-- -D scheme=explicit leaves the scheme to the library: explicit with its defaults, dt the
+-- output grid cut into stable sub-steps.
 -- The run ends after the reflected pulse has crossed the spall zone (1.7 L / c).
-model.solve{ time = param.time or 1.7 * L / c, dt = param.dt or hp / c,
-             scheme = "newmark", gamma = 0.6, beta = 0.3025 }
+if param.scheme == "explicit" then
+  model.solve{ time = param.time or 1.7 * L / c, dt = param.dt or hp / c }
+else
+  model.solve{ time = param.time or 1.7 * L / c, dt = param.dt or hp / c,
+               scheme = "newmark", gamma = 0.6, beta = 0.3025 }
+end

@@ -49,8 +49,9 @@ std::string fmt(double v) {
 
 struct StopRun {};  // thrown by the observer to end a run at its first failure
 
-/// Runs the bar (to its end, or to the first broken link if `stop_at_failure`).
-BarRun run_bar(const Params& params, bool stop_at_failure = false) {
+/// Runs the bar (to its end, to the first broken link if `stop_at_failure`, or to
+/// `stop_after` seconds past the first broken link if that is positive).
+BarRun run_bar(const Params& params, bool stop_at_failure = false, double stop_after = 0) {
   BarRun r;
   r.scene = std::make_unique<coupling::Scene>(
       io::load_deck(std::string(NMMKIT_SOURCE_DIR) + "/tests/pnmm_fracture/decks/bar.lua", params, {}));
@@ -76,7 +77,10 @@ BarRun run_bar(const Params& params, bool stop_at_failure = false) {
         coupling::refresh_blocks(*r.model);
         if (r.model->pnmm.n_blocks >= 2) r.separated_time = info.time;
       }
-      if (r.first_break_time >= 0) return;
+      if (r.first_break_time >= 0) {
+        if (stop_after > 0 && info.time > r.first_break_time + stop_after) throw StopRun{};
+        return;
+      }
       if (r.stepper->probe(probes[1]) > 0) {
         r.first_break_time = info.time;
         r.first_break_stress = r.stepper->probe(probes[0]);
@@ -141,6 +145,26 @@ TEST(PnmmBarTension, BreaksAtTheTensileStrengthWithTheCrackAcrossTheBand) {
   // It separates within a few steps of the first failure (a quasi-static cascade at one
   // load), not after the load has risen: 0.02 σt of load is 17 steps.
   EXPECT_LT(r.separated_time - r.first_break_time, 17 * 2e-5);
+  expect_crack_across_the_band(r);
+}
+
+// The same bar with the explicit scheme's defaults (dt omitted: 0.9 of the critical step,
+// contact damping 0.1, no Rayleigh damping), run to 0.5 ms past the first failure: the
+// crack window and the separation. Quasi-static at this rate (the ringing of the start,
+// ρ c v = 0.13 MPa, is 1.3 % of σt: hence 2 %). Measured: first failure 9.87 MPa
+// (the band's weakest particles reach σt while the probe, 0.25 m away, reads 1.3 % less
+// of the ringing), peak 9.9 MPa.
+TEST(PnmmBarTension, ExplicitDefaultsBreakAtTheTensileStrengthAcrossTheBand) {
+  BarRun r = run_bar({{"scheme", "explicit"}}, false, 5e-4);
+  ASSERT_GT(r.first_break_time, 0) << "no link broke";
+  ASSERT_GT(r.separated_time, 0) << "the bar did not separate";
+  const double sigma_t = 10e6;
+  std::printf("explicit: first failure at %s MPa, peak %s MPa, separated at t = %s s (first failure at %s s)\n",
+              fmt(r.first_break_stress / 1e6).c_str(), fmt(r.peak_stress / 1e6).c_str(),
+              fmt(r.separated_time).c_str(), fmt(r.first_break_time).c_str());
+  EXPECT_NEAR(r.first_break_stress / sigma_t, 1.0, 0.02);
+  EXPECT_NEAR(r.peak_stress / sigma_t, 1.0, 0.02);
+  EXPECT_LT(r.separated_time - r.first_break_time, 17 * 2e-5);  // as the Newmark run
   expect_crack_across_the_band(r);
 }
 
