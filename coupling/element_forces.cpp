@@ -16,6 +16,7 @@ void ElementForces::setup(const Model& m) {
     for (int k = 0; k < 3; ++k) p.g[2 * k] = g(k, 0), p.g[2 * k + 1] = g(k, 1);
     p.tA = m.scene->thickness * m.space->area(e);
     p.d = -1;
+    p.pnmm = m.element_method[e] == 1;
     // NMM elements share the few distinct material matrices; a PNMM element has its
     // own particle mean D̄ (Weibull makes each different), so no search for those.
     if (m.element_method[e] == 0)
@@ -65,14 +66,49 @@ void ElementForces::apply_increment(Model& m, const Eigen::VectorXd& dd, Eigen::
       f[2 * k + 1] = gy * syy + gx * sxy;
     }
   }
-  const auto n = static_cast<Id>(f_int.size());
-  double* out = f_int.data();
+  gather(1, f_int, false);
+}
+
+void ElementForces::gather(double scale, Eigen::VectorXd& out_vec, bool add) const {
+  const double* slots = slot_force_.data();
+  const auto n = static_cast<Id>(out_vec.size());
+  double* out = out_vec.data();
 #pragma omp parallel for schedule(static)
   for (Id d = 0; d < n; ++d) {
     double sum = 0;
     for (int q = dof_start_[d]; q < dof_start_[d + 1]; ++q) sum += slots[dof_slots_[q]];
-    out[d] = sum;
+    out[d] = add ? out[d] + scale * sum : scale * sum;
   }
+}
+
+void ElementForces::subtract_pnmm_viscous_force(const Eigen::VectorXd& v, double beta, Eigen::VectorXd& R) const {
+  const double* x = v.data();
+  double* slots = slot_force_.data();
+  const auto ne = static_cast<Id>(pack_.size());
+#pragma omp parallel for schedule(static)
+  for (Id e = 0; e < ne; ++e) {
+    const Pack& p = pack_[e];
+    double* f = slots + 6 * static_cast<size_t>(e);
+    if (!p.pnmm) {
+      for (int k = 0; k < 6; ++k) f[k] = 0;
+      continue;
+    }
+    const Id* dofs = dofs_[e].data();
+    double exx = 0, eyy = 0, gxy = 0;  // ε̇
+    for (int k = 0; k < 3; ++k) {
+      const double u = x[dofs[2 * k]], w = x[dofs[2 * k + 1]];
+      exx += p.g[2 * k] * u;
+      eyy += p.g[2 * k + 1] * w;
+      gxy += p.g[2 * k + 1] * u + p.g[2 * k] * w;
+    }
+    const Eigen::Vector3d s = (beta * p.tA) * (D_[p.d] * Eigen::Vector3d(exx, eyy, gxy));
+    for (int k = 0; k < 3; ++k) {
+      const double gx = p.g[2 * k], gy = p.g[2 * k + 1];
+      f[2 * k] = gx * s[0] + gy * s[2];
+      f[2 * k + 1] = gy * s[1] + gx * s[2];
+    }
+  }
+  gather(-1, R, true);
 }
 
 void ElementForces::internal_force(const Model& m, Eigen::VectorXd& f_int) const {

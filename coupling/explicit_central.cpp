@@ -101,11 +101,17 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   // The contacts at the start give the first bound (and the initial acceleration).
   residual(t0, R_, false);
   explicit_interface_forces(t0, R_);
-  // Rayleigh ξ = β ω / 2 at the highest frequency, and the contact dashpots' ratio where
-  // pieces or contacts add to the bound.
+  // The PNMM elements' Kelvin–Voigt damping: ξ = fracture_damping at the elastic bound
+  // ω_el of the stage start, β_f = 2 ξ / ω_el (s); resolved waves (ω ≪ ω_el) keep
+  // ξ(ω) = β_f ω / 2.
+  const double beta_f =
+      has_pnmm() && stage.fracture_damping > 0 && omega_el2_ > 0 ? 2 * stage.fracture_damping / std::sqrt(omega_el2_) : 0.0;
+  report.fracture_damping_beta = beta_f;
+  // Rayleigh's and the PNMM elements' ξ = β ω / 2 at the highest frequency (both, at
+  // most), and the contact dashpots' ratio where pieces or contacts add to the bound.
   auto critical = [&] {
     const double w2 = explicit_omega2();
-    const double xi = beta_r * std::sqrt(w2) / 2;
+    const double xi = (beta_r + beta_f) * std::sqrt(w2) / 2;
     return stable_step(w2, w2 > omega_el2_ ? std::max(xi, zeta) : xi);
   };
   const double crit0 = critical();
@@ -127,7 +133,10 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
                fmt_g(stage.max_added_mass) + ")";
     log_(LogLevel::Info, "explicit stage (line " + std::to_string(stage.line) + "): dt = " + fmt_g(dt) + " s" +
                              (stage.dt_auto ? " (auto, " + fmt_g(kAutoFraction) + " of the critical step)" : "") +
-                             ", critical " + fmt_g(crit0) + " s" + scaled);
+                             ", critical " + fmt_g(crit0) + " s" + scaled +
+                             (beta_f > 0 ? "; PNMM elements damped (fracture_damping = " + fmt_g(stage.fracture_damping) +
+                                               ", beta = " + fmt_g(beta_f) + " s)"
+                                         : ""));
   }
   long rescaled_at = -1;  // the grid step of the last mass scaling for contacts
   auto level_for = [&](double crit) {
@@ -138,11 +147,13 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   int level = level_for(crit0);  // sub-steps of Δ / 2^level
   double h = dt / static_cast<double>(1L << level);
   setup_dynamic(stage, h, &report);
-  const bool damped = alpha != 0 || beta_r != 0 || sys_.has_cdash;
+  const bool damped = alpha != 0 || beta_r != 0 || beta_f != 0 || sys_.has_cdash;
   auto damping_force = [&](const Eigen::VectorXd& v, Eigen::VectorXd& R) {
-    // C v with C = α M + β K_el + C_dashpot (contact dashpots are in the contact forces).
+    // C v with C = α M + β K_el + β_f K_pnmm + C_dashpot (contact dashpots are in the
+    // contact forces).
     if (alpha != 0) R.array() -= alpha * mexp_.array() * v.array();
     if (beta_r != 0) sys_.multiply_add(sys_.kfull0, v, R, -beta_r);
+    if (beta_f != 0) elements_.subtract_pnmm_viscous_force(v, beta_f, R);
     if (sys_.has_cdash) sparse_add(sys_.Cdash, v, R, -1);
   };
   // The fixity springs act at the displacement the step will reach (explicit_system.hpp):

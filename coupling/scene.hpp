@@ -110,6 +110,10 @@ struct Stage {
   // Explicit: the most mass (a fraction of the model's) that mass scaling may add to
   // small cut or split covers so that they do not set the step; 0: none.
   double max_added_mass = 1e-3;
+  // Explicit: the damping ratio, at the mesh's highest frequency, of a Kelvin–Voigt
+  // damping β D ε̇ on the PNMM elements (β = 2 ξ / ω_max): undamped, the ringing behind a
+  // sudden load breaks links where no strength is reached; 0: none.
+  double fracture_damping = 0.15;
   std::string mass = "consistent";
   // Rayleigh damping C = alpha M + beta K (alpha in 1/s, beta in s); 0 = none.
   double damping_alpha = 0, damping_beta = 0;

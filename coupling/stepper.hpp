@@ -75,6 +75,7 @@ struct StageReport {
   double min_explicit_substep = 0;  // s
   double added_mass = 0;            // added / model mass
   long scaled_dofs = 0;
+  double fracture_damping_beta = 0;  // s: β_f of the PNMM elements' damping (0: none)
   // Explicit: the energy budget of the stage (J). Stored: kinetic, internal (the work of
   // the stresses, the initial stress included), contact and joint springs, fixity springs;
   // taken out: friction, contact dashpots, viscous boundaries and Rayleigh damping; put in:

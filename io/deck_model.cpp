@@ -49,11 +49,12 @@ const char* const kSolveUsage =
 int model_solve(lua_State* L, Builder& b) {
   check_arg_count(L, 1, 1, kSolveUsage);
   TableArg t(L, 1, "argument 1", {"static", "time", "dt", "scheme", "beta", "gamma", "mass", "damping",
-                                          "max_added_mass"});
+                                          "max_added_mass", "fracture_damping"});
   Stage stage;
   stage.line = b.line;
   if (t.boolean_or("static", false)) {
-    for (const char* key : {"time", "dt", "scheme", "beta", "gamma", "mass", "damping", "max_added_mass"})
+    for (const char* key :
+         {"time", "dt", "scheme", "beta", "gamma", "mass", "damping", "max_added_mass", "fracture_damping"})
       if (t.has(key))
         fail(
             fmt::format("a static stage takes no '{}': remove it, or drop static = true for "
@@ -105,6 +106,14 @@ int model_solve(lua_State* L, Builder& b) {
       fail(fmt::format("max_added_mass must be in [0, 0.1] (a fraction of the model's mass that mass scaling "
                        "may add to small covers; 0: none), got {}",
                        stage.max_added_mass));
+    stage.fracture_damping = t.number_or("fracture_damping", stage.fracture_damping);
+    if (!(stage.fracture_damping >= 0 && stage.fracture_damping < 1))
+      fail(fmt::format("fracture_damping must be in [0, 1) (the damping ratio of the PNMM elements at the "
+                       "mesh's highest frequency, explicit scheme; 0: none), got {}",
+                       stage.fracture_damping));
+    if (newmark && t.has("fracture_damping"))
+      fail("fracture_damping belongs to the explicit scheme (Newmark damps with gamma > 0.5): remove it, or use "
+           "scheme = \"explicit\"");
     if (t.has("damping")) {  // Rayleigh: C = alpha M + beta K
       const int at = t.push("damping");
       TableArg d(L, at, "damping", {"alpha", "beta"}, "damping.");

@@ -95,6 +95,24 @@ if(examples_vtk_rc EQUAL 0)
            COMMAND ${examples_python} ${CMAKE_CURRENT_SOURCE_DIR}/check_spall.py ${out} 0.15)
   set_tests_properties(example_spalling_bar_spall PROPERTIES LABELS examples TIMEOUT 60
                        FIXTURES_REQUIRED example_spalling_bar_spall)
+  # The same with the explicit scheme's defaults (-D scheme=explicit: no scheme named, dt
+  # the output grid; fracture_damping 0.15): measured -1.5 % and -2.4 %, about 11 s.
+  # Without the PNMM elements' damping the ringing behind the pulse's front broke the bar
+  # at its loaded end within 9 µs (first links 0.995 m from the free end).
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/spalling_bar_spall_explicit)
+  add_test(NAME example_spalling_bar_spall_explicit_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${out})
+  set_tests_properties(example_spalling_bar_spall_explicit_clean PROPERTIES LABELS examples
+                       FIXTURES_SETUP example_spalling_bar_spall_explicit_clean)
+  add_test(NAME example_spalling_bar_spall_explicit_run
+           COMMAND $<TARGET_FILE:nmmkit> run ${examples_dir}/spalling_bar/deck.lua --out ${out}
+                   -D time=2.7320627127990063e-4 -D every=1000 -D scheme=explicit)
+  set_tests_properties(example_spalling_bar_spall_explicit_run PROPERTIES LABELS examples TIMEOUT 120
+                       FIXTURES_REQUIRED example_spalling_bar_spall_explicit_clean
+                       FIXTURES_SETUP example_spalling_bar_spall_explicit)
+  add_test(NAME example_spalling_bar_spall_explicit
+           COMMAND ${examples_python} ${CMAKE_CURRENT_SOURCE_DIR}/check_spall.py ${out} 0.15)
+  set_tests_properties(example_spalling_bar_spall_explicit PROPERTIES LABELS examples TIMEOUT 60
+                       FIXTURES_REQUIRED example_spalling_bar_spall_explicit)
 else()
   message(STATUS "examples: ${examples_python} cannot import vtk; example_spalling_bar_spall is skipped")
 endif()

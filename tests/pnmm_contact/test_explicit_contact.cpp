@@ -102,11 +102,15 @@ TEST(ExplicitContact, BlockSticksOnInclinedWallsWhenFrictionExceedsTheSlope) {
 }
 
 // Two equal blocks, the left one at 1 m/s into the other at rest (decks/collide.lua),
-// with the contact dashpots off: contact forces are equal and opposite, so momentum is
-// kept to rounding (bound 1e-12), and the collision is elastic: the kinetic energy after
-// it (the blocks apart again) within 5 % of before (the rest rings in the blocks).
+// with the contact dashpots and the PNMM elements' damping off: contact forces are equal
+// and opposite, so momentum is kept to rounding (bound 1e-12), and the collision is
+// elastic: the kinetic and strain energy after it (the blocks apart again) within 5 % of
+// before (measured +0.001 %). With the default fracture_damping
+// (0.15) the blocks' ringing after the impact is damped: -7.4 %, and momentum is still
+// kept (the damping is internal to each block).
 TEST(ExplicitContact, HeadOnCollisionConservesMomentumAndEnergy) {
-  DeckRun r = build("tests/pnmm_contact/decks/collide.lua", {{"scheme", "explicit"}, {"damping", "0"}, {"time", "0.02"}});
+  DeckRun r = build("tests/pnmm_contact/decks/collide.lua",
+                    {{"scheme", "explicit"}, {"damping", "0"}, {"fd", "0"}, {"time", "0.02"}});
   coupling::Model& m = *r.model;
   auto& z = m.pnmm;
   ASSERT_EQ(z.n_blocks, 2);

@@ -149,11 +149,13 @@ TEST(PnmmBarTension, BreaksAtTheTensileStrengthWithTheCrackAcrossTheBand) {
 }
 
 // The same bar with the explicit scheme's defaults (dt omitted: 0.9 of the critical step,
-// contact damping 0.1, no Rayleigh damping), run to 0.5 ms past the first failure: the
-// crack window and the separation. Quasi-static at this rate (the ringing of the start,
-// ρ c v = 0.13 MPa, is 1.3 % of σt: hence 2 %). Measured: first failure 9.87 MPa
-// (the band's weakest particles reach σt while the probe, 0.25 m away, reads 1.3 % less
-// of the ringing), peak 9.9 MPa.
+// contact damping 0.1, fracture_damping 0.15, no Rayleigh damping), run to 0.5 ms past
+// the first failure: the crack window and the separation. Quasi-static at this rate (the
+// ringing of the start, ρ c v = 0.13 MPa, is 1.3 % of σt: hence 2 %). Measured: first
+// failure and peak 10.015 MPa, separated in the same output step, 11 crack links, no
+// later ones, 2 blocks. (Without fracture_damping the release waves' overshoot, where
+// the stress at the pulled end jumps from −σt to +σt 0.32 ms after the crack, broke
+// about 260 links among the small particles there.)
 TEST(PnmmBarTension, ExplicitDefaultsBreakAtTheTensileStrengthAcrossTheBand) {
   BarRun r = run_bar({{"scheme", "explicit"}}, false, 5e-4);
   ASSERT_GT(r.first_break_time, 0) << "no link broke";

@@ -87,7 +87,8 @@ void never_breaking_zone_gives_the_nmm_dynamic_histories(const std::string& sche
   stage.dt = 1e-5;
   stage.scheme = scheme;
   stage.newmark_params_given = true;  // the same (undamped) Newmark for both, not the PNMM default
-  if (scheme == "explicit") stage.dt_auto = true, stage.mass = "lumped";
+  // Explicit: without the PNMM elements' damping, which the NMM model does not have.
+  if (scheme == "explicit") stage.dt_auto = true, stage.mass = "lumped", stage.fracture_damping = 0;
   std::vector<std::vector<double>> hn, hp;
   nmm.stepper->dynamic_stage(stage, [&](const coupling::StepInfo&) {
     std::vector<double> row;

@@ -16,10 +16,12 @@ history.add("ux_left_face", "displacement_x", {0.985, 0.25})
 history.add("ux_right_face", "displacement_x", {1.015, 0.25})
 history.add("Ek", "kinetic_energy")
 -- param.scheme: "newmark" (the default here) or "explicit" (dt = "auto" unless param.dt);
--- param.damping: contact.params damping of the explicit scheme's dashpots.
+-- param.damping: contact.params damping of the explicit scheme's dashpots;
+-- param.fd: the explicit scheme's fracture_damping of the PNMM elements.
 if param.damping then contact.params{ damping = param.damping } end
 if param.scheme == "explicit" then
-  model.solve{ time = param.time or 0.02, dt = param.dt or "auto", scheme = "explicit" }
+  model.solve{ time = param.time or 0.02, dt = param.dt or "auto", scheme = "explicit",
+               fracture_damping = param.fd }
 else
   model.solve{ time = param.time or 0.02, dt = param.dt or 1e-4, scheme = "newmark" }
 end
