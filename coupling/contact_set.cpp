@@ -1,5 +1,6 @@
 #include "coupling/contact_set.hpp"
 
+
 #include <cmath>
 #include <tuple>
 
@@ -175,24 +176,49 @@ double ContactSet::omega(const Model& m, size_t i) const {
   return std::sqrt(k / mass);
 }
 
-void ContactSet::explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen::VectorXd& v, double t,
-                                 double damping, Eigen::VectorXd& R, Eigen::VectorXd& rows,
-                                 nmm::ExplicitTotals& totals) {
+long ContactSet::explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen::VectorXd& v, double t,
+                                 double damping, const Eigen::VectorXd& mass, double omega2_cap, Eigen::VectorXd& R,
+                                 Eigen::VectorXd& rows, nmm::ExplicitTotals& totals) {
   auto& z = m.pnmm;
   std::fill(z.wall_force.begin(), z.wall_force.end(), Vec2(0, 0));
   nmm::Vector12d f;
+  long capped = 0;
+  if (omega2_cap > 0) {  // the rows at the deck's kn, to find the dofs over the cap
+    raw_rows_.setZero(rows.size());
+    for (const auto& c : points_) {
+      const bool pair = c.element_b >= 0;
+      const auto wa = m.space->weights(c.element_a, c.xa);
+      const auto wb = pair ? m.space->weights(c.element_b, c.xb) : wa;
+      add_point_rows(raw_rows_, pnmm::contact_dofs(*m.space, c), wa, wb, pair, c.area, law_.kn, law_.ks, c.n);
+    }
+  }
   for (size_t i = 0; i < points_.size(); ++i) {
     const auto& c = points_[i];
     const bool pair = c.element_b >= 0;
+    const auto dofs = pnmm::contact_dofs(*m.space, c);
+    const auto wa = m.space->weights(c.element_a, c.xa);
+    const auto wb = pair ? m.space->weights(c.element_b, c.xb) : wa;
+    nmm::InterfaceLaw law = law_;
+    if (omega2_cap > 0) {
+      double scale = 1;
+      for (int k = 0; k < (pair ? 12 : 6); ++k) {
+        const Id dof = dofs[k];
+        if (raw_rows_[dof] > omega2_cap * mass[dof]) scale = std::min(scale, omega2_cap * mass[dof] / raw_rows_[dof]);
+      }
+      if (scale < 1) {
+        law.kn *= scale;
+        law.ks *= scale;
+        ++capped;
+      }
+    }
     double dashpot = 0;  // Pa·s/m: 2 ζ sqrt(k m) / area with k = kn · area
     if (damping > 0) {
-      double mass = particle_mass(m, c.particle_a);
-      if (pair) mass = std::min(mass, particle_mass(m, c.particle_b));
-      dashpot = 2 * damping * std::sqrt(law_.kn * mass / c.area);
+      double mp = particle_mass(m, c.particle_a);
+      if (pair) mp = std::min(mp, particle_mass(m, c.particle_b));
+      dashpot = 2 * damping * std::sqrt(law.kn * mp / c.area);
     }
     const nmm::ExplicitPoint p =
-        pnmm::explicit_contact_force(*m.space, c, law_, committed_[i], d, v, z.walls, t, dashpot, f);
-    const auto dofs = pnmm::contact_dofs(*m.space, c);
+        pnmm::explicit_contact_force(*m.space, c, law, committed_[i], d, v, z.walls, t, dashpot, f);
     if (committed_[i].mode != nmm::InterfaceState::Open) {
       const int nk = pair ? 12 : 6;
       for (int k = 0; k < nk; ++k) R[dofs[k]] -= f[k];
@@ -203,11 +229,10 @@ void ContactSet::explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen
         z.wall_force[c.wall] += c.area * ((p.sigma_n + p.sigma_d) * c.n + (p.tau + p.tau_d) * pnmm::contact_tangent(c.n));
     }
     // Every contact found counts for the step, open ones too: they may close in it.
-    const auto wa = m.space->weights(c.element_a, c.xa);
-    const auto wb = pair ? m.space->weights(c.element_b, c.xb) : wa;
-    add_point_rows(rows, dofs, wa, wb, pair, c.area, law_.kn, law_.ks, c.n);
+    add_point_rows(rows, dofs, wa, wb, pair, c.area, law.kn, law.ks, c.n);
   }
   trial_ = committed_;
+  return capped;
 }
 
 }  // namespace nmmkit::coupling

@@ -76,8 +76,15 @@ class ContactSet {
   /// dashpot of `damping` × the critical one (kn · area on the lighter particle). Also the
   /// walls' forces (PnmmState::wall_force), the energies into totals, and each contact's
   /// Gershgorin row bound into rows (N/m per dof).
-  void explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen::VectorXd& v, double t, double damping,
-                       Eigen::VectorXd& R, Eigen::VectorXd& rows, nmm::ExplicitTotals& totals);
+  /// With `mass` (kg per dof, the explicit lumped mass) and omega2_cap > 0, the points'
+  /// penalties are scaled down where the contacts' Gershgorin rows would give a dof
+  /// row_i / m_i > omega2_cap: each point by the least s_i = omega2_cap m_i / row_i of its
+  /// dofs, so no dof's contact rows exceed the cap. Light fragments (slivers split off by
+  /// fracture) then cannot set the step far below the elastic one; heavy bodies keep
+  /// the deck's kn. Returns the number of points capped.
+  long explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen::VectorXd& v, double t, double damping,
+                       const Eigen::VectorXd& mass, double omega2_cap, Eigen::VectorXd& R, Eigen::VectorXd& rows,
+                       nmm::ExplicitTotals& totals);
 
  private:
   std::vector<pnmm::ContactPoint> points_;
@@ -88,6 +95,7 @@ class ContactSet {
   bool pairs_searched_ = false;
   std::map<std::pair<Id, Id>, double> pair_offset_;  // initial disc overlap of a pair (m)
   pnmm::FreeEdges free_;  // kept between fracture events
+  Eigen::VectorXd raw_rows_;  // explicit: the contacts' rows at the deck's kn (scratch)
   bool free_valid_ = false;
 };
 

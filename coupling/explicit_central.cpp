@@ -26,6 +26,13 @@ constexpr double kAutoFraction = 0.9;     // dt omitted: Δ = 0.9 Δt_crit at th
 constexpr double kSubstepFraction = 0.95;  // sub-steps: h ≤ 0.95 Δt_crit of the last evaluation
 constexpr int kMaxSubstepLevels = 20;     // h ≥ Δ / 2^20
 constexpr int kRescaleLevel = 3;          // contacts needing h < Δ / 4 trigger mass scaling
+// The contacts' Gershgorin rows may add at most kContactCap ω_el² to a dof's ω² (the
+// points' penalties are scaled down where they would, ContactSet::explicit_forces):
+// light fragments (slivers split off by fracture) asked for sub-steps 100 times below
+// the elastic step (the Brazilian disc: 1e-9 s against 1.2e-7 s), while contacts of
+// whole bodies at the default kn = 10 E/hp add about 2.6 ω_el² and keep their kn (the
+// mass-based contact stiffness of explicit codes, LS-DYNA's SOFT = 1, as a bound).
+constexpr double kContactCap = 4.0;
 
 /// 2/ω (√(1+ξ²) − ξ): the stable step of central differences with damping ratio ξ at ω
 /// (damping taken at v_{n+½}).
@@ -57,6 +64,12 @@ void Stepper::explicit_masses(double max_added_mass) {
   mexp_ = scaling_.mass;
   const FrequencyBound b = gershgorin_bound(sys_, sys_.kel0, mexp_);
   omega_el2_ = b.omega * b.omega;
+  // Cracks of split PNMM elements on light fragments: their penalties capped as the
+  // contacts' (kContactCap).
+  if (pieces_.cap_pnmm_cracks(m_, mexp_, kContactCap * omega_el2_) > 0) {
+    piece_rows_.setZero(n);
+    pieces_.add_rows(m_, piece_rows_);
+  }
   explicit_.invalidate();
 }
 
@@ -74,7 +87,9 @@ void Stepper::explicit_interface_forces(double t, Eigen::VectorXd& R) {
   const Eigen::VectorXd& d = total();
   const double zeta = m_.scene->contact.damping;
   pieces_.explicit_forces(m_, d, m_.velocity, zeta, R, explicit_totals_);
-  contacts_.explicit_forces(m_, d, m_.velocity, t, zeta, R, contact_rows_, explicit_totals_);
+  const long capped = contacts_.explicit_forces(m_, d, m_.velocity, t, zeta, mexp_, kContactCap * omega_el2_, R,
+                                               contact_rows_, explicit_totals_);
+  max_capped_contacts_ = std::max(max_capped_contacts_, capped);
 }
 
 StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& observe) {
@@ -92,6 +107,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   const double t0 = m_.time;
   contact_time_ = t0;
   find_contacts(t0);  // in explicit mode the pattern holds no pairs: it never changes here
+  max_capped_contacts_ = 0;
   explicit_masses(stage.max_added_mass);
 
   Eigen::VectorXd& d_v = m_.velocity;
@@ -288,6 +304,11 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
     if (meter.due()) meter.report(s, m_.time, h, 0, total_energy());
     report.observe_s += seconds_since(tc);
   }
+  report.capped_contacts = max_capped_contacts_;
+  if (log_ && max_capped_contacts_ > 0)
+    log_(LogLevel::Info, "explicit stage (line " + std::to_string(stage.line) + "): contact penalties capped on light "
+                         "fragments so that they do not set the step (at most " +
+                             std::to_string(max_capped_contacts_) + " points at once; summary.json capped_contact_points)");
   report.added_mass = scaling_.added;
   report.scaled_dofs = scaling_.scaled_dofs;
   report.solves = explicit_.stats().solves - solves0;

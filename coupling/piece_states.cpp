@@ -57,12 +57,35 @@ double PieceStates::omega(const Model& m, size_t i) const {
   return std::sqrt(k / std::min(mass(piece.element_a), mass(piece.element_b)));
 }
 
+nmm::InterfaceLaw PieceStates::law_of(const Model& m, size_t i) const {
+  nmm::InterfaceLaw law = m.interface_laws[m.interfaces[i].curve];
+  if (i < scale_.size()) law.kn *= scale_[i], law.ks *= scale_[i];
+  return law;
+}
+
+long PieceStates::cap_pnmm_cracks(const Model& m, const Eigen::VectorXd& mass, double omega2_cap) {
+  scale_.clear();
+  if (!(omega2_cap > 0)) return 0;
+  Eigen::VectorXd rows = Eigen::VectorXd::Zero(mass.size());
+  add_rows(m, rows);
+  scale_.assign(m.interfaces.size(), 1.0);
+  long capped = 0;
+  for (size_t i = 0; i < m.interfaces.size(); ++i) {
+    const auto& p = m.interfaces[i];
+    if (m.element_method[p.element_a] != 1 || m.element_method[p.element_b] != 1) continue;
+    for (Id dof : nmm::interface_dofs(*m.space, p))
+      if (rows[dof] > omega2_cap * mass[dof]) scale_[i] = std::min(scale_[i], omega2_cap * mass[dof] / rows[dof]);
+    if (scale_[i] < 1) ++capped;
+  }
+  return capped;
+}
+
 void PieceStates::explicit_forces(const Model& m, const Eigen::VectorXd& d, const Eigen::VectorXd& v,
                                   double damping, Eigen::VectorXd& R, nmm::ExplicitTotals& totals) {
   const double thick = m.scene->thickness;
   for (size_t i = 0; i < m.interfaces.size(); ++i) {
     const auto& p = m.interfaces[i];
-    const nmm::InterfaceLaw& law = m.interface_laws[p.curve];
+    const nmm::InterfaceLaw law = law_of(m, i);
     double dashpot = 0;  // Pa·s/m: 2 ζ sqrt(k m) / (t L) with k = kn t L
     if (damping > 0) {
       const double mass = std::min(element_mass(m, p.element_a), element_mass(m, p.element_b));
@@ -77,8 +100,9 @@ void PieceStates::explicit_forces(const Model& m, const Eigen::VectorXd& d, cons
 
 void PieceStates::add_rows(const Model& m, Eigen::VectorXd& rows) const {
   const double thick = m.scene->thickness;
-  for (const auto& p : m.interfaces) {
-    const nmm::InterfaceLaw& law = m.interface_laws[p.curve];
+  for (size_t i = 0; i < m.interfaces.size(); ++i) {
+    const auto& p = m.interfaces[i];
+    const nmm::InterfaceLaw law = law_of(m, i);
     const nmm::InterfaceFrame fr = nmm::interface_frame(p);
     const auto dofs = nmm::interface_dofs(*m.space, p);
     for (const Vec2& x : nmm::interface_gauss_points(p))

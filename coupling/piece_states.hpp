@@ -43,9 +43,16 @@ class PieceStates {
                        Eigen::VectorXd& R, nmm::ExplicitTotals& totals);
   /// The Gershgorin row bound of every piece with both springs closed (N/m per dof).
   void add_rows(const Model& m, Eigen::VectorXd& rows) const;
+  /// Explicit: scales down the penalties of crack pieces inside the PNMM zone (both
+  /// elements PNMM; joints keep theirs) where their rows would give a dof row_i / m_i >
+  /// omega2_cap (as ContactSet::explicit_forces); 0 removes the caps. Returns the pieces
+  /// capped. Used by explicit_forces and add_rows until the next call.
+  long cap_pnmm_cracks(const Model& m, const Eigen::VectorXd& mass, double omega2_cap);
 
  private:
   std::vector<nmm::InterfaceState> committed_, trial_;
+  std::vector<double> scale_;  // per piece: its penalties' factor (1: the law's), empty: none
+  nmm::InterfaceLaw law_of(const Model& m, size_t i) const;
 };
 
 }  // namespace nmmkit::coupling

@@ -76,6 +76,7 @@ struct StageReport {
   double added_mass = 0;            // added / model mass
   long scaled_dofs = 0;
   double fracture_damping_beta = 0;  // s: β_f of the PNMM elements' damping (0: none)
+  long capped_contacts = 0;          // most contact points at once with their penalty capped
   // Explicit: the energy budget of the stage (J). Stored: kinetic, internal (the work of
   // the stresses, the initial stress included), contact and joint springs, fixity springs;
   // taken out: friction, contact dashpots, viscous boundaries and Rayleigh damping; put in:
@@ -237,6 +238,7 @@ class Stepper {
   bool explicit_mode_ = false;     // the pattern holds no particle pairs; K no interfaces
   Eigen::VectorXd mexp_;           // lumped mass with the small covers scaled, kg
   Eigen::VectorXd piece_rows_;     // Gershgorin rows of the interface pieces, N/m
+  long max_capped_contacts_ = 0;   // explicit: most contact points capped in one step
   Eigen::VectorXd contact_rows_;   // ... of the contacts of the current step, N/m
   double omega_el2_ = -1;          // (rad/s)², from kel0 and mexp_
   MassScaling scaling_;

@@ -288,6 +288,7 @@ RunSummary run(const RunOptions& options, const Logger& log) {
           .set("min_explicit_substep", r.min_explicit_substep)
           .set("added_mass_fraction", r.added_mass)
           .set("mass_scaled_dofs", r.scaled_dofs)
+          .set("capped_contact_points", r.capped_contacts)
           .set("fracture_damping", Json::object()
                                        .set("ratio", r.fracture_damping_beta > 0 ? stage.fracture_damping : 0.0)
                                        .set("beta_s", r.fracture_damping_beta))

@@ -53,8 +53,11 @@ wall.add{ name = "bottom", point = {0, y0}, normal = {0, 1}, friction = param.mu
 -- shear (README). Steps whose contacts do not settle are cut to dt / 2^cuts at most:
 -- dt / 32 = 0.16 us is enough here (omega h ~ 1 on the smallest fragments); the library's
 -- default, dt / 256, took 130 s per step once the disc fragments.
+-- The explicit scheme (-D scheme=explicit) keeps the library's contact defaults.
+local explicit = param.scheme == "explicit"
 contact.params{ friction = param.mu_contact or param.mu or 30, max_open_close = param.oc or 8,
-                kn = param.kn or E / hp, ks = param.ks, max_step_halvings = param.cuts or 5 }
+                kn = param.kn or (not explicit and E / hp or nil), ks = param.ks,
+                max_step_halvings = param.cuts or 5 }
 if (param.hold or 0) == 1 then bc.fix(range.boundary("base"), "x") end
 
 history.add("F_top", "wall_force_y", "top")
@@ -70,7 +73,7 @@ output.vtk{ every = param.every or 10 }
 -- Newmark with numerical damping (gamma = 0.6): see docs/deck.md, zone.method. With
 -- -D scheme=explicit the library's explicit scheme runs instead (histories every dt,
 -- sub-steps as the contacts need); it is correct but not yet fast here (README).
-if param.scheme == "explicit" then
+if explicit then
   model.solve{ time = param.time or 1.76e-3, dt = param.dt or 5e-6 }  -- no scheme: explicit, dt the grid
 else
   model.solve{ time = param.time or 1.76e-3, dt = param.dt or 5e-6,

@@ -70,6 +70,8 @@ const BadDeck kBadDecks[] = {
      "the hole name 'top' is already used by an edge of geom.domain (line 2)"},
     {"group_cycle", 6, "group 'a' is defined through itself (a -> b -> a)"},
     {"error_object", 2, "error(...) was given a table value instead of a message"},
+    {"fracture_damping_range", 8, "fracture_damping must be in [0, 1)"},
+    {"fracture_damping_newmark", 8, "fracture_damping belongs to the explicit scheme"},
 };
 
 class BadDeckTest : public ::testing::TestWithParam<BadDeck> {};
