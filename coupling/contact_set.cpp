@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <tuple>
+#include <cstdio>
 
 #include "coupling/critical_step.hpp"
 #include "coupling/fracture.hpp"
@@ -29,82 +30,113 @@ ContactSet::Found ContactSet::find(Model& m, const Eigen::VectorXd& d_total, dou
   const auto& z = m.pnmm;
   const double thick = m.scene->thickness;
   const double margin = 0.5 * z.particle_size;
-  // Old states by key: wall contacts by (particle, wall, point), pairs by particles.
-  using Key = std::tuple<Id, Id, double, double>;
-  auto key_of = [](const pnmm::ContactPoint& c) -> Key {
-    if (c.element_b < 0) return {c.particle_a, -1 - c.wall, c.xa.x(), c.xa.y()};
-    return {c.particle_a, c.particle_b, 0.0, 0.0};
-  };
-  std::map<Key, pnmm::ContactState> old;
-  for (size_t i = 0; i < points_.size(); ++i) old[key_of(points_[i])] = committed_[i];
-  std::vector<pnmm::ContactPoint> next;
-  if (!z.walls.empty()) {
-    if (!free_valid_) free_ = pnmm::free_edges(z.particles, z.links), free_valid_ = true;
-    next = pnmm::wall_contacts(*m.space, z.particles, free_, z.walls, d_total, t, margin, thick);
-  }
   Found found;
+  const size_t n_old_pairs = n_pairs_;
+  // Pairs, at the front of points_: the candidates (a Verlet list, searched again when
+  // some cover moved by more than a quarter of the margin) of different blocks.
   std::vector<pnmm::ContactPoint> pairs;
+  std::vector<pnmm::ContactState> pair_states;
+  bool pairs_remade = false;
   if (z.n_blocks > 1) {
     const bool search = !pairs_searched_ || d_at_pairs_.size() != d_total.size() ||
                         (d_total - d_at_pairs_).cwiseAbs().maxCoeff() > margin / 4;
     if (search) {
-      pairs = pnmm::particle_contacts(*m.space, z.particles, z.links, d_total, margin, thick);
-      // Discs of particles that were neighbours before a crack separated them overlap
-      // (a disc is a rough stand-in for a triangle): a pair's overlap when it is first
-      // found is its reference, so contact pushes only against further approach. Blocks
-      // that meet from apart are first found at a positive gap (within the margin), so
-      // their offset is zero.
-      for (auto& c : pairs) {
-        const auto key = std::make_pair(c.particle_a, c.particle_b);
-        auto it = pair_offset_.find(key);
-        if (it == pair_offset_.end()) {
-          const Vec2 du =
-              m.space->displacement(c.element_b, c.xb, d_total) - m.space->displacement(c.element_a, c.xa, d_total);
-          it = pair_offset_.emplace(key, std::max(0.0, -(c.gap0 + c.n.dot(du)))).first;
-        }
-        c.gap0 += it->second;
-      }
+      candidates_ = pnmm::contact_candidates(*m.space, z.particles, z.links, d_total, margin);
       d_at_pairs_ = d_total;
       pairs_searched_ = true;
-      std::vector<Id> ka, kb;
-      for (const auto& c : pairs) ka.push_back(c.particle_a), kb.push_back(c.particle_b);
-      found.pattern_changed = ka != pair_keys_a_ || kb != pair_keys_b_;
-      pair_keys_a_ = std::move(ka);
-      pair_keys_b_ = std::move(kb);
-    } else {
-      // The same pairs (follow_split moved their points into split elements).
-      for (const auto& c : points_)
-        if (c.element_b >= 0) pairs.push_back(c);
     }
-  } else if (!pair_keys_a_.empty()) {
-    pair_keys_a_.clear();
-    pair_keys_b_.clear();
+    // A crack that separates blocks makes contacts of candidates inside the old block;
+    // breaking links only refines the blocks, so the count tells whether they changed.
+    if (search || z.n_blocks != blocks_at_filter_) {
+      pairs_remade = true;
+      blocks_at_filter_ = z.n_blocks;
+      size_t k = 0;  // old pairs, in the same (a, b) order as the candidates
+      auto key = [](const pnmm::ContactPoint& c) { return std::make_pair(c.particle_a, c.particle_b); };
+      for (const auto& ab : candidates_) {
+        if (z.particles.block[ab.first] == z.particles.block[ab.second]) continue;
+        while (k < n_old_pairs && key(points_[k]) < ab) ++k, found.pattern_changed = true;  // gone
+        const bool kept = k < n_old_pairs && key(points_[k]) == ab;
+        if (kept && !search) {
+          pairs.push_back(points_[k]);  // its geometry of the last search
+        } else {
+          // Its geometry at this d. Discs of particles that were neighbours before a crack
+          // separated them overlap (a disc is a rough stand-in for a triangle): a pair's
+          // overlap when it is first found is its reference, so contact pushes only
+          // against further approach. Blocks that meet from apart are first found at a
+          // positive gap (within the margin), so their offset is zero.
+          pnmm::ContactPoint c = pnmm::pair_contact(*m.space, z.particles, ab.first, ab.second, d_total, thick);
+          auto it = pair_offset_.find(ab);
+          if (it == pair_offset_.end()) {
+            const Vec2 du =
+                m.space->displacement(c.element_b, c.xb, d_total) - m.space->displacement(c.element_a, c.xa, d_total);
+            it = pair_offset_.emplace(ab, std::max(0.0, -(c.gap0 + c.n.dot(du)))).first;
+          }
+          c.gap0 += it->second;
+          pairs.push_back(c);
+        }
+        if (kept) {
+          pair_states.push_back(committed_[k++]);
+        } else {
+          pair_states.push_back(pnmm::new_contact_state(*m.space, pairs.back(), d_total, z.walls, t));
+          found.pattern_changed = true;  // new
+        }
+      }
+      if (k < n_old_pairs) found.pattern_changed = true;
+    }
+  } else if (n_old_pairs > 0) {
+    pairs_remade = true;
     found.pattern_changed = true;
   }
-  next.insert(next.end(), pairs.begin(), pairs.end());
-  points_ = std::move(next);
-  committed_.assign(points_.size(), pnmm::ContactState{});
-  bool same = points_.size() == old.size();  // the same points carry over their states
-  for (size_t i = 0; i < points_.size(); ++i) {
-    const auto& c = points_[i];
-    const auto it = old.find(key_of(c));
-    same = same && it != old.end();
-    committed_[i] = it != old.end() ? it->second : pnmm::new_contact_state(*m.space, c, d_total, z.walls, t);
+  // Walls, behind the pairs: found every step (they move); a point found again (the same
+  // particle, wall and vertex) keeps its state.
+  using Key = std::tuple<Id, Id, double, double>;
+  auto wall_key = [](const pnmm::ContactPoint& c) -> Key { return {c.particle_a, c.wall, c.xa.x(), c.xa.y()}; };
+  std::map<Key, pnmm::ContactState> old_walls;
+  for (size_t i = n_old_pairs; i < points_.size(); ++i) old_walls[wall_key(points_[i])] = committed_[i];
+  std::vector<pnmm::ContactPoint> walls;
+  if (!z.walls.empty()) {
+    if (!free_valid_) free_ = pnmm::free_edges(z.particles, z.links), free_valid_ = true;
+    walls = pnmm::wall_contacts(*m.space, z.particles, free_, z.walls, d_total, t, margin, thick);
+  }
+  if (pairs_remade) {
+    points_ = std::move(pairs);
+    committed_ = std::move(pair_states);
+    n_pairs_ = points_.size();
+  } else {
+    points_.resize(n_pairs_);
+    committed_.resize(n_pairs_);
+  }
+  bool same = !found.pattern_changed && walls.size() == old_walls.size();
+  for (const auto& c : walls) {
+    const auto it = old_walls.find(wall_key(c));
+    same = same && it != old_walls.end();
+    committed_.push_back(it != old_walls.end() ? it->second : pnmm::new_contact_state(*m.space, c, d_total, z.walls, t));
+    points_.push_back(c);
   }
   trial_ = committed_;
   found.points_changed = !same;
+  if (pairs_remade || !same) cache_valid_ = false;
   return found;
 }
 
-void ContactSet::follow_split(const Model& m) {
+void ContactSet::follow_split(const Model& m, const std::vector<pnmm::TopologyChange::NewCover>& new_covers) {
   // Contact points follow their particles into the split elements and keep their states.
   // (They used to be dropped and found again as new, open, unloaded contacts: every
   // fracture event then released the friction that held a Brazilian disc between its
   // walls for one step, and a cracking disc gained 8e6 J in 5 µs.)
   const auto& element_of = m.pnmm.particles.element;
+  cache_valid_ = false;
   for (auto& c : points_) {
     c.element_a = element_of[c.particle_a];
     if (c.element_b >= 0) c.element_b = element_of[c.particle_b];
+  }
+  // A new cover starts with its parent's displacement: it has moved as far since the
+  // last pair search as its parent had, so the search criterion needs no new search.
+  if (pairs_searched_ && d_at_pairs_.size() == 2 * static_cast<Eigen::Index>(m.space->n_covers() - new_covers.size())) {
+    const Eigen::Index old = d_at_pairs_.size();
+    d_at_pairs_.conservativeResize(2 * static_cast<Eigen::Index>(m.space->n_covers()));
+    d_at_pairs_.tail(d_at_pairs_.size() - old).setZero();
+    for (const auto& c : new_covers) d_at_pairs_.segment<2>(2 * c.cover) = d_at_pairs_.segment<2>(2 * c.parent);
   }
 }
 
@@ -176,63 +208,97 @@ double ContactSet::omega(const Model& m, size_t i) const {
   return std::sqrt(k / mass);
 }
 
+void ContactSet::make_explicit_cache(const Model& m, double damping, const Eigen::VectorXd& mass, double omega2_cap) {
+  const long np = static_cast<long>(points_.size());
+  cache_.resize(static_cast<size_t>(np));
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < np; ++i) cache_[i].geometry = pnmm::contact_geometry(*m.space, points_[i]);
+  if (omega2_cap > 0) {  // the rows at the deck's kn, to find the dofs over the cap
+    raw_rows_.setZero(mass.size());
+    for (long i = 0; i < np; ++i) {
+      const auto& c = points_[i];
+      const auto& g = cache_[i].geometry;
+      add_point_rows(raw_rows_, g.dofs, g.wa, g.wb, c.element_b >= 0, c.area, law_.kn, law_.ks, c.n);
+    }
+  }
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < np; ++i) {
+    const auto& c = points_[i];
+    PointCache& w = cache_[i];
+    const bool pair = c.element_b >= 0;
+    w.law = law_;
+    w.capped = false;
+    if (omega2_cap > 0) {
+      double scale = 1;
+      for (int k = 0; k < (pair ? 12 : 6); ++k) {
+        const Id dof = w.geometry.dofs[k];
+        if (raw_rows_[dof] > omega2_cap * mass[dof]) scale = std::min(scale, omega2_cap * mass[dof] / raw_rows_[dof]);
+      }
+      if (scale < 1) {
+        w.law.kn *= scale;
+        w.law.ks *= scale;
+        w.capped = true;
+      }
+    }
+    w.dashpot = 0;  // Pa·s/m: 2 ζ sqrt(k m) / area with k = kn · area
+    if (damping > 0) {
+      double mp = particle_mass(m, c.particle_a);
+      if (pair) mp = std::min(mp, particle_mass(m, c.particle_b));
+      w.dashpot = 2 * damping * std::sqrt(w.law.kn * mp / c.area);
+    }
+  }
+  // Every contact found counts for the step, open ones too: they may close in it.
+  cache_rows_.setZero(mass.size());
+  cache_capped_ = 0;
+  for (long i = 0; i < np; ++i) {
+    const auto& c = points_[i];
+    const PointCache& w = cache_[i];
+    add_point_rows(cache_rows_, w.geometry.dofs, w.geometry.wa, w.geometry.wb, c.element_b >= 0, c.area, w.law.kn,
+                   w.law.ks, c.n);
+    cache_capped_ += w.capped;
+  }
+  cache_damping_ = damping;
+  cache_valid_ = true;
+}
+
 long ContactSet::explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen::VectorXd& v, double t,
                                  double damping, const Eigen::VectorXd& mass, double omega2_cap, Eigen::VectorXd& R,
                                  Eigen::VectorXd& rows, nmm::ExplicitTotals& totals) {
   auto& z = m.pnmm;
   std::fill(z.wall_force.begin(), z.wall_force.end(), Vec2(0, 0));
-  nmm::Vector12d f;
-  long capped = 0;
-  if (omega2_cap > 0) {  // the rows at the deck's kn, to find the dofs over the cap
-    raw_rows_.setZero(rows.size());
-    for (const auto& c : points_) {
-      const bool pair = c.element_b >= 0;
-      const auto wa = m.space->weights(c.element_a, c.xa);
-      const auto wb = pair ? m.space->weights(c.element_b, c.xb) : wa;
-      add_point_rows(raw_rows_, pnmm::contact_dofs(*m.space, c), wa, wb, pair, c.area, law_.kn, law_.ks, c.n);
-    }
+  const long np = static_cast<long>(points_.size());
+  // The points' geometry, capped laws and rows change only with the points, the elements
+  // and the masses (find, follow_split, links_changed, masses_changed): kept between steps.
+  if (!cache_valid_ || cache_.size() != points_.size() || cache_rows_.size() != mass.size() ||
+      damping != cache_damping_)
+    make_explicit_cache(m, damping, mass, omega2_cap);
+  rows += cache_rows_;
+  work_.resize(static_cast<size_t>(np));
+  // Each point's force in parallel (each writes only its own work_ entry and state); the
+  // forces and energies are summed after in point order, so the sums do not depend on the
+  // thread count.
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < np; ++i) {
+    const PointCache& w = cache_[i];
+    work_[i].point = pnmm::explicit_contact_force(w.geometry, points_[i], w.law, committed_[i], d, v, z.walls, t,
+                                                  w.dashpot, work_[i].force);
   }
-  for (size_t i = 0; i < points_.size(); ++i) {
+  for (long i = 0; i < np; ++i) {
+    if (committed_[i].mode == nmm::InterfaceState::Open) continue;
     const auto& c = points_[i];
     const bool pair = c.element_b >= 0;
-    const auto dofs = pnmm::contact_dofs(*m.space, c);
-    const auto wa = m.space->weights(c.element_a, c.xa);
-    const auto wb = pair ? m.space->weights(c.element_b, c.xb) : wa;
-    nmm::InterfaceLaw law = law_;
-    if (omega2_cap > 0) {
-      double scale = 1;
-      for (int k = 0; k < (pair ? 12 : 6); ++k) {
-        const Id dof = dofs[k];
-        if (raw_rows_[dof] > omega2_cap * mass[dof]) scale = std::min(scale, omega2_cap * mass[dof] / raw_rows_[dof]);
-      }
-      if (scale < 1) {
-        law.kn *= scale;
-        law.ks *= scale;
-        ++capped;
-      }
-    }
-    double dashpot = 0;  // Pa·s/m: 2 ζ sqrt(k m) / area with k = kn · area
-    if (damping > 0) {
-      double mp = particle_mass(m, c.particle_a);
-      if (pair) mp = std::min(mp, particle_mass(m, c.particle_b));
-      dashpot = 2 * damping * std::sqrt(law.kn * mp / c.area);
-    }
-    const nmm::ExplicitPoint p =
-        pnmm::explicit_contact_force(*m.space, c, law, committed_[i], d, v, z.walls, t, dashpot, f);
-    if (committed_[i].mode != nmm::InterfaceState::Open) {
-      const int nk = pair ? 12 : 6;
-      for (int k = 0; k < nk; ++k) R[dofs[k]] -= f[k];
-      totals.stored += c.area * p.stored;
-      totals.dashpot_power += c.area * p.dashpot_power;
-      totals.friction_work += c.area * p.tau * p.slip;
-      if (!pair && c.wall >= 0)
-        z.wall_force[c.wall] += c.area * ((p.sigma_n + p.sigma_d) * c.n + (p.tau + p.tau_d) * pnmm::contact_tangent(c.n));
-    }
-    // Every contact found counts for the step, open ones too: they may close in it.
-    add_point_rows(rows, dofs, wa, wb, pair, c.area, law.kn, law.ks, c.n);
+    const nmm::ExplicitPoint& p = work_[i].point;
+    const auto& dofs = cache_[i].geometry.dofs;
+    const int nk = pair ? 12 : 6;
+    for (int k = 0; k < nk; ++k) R[dofs[k]] -= work_[i].force[k];
+    totals.stored += c.area * p.stored;
+    totals.dashpot_power += c.area * p.dashpot_power;
+    totals.friction_work += c.area * p.tau * p.slip;
+    if (!pair && c.wall >= 0)
+      z.wall_force[c.wall] += c.area * ((p.sigma_n + p.sigma_d) * c.n + (p.tau + p.tau_d) * pnmm::contact_tangent(c.n));
   }
   trial_ = committed_;
-  return capped;
+  return cache_capped_;
 }
 
 }  // namespace nmmkit::coupling

@@ -6,6 +6,7 @@
 // by more than a quarter of the search margin since the last search. A point found again
 // (wall: the same particle, wall and vertex; pair: the same particles) keeps its states.
 #include <Eigen/Core>
+#include <array>
 #include <map>
 #include <utility>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "coupling/model.hpp"
 #include "nmm/sparse_assembler.hpp"
 #include "pnmm/contact.hpp"
+#include "pnmm/topology.hpp"
 
 namespace nmmkit::coupling {
 
@@ -42,11 +44,14 @@ class ContactSet {
   };
   /// The contacts at total displacement d_total and time t (refreshes the blocks).
   Found find(Model& m, const Eigen::VectorXd& d_total, double t);
-  /// After a fracture event: points follow their particles into the split elements.
-  void follow_split(const Model& m);
+  /// After a fracture event: points follow their particles into the split elements, and
+  /// the new covers (copies of their parents) join the search criterion's reference.
+  void follow_split(const Model& m, const std::vector<pnmm::TopologyChange::NewCover>& new_covers);
 
   /// Links broke: the free edges (wall contact candidates) are found again.
-  void links_changed() { free_valid_ = false; }
+  void links_changed() { free_valid_ = false, cache_valid_ = false; }
+  /// The explicit masses (or the cap) changed: the capped laws are found again.
+  void masses_changed() { cache_valid_ = false; }
 
   void commit() { committed_ = trial_; }
   void reset_trial() { trial_ = committed_; }
@@ -90,12 +95,31 @@ class ContactSet {
   std::vector<pnmm::ContactPoint> points_;
   std::vector<pnmm::ContactState> committed_, trial_;
   nmm::InterfaceLaw law_;
-  std::vector<Id> pair_keys_a_, pair_keys_b_;  // particle pairs in the pattern
-  Eigen::VectorXd d_at_pairs_;                 // displacement when the pairs were last searched
+  size_t n_pairs_ = 0;                              // points_[0, n_pairs_) are particle pairs
+  std::vector<std::pair<Id, Id>> candidates_;       // the Verlet list of the last pair search
+  Id blocks_at_filter_ = 0;                         // n_blocks when the pairs were last taken
+  Eigen::VectorXd d_at_pairs_;                      // displacement at the last pair search
   bool pairs_searched_ = false;
   std::map<std::pair<Id, Id>, double> pair_offset_;  // initial disc overlap of a pair (m)
   pnmm::FreeEdges free_;  // kept between fracture events
-  Eigen::VectorXd raw_rows_;  // explicit: the contacts' rows at the deck's kn (scratch)
+  // The explicit scheme's per-point data (make_explicit_cache), kept while valid.
+  struct PointCache {
+    pnmm::ContactGeometry geometry;
+    nmm::InterfaceLaw law;  // the deck's, or capped
+    double dashpot = 0;     // Pa·s/m
+    bool capped = false;
+  };
+  void make_explicit_cache(const Model& m, double damping, const Eigen::VectorXd& mass, double omega2_cap);
+  std::vector<PointCache> cache_;
+  Eigen::VectorXd cache_rows_, raw_rows_;  // the rows with the capped laws; at the deck's kn
+  long cache_capped_ = 0;
+  double cache_damping_ = -1;
+  bool cache_valid_ = false;
+  struct PointWork {  // one point's step (scratch, reused)
+    nmm::Vector12d force;
+    nmm::ExplicitPoint point;
+  };
+  std::vector<PointWork> work_;
   bool free_valid_ = false;
 };
 

@@ -64,6 +64,7 @@ void Stepper::explicit_masses(double max_added_mass) {
   mexp_ = scaling_.mass;
   const FrequencyBound b = gershgorin_bound(sys_, sys_.kel0, mexp_);
   omega_el2_ = b.omega * b.omega;
+  contacts_.masses_changed();
   // Cracks of split PNMM elements on light fragments: their penalties capped as the
   // contacts' (kContactCap).
   if (pieces_.cap_pnmm_cracks(m_, mexp_, kContactCap * omega_el2_) > 0) {
@@ -123,11 +124,16 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   const double beta_f =
       has_pnmm() && stage.fracture_damping > 0 && omega_el2_ > 0 ? 2 * stage.fracture_damping / std::sqrt(omega_el2_) : 0.0;
   report.fracture_damping_beta = beta_f;
-  // Rayleigh's and the PNMM elements' ξ = β ω / 2 at the highest frequency (both, at
-  // most), and the contact dashpots' ratio where pieces or contacts add to the bound.
+  // The damping ratio of the highest mode ω (ω² ≤ w2): Rayleigh's β K gives at most
+  // β ω / 2. The PNMM elements' β_f K_pnmm gives ξ = β_f φᵀK_pnmm φ / (2ω) with
+  // φᵀK_pnmm φ ≤ ω_el² (unit modal mass), so above ω_el, where contacts and cracks carry
+  // the mode, at most β_f ω_el² / (2ω); and 2/ω (√(1+ξ²) − ξ) with ξ = c/ω falls with ω,
+  // so the highest mode sets the step. Contacts' and cracks' modes have their dashpots' ζ.
+  // (Taking β_f ω / 2 there cut the Brazilian disc's steps after its split by 1.5.)
   auto critical = [&] {
     const double w2 = explicit_omega2();
-    const double xi = (beta_r + beta_f) * std::sqrt(w2) / 2;
+    const double omega = std::sqrt(w2);
+    const double xi = beta_r * omega / 2 + beta_f * std::min(w2, omega_el2_) / (2 * omega);
     return stable_step(w2, w2 > omega_el2_ ? std::max(xi, zeta) : xi);
   };
   const double crit0 = critical();

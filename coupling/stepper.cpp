@@ -24,8 +24,9 @@ void Stepper::setup_system() {
   force_ = std::make_unique<ExternalForce>(m_);
   elements_.setup(m_);
   pieces_.resize(m_.interfaces.size());  // keeps the states of the pieces that existed
-  // The explicit scheme needs no matrix entries for particle pairs (no solve couples them).
-  sys_.set_pattern(m_, explicit_mode_ ? std::vector<pnmm::ContactPoint>{} : contacts_.points());
+  // The explicit scheme needs no matrix entries for interfaces or particle pairs (no solve
+  // couples them).
+  sys_.set_pattern(m_, explicit_mode_ ? std::vector<pnmm::ContactPoint>{} : contacts_.points(), !explicit_mode_);
   for (auto* v : {&R_, &w_, &u_, &dd_, &tmp_, &fint_, &dtot_, &dtrial_, &prev_dd_}) v->setZero(n);
   if (reset_offset_.size() != n) reset_offset_.conservativeResize(n);  // grown by fracture_after_step
   if (m_.velocity.size() != n) m_.velocity = Eigen::VectorXd::Zero(n);
@@ -275,7 +276,7 @@ bool Stepper::fracture_after_step(double dt) {
   reset_offset_.conservativeResize(n);
   reset_offset_.tail(n - old).setZero();
   for (const auto& c : change.new_covers) reset_offset_.segment<2>(2 * c.cover) = reset_offset_.segment<2>(2 * c.parent);
-  contacts_.follow_split(m_);
+  contacts_.follow_split(m_, change.new_covers);
   setup_system();
   if (log_ && change.new_covers.size() + change.new_elements > 0) {
     char buf[200];

@@ -40,12 +40,12 @@ void sparse_add(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& x, 
   }
 }
 
-void SystemMatrices::set_pattern(const Model& m, const std::vector<pnmm::ContactPoint>& contacts) {
+void SystemMatrices::set_pattern(const Model& m, const std::vector<pnmm::ContactPoint>& contacts, bool interfaces) {
   const Id n = m.n_dofs();
   nmm::DofSets sets;
   sets.reserve(m.n_elements(), 6 * static_cast<size_t>(m.n_elements()));
   for (Id e = 0; e < m.n_elements(); ++e) sets.add(m.space->dofs(e));
-  interface_slot = nmm::add_interface_dof_sets(*m.space, m.interfaces, sets);
+  interface_slot = interfaces ? nmm::add_interface_dof_sets(*m.space, m.interfaces, sets) : -1;
   pair_slot = sets.count();
   for (const auto& c : contacts)
     if (c.element_b >= 0) sets.add(pnmm::contact_dofs(*m.space, c));

@@ -37,10 +37,12 @@ struct SystemMatrices {
   bool assembled = false, has_mcons = false, has_mlump = false, has_cdash = false;
   double assemble_s = 0;  // time spent assembling, s (all calls)
 
-  /// The pattern for the model's elements and interface pieces and the particle pairs
-  /// among `pairs` (every contact with element_b ≥ 0 takes the next pair slot, in
-  /// order). Drops every assembled matrix.
-  void set_pattern(const Model& m, const std::vector<pnmm::ContactPoint>& contacts);
+  /// The pattern for the model's elements, its interface pieces (unless !interfaces) and
+  /// the particle pairs among `contacts` (every contact with element_b ≥ 0 takes the next
+  /// pair slot, in order). Drops every assembled matrix. The explicit scheme assembles no
+  /// interface or contact stiffness: its pattern is the elements' alone, and a fracture
+  /// event that adds a crack piece does not grow it.
+  void set_pattern(const Model& m, const std::vector<pnmm::ContactPoint>& contacts, bool interfaces = true);
 
   /// kel0, kel, kfull, Kpen. add_interfaces adds the interface and contact terms.
   void assemble_stiffness(const Model& m, const InterfaceAssembly& add_interfaces);

@@ -39,35 +39,6 @@ nmm::InterfaceLaw law_at(const ContactPoint& c, const nmm::InterfaceLaw& law, co
 
 Vec2 tangent(const Vec2& n) { return {-n.y(), n.x()}; }
 
-/// δ = N d_e + δ0 at the contact: N (2 × 12), the gathered dofs d_e, the prescribed part
-/// δ0 (the wall's displacement v_W t; zero for a pair), and δn, δs.
-struct Kinematics {
-  nmm::Matrix2x12d N;
-  nmm::Vector12d de;
-  Vec2 delta0{0, 0};
-  double dn = 0, ds = 0;
-};
-
-Kinematics kinematics(const nmm::CoverSpace& space, const ContactPoint& c, const Eigen::VectorXd& d,
-                      const std::vector<WallLine>& walls, double t) {
-  Kinematics k;
-  k.N.setZero();
-  const auto wa = space.weights(c.element_a, c.xa);
-  for (int i = 0; i < 3; ++i) k.N(0, 2 * i) = k.N(1, 2 * i + 1) = -wa[i];
-  if (is_wall(c)) {
-    k.delta0 = wall_of(c, walls).velocity * t;
-  } else {
-    const auto wb = space.weights(c.element_b, c.xb);
-    for (int i = 0; i < 3; ++i) k.N(0, 6 + 2 * i) = k.N(1, 6 + 2 * i + 1) = wb[i];
-  }
-  const auto dofs = contact_dofs(space, c);
-  for (int i = 0; i < 12; ++i) k.de[i] = d[dofs[i]];
-  const Vec2 delta = k.N * k.de + k.delta0;
-  k.dn = c.gap0 + c.n.dot(delta);
-  k.ds = tangent(c.n).dot(delta);
-  return k;
-}
-
 }  // namespace
 
 std::array<Id, 12> contact_dofs(const nmm::CoverSpace& space, const ContactPoint& c) {
@@ -80,6 +51,50 @@ std::array<Id, 12> contact_dofs(const nmm::CoverSpace& space, const ContactPoint
   }
   return out;
 }
+
+ContactGeometry contact_geometry(const nmm::CoverSpace& space, const ContactPoint& c) {
+  ContactGeometry g;
+  g.dofs = contact_dofs(space, c);
+  g.wa = space.weights(c.element_a, c.xa);
+  g.wb = is_wall(c) ? g.wa : space.weights(c.element_b, c.xb);
+  return g;
+}
+
+namespace {
+
+/// δ = N d_e + δ0 at the contact: N (2 × 12), the gathered dofs d_e, the prescribed part
+/// δ0 (the wall's displacement v_W t; zero for a pair), and δn, δs.
+struct Kinematics {
+  nmm::Matrix2x12d N;
+  nmm::Vector12d de;
+  Vec2 delta0{0, 0};
+  double dn = 0, ds = 0;
+};
+
+/// kinematics with the point's geometry given (dofs and weights of its material points).
+Kinematics kinematics(const ContactGeometry& g, const ContactPoint& c, const Eigen::VectorXd& d,
+                      const std::vector<WallLine>& walls, double t) {
+  Kinematics k;
+  k.N.setZero();
+  for (int i = 0; i < 3; ++i) k.N(0, 2 * i) = k.N(1, 2 * i + 1) = -g.wa[i];
+  if (is_wall(c)) {
+    k.delta0 = wall_of(c, walls).velocity * t;
+  } else {
+    for (int i = 0; i < 3; ++i) k.N(0, 6 + 2 * i) = k.N(1, 6 + 2 * i + 1) = g.wb[i];
+  }
+  for (int i = 0; i < 12; ++i) k.de[i] = d[g.dofs[i]];
+  const Vec2 delta = k.N * k.de + k.delta0;
+  k.dn = c.gap0 + c.n.dot(delta);
+  k.ds = tangent(c.n).dot(delta);
+  return k;
+}
+
+Kinematics kinematics(const nmm::CoverSpace& space, const ContactPoint& c, const Eigen::VectorXd& d,
+                      const std::vector<WallLine>& walls, double t) {
+  return kinematics(contact_geometry(space, c), c, d, walls, t);
+}
+
+}  // namespace
 
 ContactTerms contact_terms(const nmm::CoverSpace& space, const ContactPoint& c, const nmm::InterfaceLaw& law,
                            const ContactState& state, const Eigen::VectorXd& d, const std::vector<WallLine>& walls,
@@ -185,13 +200,20 @@ nmm::ExplicitPoint explicit_contact_force(const nmm::CoverSpace& space, const Co
                                           const Eigen::VectorXd& d, const Eigen::VectorXd& v,
                                           const std::vector<WallLine>& walls, double t, double dashpot,
                                           nmm::Vector12d& force) {
+  return explicit_contact_force(contact_geometry(space, c), c, law, state, d, v, walls, t, dashpot, force);
+}
+
+nmm::ExplicitPoint explicit_contact_force(const ContactGeometry& g, const ContactPoint& c,
+                                          const nmm::InterfaceLaw& law, ContactState& state,
+                                          const Eigen::VectorXd& d, const Eigen::VectorXd& v,
+                                          const std::vector<WallLine>& walls, double t, double dashpot,
+                                          nmm::Vector12d& force) {
   check_law(law);
   const nmm::InterfaceLaw l = law_at(c, law, walls);
-  const Kinematics k = kinematics(space, c, d, walls, t);
+  const Kinematics k = kinematics(g, c, d, walls, t);
   // The jump rate: N v_e, plus the wall's velocity (δ0 = v_W t).
-  const auto dofs = contact_dofs(space, c);
   nmm::Vector12d ve;
-  for (int i = 0; i < 12; ++i) ve[i] = v[dofs[i]];
+  for (int i = 0; i < 12; ++i) ve[i] = v[g.dofs[i]];
   Vec2 rate = k.N * ve;
   if (is_wall(c)) rate += wall_of(c, walls).velocity;
   bool failed = false;  // a contact has no bond to lose (as update_contact)
@@ -323,43 +345,51 @@ std::vector<ContactPoint> wall_contacts(const nmm::CoverSpace& space, const Part
   return out;
 }
 
-std::vector<ContactPoint> particle_contacts(const nmm::CoverSpace& space, const Particles& particles,
-                                            const Links& links, const Eigen::VectorXd& d, double margin,
-                                            double thickness) {
-  std::vector<ContactPoint> out;
+std::vector<std::pair<Id, Id>> contact_candidates(const nmm::CoverSpace& space, const Particles& particles,
+                                                  const Links& links, const Eigen::VectorXd& d, double margin) {
+  std::vector<std::pair<Id, Id>> out;
   const Id n = particles.size();
   if (n == 0) return out;
   check_links(links, n);
   std::vector<Vec2> x_now(n);
-  std::vector<Vec2> u(n);
-  for (Id i = 0; i < n; ++i) {
-    u[i] = space.displacement(particles.element[i], particles.centroid[i], d);
-    x_now[i] = particles.centroid[i] + u[i];
-  }
+  for (Id i = 0; i < n; ++i)
+    x_now[i] = particles.centroid[i] + space.displacement(particles.element[i], particles.centroid[i], d);
   const CellGrid grid(x_now, particles.radius, margin);
-  grid.for_each_pair(
-      [&](Id i, Id j) { return particles.block[i] != particles.block[j] && link_between(links, i, j) < 0; },
-      [&](Id i, Id j) {
-        ContactPoint c;
-        c.element_a = particles.element[i];
-        c.element_b = particles.element[j];
-        c.particle_a = i;
-        c.particle_b = j;
-        c.xa = particles.centroid[i];
-        c.xb = particles.centroid[j];
-        const Vec2 gap = x_now[j] - x_now[i];
-        const double dist = gap.norm();
-        if (dist > 0) {
-          c.n = gap / dist;
-        } else {  // coincident current centres: fall back on the reference direction
-          const Vec2 ref = c.xb - c.xa;
-          c.n = ref.norm() > 0 ? Vec2(ref / ref.norm()) : Vec2(1, 0);
-        }
-        // δn = gap0 + n·(u_b − u_a) = |x_b' − x_a'| − (r_a + r_b) at this d.
-        c.gap0 = dist - (particles.radius[i] + particles.radius[j]) - c.n.dot(u[j] - u[i]);
-        c.area = thickness * std::min(particles.radius[i], particles.radius[j]);
-        out.push_back(c);
-      });
+  grid.for_each_pair([&](Id i, Id j) { return link_between(links, i, j) < 0; },
+                     [&](Id i, Id j) { out.emplace_back(i, j); });
+  return out;
+}
+
+ContactPoint pair_contact(const nmm::CoverSpace& space, const Particles& particles, Id a, Id b,
+                          const Eigen::VectorXd& d, double thickness) {
+  ContactPoint c;
+  c.element_a = particles.element[a];
+  c.element_b = particles.element[b];
+  c.particle_a = a;
+  c.particle_b = b;
+  c.xa = particles.centroid[a];
+  c.xb = particles.centroid[b];
+  const Vec2 ua = space.displacement(c.element_a, c.xa, d), ub = space.displacement(c.element_b, c.xb, d);
+  const Vec2 gap = (c.xb + ub) - (c.xa + ua);
+  const double dist = gap.norm();
+  if (dist > 0) {
+    c.n = gap / dist;
+  } else {  // coincident current centres: fall back on the reference direction
+    const Vec2 ref = c.xb - c.xa;
+    c.n = ref.norm() > 0 ? Vec2(ref / ref.norm()) : Vec2(1, 0);
+  }
+  // δn = gap0 + n·(u_b − u_a) = |x_b' − x_a'| − (r_a + r_b) at this d.
+  c.gap0 = dist - (particles.radius[a] + particles.radius[b]) - c.n.dot(ub - ua);
+  c.area = thickness * std::min(particles.radius[a], particles.radius[b]);
+  return c;
+}
+
+std::vector<ContactPoint> particle_contacts(const nmm::CoverSpace& space, const Particles& particles,
+                                            const Links& links, const Eigen::VectorXd& d, double margin,
+                                            double thickness) {
+  std::vector<ContactPoint> out;
+  for (const auto& [a, b] : contact_candidates(space, particles, links, d, margin))
+    if (particles.block[a] != particles.block[b]) out.push_back(pair_contact(space, particles, a, b, d, thickness));
   return out;
 }
 

@@ -44,6 +44,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "nmm/cover_space.hpp"
@@ -106,6 +107,15 @@ ContactTerms contact_terms(const nmm::CoverSpace& space, const ContactPoint& c, 
 /// (their terms are zero), so the set stays inside A's element dof set.
 std::array<Id, 12> contact_dofs(const nmm::CoverSpace& space, const ContactPoint& c);
 
+/// What a point's force needs of the cover space: its dofs and the weights of its
+/// material points (wb = wa for a wall). Fixed while the point and its elements are, so
+/// an explicit run keeps it between steps.
+struct ContactGeometry {
+  std::array<Id, 12> dofs;
+  std::array<double, 3> wa, wb;
+};
+ContactGeometry contact_geometry(const nmm::CoverSpace& space, const ContactPoint& c);
+
 /// The trial state from the committed one at total displacement d and time t (the law of
 /// nmm::update_point); returns 1 if the mode (or the slide direction) differs from
 /// trial's previous one, else 0; if not, and the contact slides with a τ that changed
@@ -151,6 +161,17 @@ std::vector<ContactPoint> wall_contacts(const nmm::CoverSpace& space, const Part
                                         const FreeEdges& free, const std::vector<WallLine>& walls,
                                         const Eigen::VectorXd& d, double t, double margin, double thickness);
 
+/// Pairs (a, b), a < b, of particles never joined by a link whose displaced discs are
+/// within `margin`, whatever their blocks: a Verlet list. Links never form, so a pair left
+/// out stays out; a pair inside one block becomes a contact when a crack separates the
+/// blocks (Particles::block), without a new search. Uses a CellGrid; ordered by a, then b.
+std::vector<std::pair<Id, Id>> contact_candidates(const nmm::CoverSpace& space, const Particles& particles,
+                                                  const Links& links, const Eigen::VectorXd& d, double margin);
+/// The contact point of particles a < b at the total displacement d: the normal along
+/// their current centres, gap0 such that δn = |x_b' − x_a'| − (r_a + r_b) at this d.
+ContactPoint pair_contact(const nmm::CoverSpace& space, const Particles& particles, Id a, Id b,
+                          const Eigen::VectorXd& d, double thickness);
+
 /// Particle-particle candidates: pairs of particles of different blocks (Particles::block)
 /// whose displaced discs are within `margin`, excluding pairs joined by a link (a broken
 /// facet is an interface of its own). Uses a CellGrid; order by particle_a, then
@@ -166,6 +187,13 @@ std::vector<ContactPoint> particle_contacts(const nmm::CoverSpace& space, const 
 /// the point's tractions; the wall's reaction on the model is area (σ n + τ s) with
 /// σ = sigma_n + sigma_d. No allocation.
 nmm::ExplicitPoint explicit_contact_force(const nmm::CoverSpace& space, const ContactPoint& c,
+                                          const nmm::InterfaceLaw& law, ContactState& state,
+                                          const Eigen::VectorXd& d, const Eigen::VectorXd& v,
+                                          const std::vector<WallLine>& walls, double t, double dashpot,
+                                          nmm::Vector12d& force);
+
+/// explicit_contact_force with the point's geometry given.
+nmm::ExplicitPoint explicit_contact_force(const ContactGeometry& g, const ContactPoint& c,
                                           const nmm::InterfaceLaw& law, ContactState& state,
                                           const Eigen::VectorXd& d, const Eigen::VectorXd& v,
                                           const std::vector<WallLine>& walls, double t, double dashpot,

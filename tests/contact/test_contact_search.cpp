@@ -1,5 +1,6 @@
 // Contact search (pnmm/contact.hpp): wall_contacts on free-edge vertices and
-// particle_contacts between blocks, on meshed square blocks.
+// particle_contacts between blocks and the Verlet list (contact_candidates), on meshed
+// square blocks.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -216,6 +217,44 @@ TEST_F(TwoBlocksMeshed, LinkedPairsAreLeftOut) {
   const auto fewer = particle_contacts(space, particles, joined, zero, 0.02, kThickness);
   ASSERT_EQ(fewer.size(), contacts.size() - 1);
   for (const auto& c : fewer) EXPECT_FALSE(c.particle_a == a && c.particle_b == b);
+}
+
+TEST_F(TwoBlocksMeshed, CandidatesAreEveryUnlinkedPairInReachWhateverTheBlocks) {
+  // The Verlet list of the explicit scheme: every pair in reach that no link joins, so a
+  // crack that separates a block needs no new search. Brute force over all pairs.
+  const double margin = 0.05;
+  const Eigen::VectorXd d = random_d(space, 5e-3, 17);
+  const auto candidates = contact_candidates(space, particles, links, d, margin);
+  std::vector<std::pair<Id, Id>> expected;
+  std::size_t same_block = 0;
+  for (Id i = 0; i < particles.size(); ++i)
+    for (Id j = i + 1; j < particles.size(); ++j) {
+      bool linked = false;
+      for (Id m = links.link_start[i]; m < links.link_start[i + 1]; ++m) linked |= links.other(links.link_ids[m], i) == j;
+      if (!linked && (current(j, d) - current(i, d)).norm() < particles.radius[i] + particles.radius[j] + margin) {
+        expected.emplace_back(i, j);
+        same_block += particles.block[i] == particles.block[j];
+      }
+    }
+  ASSERT_GT(same_block, 10u);  // second neighbours inside each block
+  ASSERT_EQ(candidates, expected);
+  // A block split in two (a crack along x = 0.5 in block 0, as a relabelling would give):
+  // the contacts are the candidates of different blocks, each with pair_contact's
+  // geometry, exactly what a fresh search at this d finds.
+  for (Id i = 0; i < particles.size(); ++i)
+    if (particles.block[i] == 0 && particles.centroid[i].x() > 0.5) particles.block[i] = 2;
+  const auto fresh = particle_contacts(space, particles, links, d, margin, kThickness);
+  std::size_t k = 0;
+  for (const auto& [a, b] : candidates) {
+    if (particles.block[a] == particles.block[b]) continue;
+    ASSERT_LT(k, fresh.size());
+    const ContactPoint c = pair_contact(space, particles, a, b, d, kThickness);
+    EXPECT_EQ(std::make_pair(fresh[k].particle_a, fresh[k].particle_b), std::make_pair(a, b));
+    EXPECT_EQ(fresh[k].n, c.n);
+    EXPECT_EQ(fresh[k].gap0, c.gap0);
+    ++k;
+  }
+  EXPECT_EQ(k, fresh.size());
 }
 
 TEST_F(TwoBlocksMeshed, OneBlockHasNoPairContacts) {
