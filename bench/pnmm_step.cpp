@@ -22,6 +22,15 @@
 // * assembly, analysis + factorisation (coupling::Stepper::prepare) and one bare solve
 //   with the held factor (LinearSolver::solve_in_place; the least of several).
 //
+// * explicit step of a fragmenting model: the same block with the links that cross a
+//   grid of lines 4 h apart broken (about a fifth of them, hundreds of blocks; rock too
+//   strong for more to break), the traction applied at t = 0, 20 grid steps of the
+//   explicit scheme with the library's defaults (dt auto, fracture damping, contact
+//   caps); the step loop's time (link checks, contacts found and their forces, cracks,
+//   elements) per particle per sub-step, with 1 and with 2 threads, each on a model
+//   built afresh. Targets: ≤ 150 ns per particle per step on 2 threads at 1M particles,
+//   flat within 1.5x across the sizes.
+//
 // Link check and contact search take the least time over repeated calls (at least 3,
 // until 0.3 s). The last lines print the ratios: max/min over the sizes of the link check
 // and contact search cost per particle (target: within 1.5x) and, for each k, the
@@ -47,6 +56,7 @@
 #include <vector>
 
 #include "common/clock.hpp"
+#include "common/parallel.hpp"
 #include "coupling/fracture.hpp"
 #include "coupling/model.hpp"
 #include "coupling/stepper.hpp"
@@ -269,6 +279,62 @@ Row measure(long target) {
   return r;
 }
 
+/// The links whose particle centres lie on either side of a line x = k s or y = k s.
+std::vector<Id> links_on_grid(const coupling::Model& m, double s) {
+  const auto& P = m.pnmm.particles;
+  const auto& L = m.pnmm.links;
+  std::vector<Id> out;
+  auto cell = [&](double v) { return std::floor(v / s); };
+  for (Id l = 0; l < L.size(); ++l) {
+    const Vec2 &a = P.centroid[L.a[l]], &b = P.centroid[L.b[l]];
+    if (cell(a.x()) != cell(b.x()) || cell(a.y()) != cell(b.y())) out.push_back(l);
+  }
+  return out;
+}
+
+struct ExplicitRow {
+  long particles = 0, links = 0, broken = 0, blocks = 0, contacts = 0, substeps = 0;
+  std::vector<int> threads;
+  std::vector<double> ns_per_particle;  // the step loop per particle per sub-step, per thread count
+  std::vector<double> loop_s;
+};
+
+ExplicitRow measure_explicit(long target, const std::vector<int>& threads) {
+  ExplicitRow r;
+  const double h = std::sqrt(kWidth * kHeight / (kParticlesPerArea * static_cast<double>(target)));
+  const std::string path = write_deck(h);
+  auto scene = std::make_unique<coupling::Scene>(io::load_deck(path, {}, {}));
+  std::filesystem::remove(path);
+  const int all = max_threads();
+  for (int n : threads) {
+    set_threads(n);
+    auto model = coupling::build_model(*scene, {});
+    coupling::Model& m = *model;
+    const std::vector<Id> broken = links_on_grid(m, 4 * h);
+    for (Id l : broken) m.pnmm.links.state[l] = pnmm::LinkState::Tension;
+    (void)coupling::apply_fracture(m, broken);
+    coupling::Stepper stepper(m, {});
+    coupling::Stage stage;
+    stage.kind = coupling::Stage::Kind::Dynamic;
+    stage.scheme = "explicit";
+    stage.dt_auto = true;
+    stage.time = 20 * 0.9 * stepper.critical_time_step(0, stage.max_added_mass).dt;
+    const coupling::StageReport rep = stepper.dynamic_stage(stage);
+    const double loop = rep.update_s + rep.rhs_s + rep.solve_s;
+    r.particles = m.pnmm.particles.size();
+    r.links = m.pnmm.links.size();
+    r.broken = static_cast<long>(broken.size());
+    r.blocks = m.pnmm.n_blocks;
+    r.contacts = static_cast<long>(stepper.contacts().size());
+    r.substeps = rep.explicit_substeps;
+    r.threads.push_back(n);
+    r.loop_s.push_back(loop);
+    r.ns_per_particle.push_back(1e9 * loop / static_cast<double>(r.particles) / static_cast<double>(rep.explicit_substeps));
+  }
+  set_threads(all);
+  return r;
+}
+
 std::vector<long> parse_sizes(const char* s) {
   std::vector<long> out;
   for (const char* p = s; *p;) {
@@ -355,6 +421,24 @@ int main(int argc, char** argv) {
                   r.topo_elements[i], r.topo_covers[i], r.topo_interfaces[i], r.topo_ms[i], r.topo_us_per_link[i],
                   r.topo2_us_per_link[i], r.topo_core_us_per_link[i], r.relabel_ms, r.per_particle_ns(r.relabel_ms));
 
+  std::printf("\nExplicit step of a fragmenting model (links across a 4 h grid broken, 20 grid steps, library\n"
+              "defaults): the step loop per particle per sub-step, 1 and 2 threads\n");
+  std::printf("%9s %9s %8s %7s %9s %8s %10s %10s %8s\n", "particles", "broken", "broken%", "blocks", "contacts",
+              "substeps", "ns/p_1thr", "ns/p_2thr", "speedup");
+  std::vector<ExplicitRow> explicit_rows;
+  try {
+    for (long n : sizes) {
+      const ExplicitRow r = measure_explicit(n, {1, 2});
+      std::printf("%9ld %9ld %8.1f %7ld %9ld %8ld %10.1f %10.1f %8.2f\n", r.particles, r.broken,
+                  100.0 * static_cast<double>(r.broken) / static_cast<double>(r.links), r.blocks, r.contacts,
+                  r.substeps, r.ns_per_particle[0], r.ns_per_particle[1], r.ns_per_particle[0] / r.ns_per_particle[1]);
+      std::fflush(stdout);
+      explicit_rows.push_back(r);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pnmm_step: explicit: %s\n", e.what());
+  }
+
   if (rows.size() > 1) {
     const Row &lo = rows.front(), &hi = rows.back();
     std::printf("\nRatios over the sizes (%ld .. %ld particles)\n", lo.particles, hi.particles);
@@ -372,5 +456,12 @@ int main(int argc, char** argv) {
                   hi.topo_core_us_per_link[i] / lo.topo_core_us_per_link[i]);
     }
   }
-  return rows.size() == sizes.size() ? 0 : 1;
+  if (explicit_rows.size() > 1) {
+    double a = 1e300, b = 0;
+    for (const auto& r : explicit_rows) a = std::min(a, r.ns_per_particle[1]), b = std::max(b, r.ns_per_particle[1]);
+    std::printf("explicit step ns/particle (2 threads) max/min: %.2f (target <= 1.5); at %ld particles %.1f "
+                "(target <= 150)\n",
+                b / a, explicit_rows.back().particles, explicit_rows.back().ns_per_particle[1]);
+  }
+  return rows.size() == sizes.size() && explicit_rows.size() == sizes.size() ? 0 : 1;
 }

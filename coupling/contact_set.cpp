@@ -38,8 +38,9 @@ ContactSet::Found ContactSet::find(Model& m, const Eigen::VectorXd& d_total, dou
   std::vector<pnmm::ContactState> pair_states;
   bool pairs_remade = false;
   if (z.n_blocks > 1) {
-    const bool search = !pairs_searched_ || d_at_pairs_.size() != d_total.size() ||
-                        (d_total - d_at_pairs_).cwiseAbs().maxCoeff() > margin / 4;
+    bool search = !pairs_searched_ || d_at_pairs_.size() != d_total.size();
+    for (Eigen::Index i = 0; !search && i < d_total.size(); ++i)
+      search = std::abs(d_total[i] - d_at_pairs_[i]) > margin / 4;
     if (search) {
       candidates_ = pnmm::contact_candidates(*m.space, z.particles, z.links, d_total, margin);
       d_at_pairs_ = d_total;

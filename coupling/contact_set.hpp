@@ -2,9 +2,12 @@
 // The particle contacts of a PNMM model during a run (pnmm/contact.hpp): wall contacts
 // and pairs of particles of different blocks, each with a committed state (the last
 // accepted step) and a trial state (the step in progress). Contacts are found for the
-// state at the start of each step: walls every step, particle pairs when some cover moved
-// by more than a quarter of the search margin since the last search. A point found again
-// (wall: the same particle, wall and vertex; pair: the same particles) keeps its states.
+// state at the start of each step: walls every step; particle pairs from a Verlet list of
+// unlinked pairs within the margin (pnmm::contact_candidates), searched again when some
+// cover moved by more than a quarter of the margin since the last search, and filtered
+// again by block when a crack separates blocks. A point found again (wall: the same
+// particle, wall and vertex; pair: the same particles) keeps its states. Points are
+// ordered pairs first (by particles), then walls.
 #include <Eigen/Core>
 #include <array>
 #include <map>

@@ -195,7 +195,8 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   report.energy_start = total_energy();
   // The budget (StageReport::Energy): works by the trapezoid rule over each step's Δd,
   // dissipation from each point's power (exact for the explicit part at v_{n+½}).
-  StageReport::Energy& E = report.budget;
+  StageReport::Energy& E = budget_;
+  E = {};
   E.start = kinetic_energy() + explicit_totals_.stored + spring_energy();
   // The fixity springs' energy ½ (D − ū)ᵀ K (D − ū) (spring_energy) counts their pull and
   // the force they held through reset_displacement; bc.displacement works on them by
@@ -322,8 +323,8 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   E.kinetic = kinetic_energy();
   E.contact = explicit_totals_.stored;
   E.fixity = spring_energy();
-  E.closing = E.start + E.external -
-              (E.kinetic + E.internal + E.contact + E.fixity + E.friction + E.contact_dashpots + E.damping);
+  E.closing = energy_error();
+  report.budget = E;
   report.time = m_.time;
   report.assemble_s = sys_.assemble_s;
   report.wall_s = seconds_since(t_stage);

@@ -35,6 +35,14 @@ double Stepper::spring_energy() const {
   return e;
 }
 
+double Stepper::energy_error() const {
+  const StageReport::Energy& E = budget_;
+  if (!explicit_mode_) return E.closing;  // the last explicit stage's, as it ended
+  return E.start + E.external -
+         (kinetic_energy() + E.internal + explicit_totals_.stored + spring_energy() + E.friction + E.contact_dashpots +
+          E.damping);
+}
+
 double Stepper::probe(const HistoryProbe& p) const {
   const std::string& q = p.quantity;
   if (p.element >= 0) {
@@ -60,6 +68,14 @@ double Stepper::probe(const HistoryProbe& p) const {
   }
   if (q == "strain_energy") return strain_energy();
   if (q == "kinetic_energy") return kinetic_energy();
+  // The explicit stage's budget, since the stage start (StageReport::Energy).
+  if (q == "external_work") return budget_.external;
+  if (q == "internal_work") return budget_.internal;
+  if (q == "contact_energy") return explicit_mode_ ? explicit_totals_.stored : budget_.contact;
+  if (q == "friction_work") return budget_.friction;
+  if (q == "dashpot_work") return budget_.contact_dashpots;
+  if (q == "damping_work") return budget_.damping;
+  if (q == "energy_error") return energy_error();
   if (q == "broken_links_tension") return m_.pnmm.empty() ? 0.0 : static_cast<double>(m_.pnmm.links.count(pnmm::LinkState::Tension));
   if (q == "broken_links_shear") return m_.pnmm.empty() ? 0.0 : static_cast<double>(m_.pnmm.links.count(pnmm::LinkState::Shear));
   if (q == "broken_links")

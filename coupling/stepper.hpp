@@ -164,6 +164,10 @@ class Stepper {
   double kinetic_energy() const;  // ½ vᵀ M v with the mass of the last dynamic stage, J
   double spring_energy() const;   // ½ (d − ū)ᵀ K_penalty (d − ū): the fixity springs, J
   double total_energy() const { return kinetic_energy() + strain_energy() + spring_energy(); }
+  /// The running energy budget of the current (or last) explicit stage, closed at the
+  /// current state: start + external − (kinetic + internal + contact + fixity + friction
+  /// + contact dashpots + damping), J. Zero before any explicit stage.
+  double energy_error() const;
   /// The displacement since the model was built: the current one plus those that
   /// reset_displacement took away (m).
   void total_displacement(Eigen::VectorXd& out) const { out = m_.displacement + reset_offset_; }
@@ -243,6 +247,9 @@ class Stepper {
   double omega_el2_ = -1;          // (rad/s)², from kel0 and mexp_
   MassScaling scaling_;
   nmm::ExplicitTotals explicit_totals_;  // of the last force evaluation
+  // The explicit stage's energy budget as it runs (the history quantities external_work,
+  // energy_error, ...); zero outside explicit stages.
+  StageReport::Energy budget_;
   /// Masses, scaling and the elements' bound for the current pattern (stage start, and
   /// after every fracture event that rebuilt the system).
   void explicit_masses(double max_added_mass);

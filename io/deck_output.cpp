@@ -14,8 +14,10 @@ namespace {
 const std::vector<std::string> kPointQuantities = {
     "displacement_x", "displacement_y", "velocity_x", "velocity_y", "acceleration_x",
     "acceleration_y", "stress_xx",      "stress_yy",  "stress_xy"};
-const std::vector<std::string> kModelQuantities = {"kinetic_energy", "strain_energy", "broken_links",
-                                                   "broken_links_tension", "broken_links_shear"};
+const std::vector<std::string> kModelQuantities = {
+    "kinetic_energy", "strain_energy", "broken_links", "broken_links_tension", "broken_links_shear",
+    "external_work",  "internal_work", "contact_energy", "friction_work",      "dashpot_work",
+    "damping_work",   "energy_error"};
 const std::vector<std::string> kWallQuantities = {"wall_force_x", "wall_force_y"};
 
 bool in(const std::vector<std::string>& list, const std::string& s) {

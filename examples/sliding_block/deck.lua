@@ -3,7 +3,8 @@
 -- axis-aligned on the wall y = 0 (normal {0, 1}); the slope is made by tilting gravity
 -- by theta, so "down the slope" is +x. Strong material: no link ever breaks.
 -- param.theta, param.phi (degrees): slope and wall friction angles; param.kn (Pa/m):
--- contact stiffness (default 10 E / h); param.cuts: contact.params max_step_halvings.
+-- contact stiffness (default 10 E / h); param.cuts: contact.params max_step_halvings;
+-- param.scheme = "explicit": the explicit scheme (below).
 local theta = math.rad(param.theta or 30)
 local phi = param.phi or 20
 local g = 9.81
@@ -23,5 +24,11 @@ history.add("ux", "displacement_x", {0.25, 0.125})
 history.add("uy", "displacement_y", {0.25, 0.125})
 history.add("Fx", "wall_force_x", "slope")
 history.add("Fy", "wall_force_y", "slope")
-model.solve{ time = param.time or 1.0, dt = param.dt or 1e-3, scheme = "newmark",
-             gamma = param.gamma or 0.6, beta = param.beta or 0.3025 }
+-- -D scheme=explicit leaves the scheme to the library: explicit with its defaults, dt the
+-- output grid cut into stable sub-steps.
+if param.scheme == "explicit" then
+  model.solve{ time = param.time or 1.0, dt = param.dt or 1e-3 }
+else
+  model.solve{ time = param.time or 1.0, dt = param.dt or 1e-3, scheme = "newmark",
+               gamma = param.gamma or 0.6, beta = param.beta or 0.3025 }
+end

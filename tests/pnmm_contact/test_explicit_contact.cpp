@@ -105,7 +105,7 @@ TEST(ExplicitContact, BlockSticksOnInclinedWallsWhenFrictionExceedsTheSlope) {
 // with the contact dashpots and the PNMM elements' damping off: contact forces are equal
 // and opposite, so momentum is kept to rounding (bound 1e-12), and the collision is
 // elastic: the kinetic and strain energy after it (the blocks apart again) within 5 % of
-// before (measured +0.001 %). With the default fracture_damping
+// before (measured −0.13 %). With the default fracture_damping
 // (0.15) the blocks' ringing after the impact is damped: -7.4 %, and momentum is still
 // kept (the damping is internal to each block).
 TEST(ExplicitContact, HeadOnCollisionConservesMomentumAndEnergy) {
@@ -145,6 +145,46 @@ TEST(ExplicitContact, HeadOnCollisionConservesMomentumAndEnergy) {
   EXPECT_TRUE(touched);
   EXPECT_LT(max_dev, 1e-12 * P0.norm());
   EXPECT_NEAR(e1 / e0, 1.0, 0.05);
+}
+
+// The same collision with the library's defaults (contact dashpots, fracture damping):
+// the energy budget's history quantities. Every step's closing error within 1 % of the
+// initial kinetic energy (the budget is exact for the dissipation and trapezoidal for
+// the works: the measured final error is what summary.json reports), the dissipated works
+// never decrease, and the last step's energy_error is the stage report's closing error.
+TEST(ExplicitContact, EnergyBudgetHistoriesCloseEveryStep) {
+  DeckRun r = build("tests/pnmm_contact/decks/collide.lua", {{"scheme", "explicit"}, {"time", "0.02"}});
+  coupling::Model& m = *r.model;
+  auto& z = m.pnmm;
+  for (Id p = 0; p < z.particles.size(); ++p) {
+    if (z.particles.centroid[p].x() > 1.0) continue;
+    const auto dofs = m.space->dofs(z.particles.element[p]);
+    for (int k = 0; k < 3; ++k) m.velocity[dofs[2 * k]] = 1.0, m.velocity[dofs[2 * k + 1]] = 0;
+  }
+  auto probe = [&](const char* q) {
+    coupling::HistoryProbe p;
+    p.quantity = q;
+    return r.stepper->probe(p);
+  };
+  double e0 = -1, worst = 0, damping = 0, dashpots = 0, last_error = 0;
+  bool monotone = true;
+  for (const auto& stage : r.scene->stages)
+    r.reports.push_back(r.stepper->dynamic_stage(stage, [&](const coupling::StepInfo&) {
+      if (e0 < 0) e0 = r.stepper->kinetic_energy();
+      last_error = probe("energy_error");
+      worst = std::max(worst, std::abs(last_error));
+      monotone = monotone && probe("damping_work") >= damping && probe("dashpot_work") >= dashpots;
+      damping = probe("damping_work");
+      dashpots = probe("dashpot_work");
+    }));
+  ASSERT_EQ(r.reports.size(), 1u);
+  std::printf("collision budget: worst |error| %.3g J of %.4g J; damping %.4g J, dashpots %.4g J\n", worst, e0, damping,
+              dashpots);
+  EXPECT_LT(worst, 0.01 * e0);
+  EXPECT_TRUE(monotone);
+  EXPECT_GT(damping, 0.0);
+  EXPECT_EQ(last_error, r.reports[0].budget.closing);
+  EXPECT_EQ(probe("external_work"), r.reports[0].budget.external);
 }
 
 }  // namespace
