@@ -25,9 +25,10 @@ if(NMMKIT_BUILD_TESTS)
                    "^(newmark consistent|explicit) +[0-9]+( +${n}){8}$" 2
                    "^explicit / newmark wall time per simulated ms: ${n}$" 1
                    -- $<TARGET_FILE:dynamic_step> --small)
-  # The per-step table (one size), the detail table, the topology table (k = 10, 100, 1000).
+  # The per-step table (one size), the detail and the explicit-step tables (a row each, of
+  # the same shape), the topology table (k = 10, 100, 1000).
   add_test(NAME bench_pnmm_step_small
-           COMMAND bash ${check} "^ +[0-9]+ +[0-9]+ +[0-9]+( +${n}){16}$" 1 "^ +[0-9]+ +[0-9]+( +${n}){7}$" 1
+           COMMAND bash ${check} "^ +[0-9]+ +[0-9]+ +[0-9]+( +${n}){16}$" 1 "^ +[0-9]+ +[0-9]+( +${n}){7}$" 2
                    "^ +[0-9]+ +(10|100|1000) +[0-9]+/ +[0-9]+/ +[0-9]+( +${n}){6}$" 3
                    -- $<TARGET_FILE:pnmm_step> --small)
   set_tests_properties(bench_static_scaling_small bench_dynamic_step_small bench_pnmm_step_small

@@ -9,6 +9,7 @@
 #include "common/clock.hpp"
 #include "common/format.hpp"
 #include "coupling/groups.hpp"
+#include "coupling/initial_stress.hpp"
 #include "coupling/pnmm_build.hpp"
 #include "common/input_error.hpp"
 #include "geometry/polygon.hpp"
@@ -157,12 +158,15 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log) {
                               " selects no element");
 
 
-  // Initial stress: the last stress.initial whose range holds the centroid wins.
+  // Initial stress at the element centroid: the last stress.initial whose range holds it
+  // wins (coupling/initial_stress.hpp: exact equilibrium for linear fields).
   for (const auto& s : scene.initial_stresses) {
     require_kind(s.range, Range::Kind::Area, "stress.initial", s.line);
+    check_initial_stress(s, scene.gravity);
     for (Id e = 0; e < ne; ++e) {
       const Vec2 c = m.element_centroid(e);
-      if (s.range.contains(c, groups.at(c))) m.stress[e] = Eigen::Vector3d(s.sxx, s.syy, s.sxy);
+      if (s.range.contains(c, groups.at(c)))
+        m.stress[e] = initial_stress_at(s, c, m.element_material[e]->rho, scene.gravity);
     }
   }
 

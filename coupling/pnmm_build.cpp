@@ -1,5 +1,7 @@
 #include "coupling/pnmm_build.hpp"
 
+#include "coupling/initial_stress.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -168,7 +170,7 @@ void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log) {
     // Initial stress at the particle centroid (the last stress.initial holding it).
     const Vec2 x = z.particles.centroid[p];
     for (const auto& si : scene.initial_stresses)
-      if (si.range.contains(x, groups.at(x))) z.stress[p] = Eigen::Vector3d(si.sxx, si.syy, si.sxy);
+      if (si.range.contains(x, groups.at(x))) z.stress[p] = initial_stress_at(si, x, z.rho[p], scene.gravity);
   }
 
   z.links = pnmm::make_links(z.particles, m.cut);

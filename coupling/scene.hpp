@@ -82,7 +82,17 @@ struct BoundaryStress { Range range; Value sxx, syy, sxy; int line = 0; };  // P
 struct Pressure { Range range; Value p; int line = 0; };  // Pa, > 0 pushes on the surface
 struct Viscous { Range range; int line = 0; };
 struct BodyForce { Range range; Value bx, by; int line = 0; };  // N/m³
-struct InitialStress { Range range; double sxx = 0, syy = 0, sxy = 0; int line = 0; };  // Pa
+// The lithostatic part of an initial stress (coupling/initial_stress.hpp): the weight of
+// the rock above the point, σyy = ρ g_y (surface − y), σxx = k0 σyy.
+struct Lithostatic { double surface = 0, k0 = 1; };  // m (the ground level y), –
+// Pa, tension positive: each component a number or a function of position (a Value of
+// (t, x, y) read at t = 0), plus the lithostatic part if given.
+struct InitialStress {
+  Range range;
+  Value sxx, syy, sxy;
+  std::optional<Lithostatic> lithostatic;
+  int line = 0;
+};
 
 struct History {
   std::string name, quantity;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <lua.hpp>
+#include <memory>
 
 #include "io/deck_args.hpp"
 #include "io/deck_builder.hpp"
@@ -92,12 +93,44 @@ int body(lua_State* L, Builder& b) {
   return 0;
 }
 
+/// A stress component of stress.initial: a number, or function(x, y) returning one.
+coupling::Value position_value(lua_State* L, const TableArg& t, const char* key, Builder& b) {
+  const int index = t.push(key);
+  coupling::Value v;
+  if (lua_isnil(L, index)) {
+    v = coupling::Value::constant(0);
+  } else if (lua_type(L, index) == LUA_TFUNCTION) {
+    auto f = std::make_shared<const LuaFunction>(b.state, index);
+    if (f->nparams() != 2)
+      fail(fmt::format("{} as a function takes the position: write function(x, y) ... end (this one takes "
+                       "{} argument{})",
+                       t.name(key), f->nparams(), f->nparams() == 1 ? "" : "s"));
+    v = coupling::Value::of_time_and_position([f](double, double x, double y) { return f->number({x, y}); });
+  } else {
+    v = coupling::Value::constant(to_number(L, index, t.name(key) + " (Pa, or function(x, y))"));
+  }
+  lua_pop(L, 1);
+  return v;
+}
+
 int initial_stress(lua_State* L, Builder& b) {
   check_arg_count(L, 2, 2, "stress.initial(range.all(), { sxx = -5e6, syy = -10e6 })");
   const coupling::Range r = to_area(L, 1, b, "argument 1");
-  TableArg t(L, 2, "argument 2", {"sxx", "syy", "sxy"});
-  b.scene.initial_stresses.push_back(
-      {r, t.number_or("sxx", 0), t.number_or("syy", 0), t.number_or("sxy", 0), b.line});
+  TableArg t(L, 2, "argument 2", {"sxx", "syy", "sxy", "lithostatic"});
+  coupling::InitialStress s{r, position_value(L, t, "sxx", b), position_value(L, t, "syy", b),
+                            position_value(L, t, "sxy", b), std::nullopt, b.line};
+  if (t.has("lithostatic")) {
+    const int index = t.push("lithostatic");
+    TableArg lith(L, index, t.name("lithostatic"), {"surface", "k0"}, "lithostatic.");
+    coupling::Lithostatic l;
+    l.surface = lith.number("surface", "the ground level y (m), e.g. lithostatic = { surface = 0, k0 = 0.5 }");
+    l.k0 = lith.number_or("k0", 1.0);
+    if (!(l.k0 >= 0))
+      fail(fmt::format("lithostatic.k0 (the ratio of horizontal to vertical stress) must be >= 0, got {}", l.k0));
+    lua_pop(L, 1);
+    s.lithostatic = l;
+  }
+  b.scene.initial_stresses.push_back(std::move(s));
   return 0;
 }
 

@@ -282,9 +282,10 @@ TEST_F(Deck, BoundaryConditionsAndLoads) {
   EXPECT_EQ(s.viscous.size(), 1u);
   EXPECT_DOUBLE_EQ(s.body_forces.at(0).by(0), -9.81 * 2500);
   const auto& si = s.initial_stresses.at(0);
-  EXPECT_DOUBLE_EQ(si.sxx, -5e6);
-  EXPECT_DOUBLE_EQ(si.syy, -10e6);
-  EXPECT_DOUBLE_EQ(si.sxy, 0);
+  EXPECT_DOUBLE_EQ(si.sxx(0), -5e6);
+  EXPECT_DOUBLE_EQ(si.syy(0), -10e6);
+  EXPECT_DOUBLE_EQ(si.sxy(0), 0);
+  EXPECT_FALSE(si.lithostatic);
   EXPECT_EQ(si.line, 15);
 }
 
