@@ -17,7 +17,7 @@ bool ExplicitSystem::setup(const Model& m, const SystemMatrices& sys, const Eige
       trip.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), ck * it.value());
   const double thick = m.scene->thickness;
   for (const auto& v : m.viscous)
-    for (size_t i = 0; i < v.pieces.size(); ++i) {
+    for (size_t i = 0; v.active && i < v.pieces.size(); ++i) {
       const auto& p = v.pieces[i];
       const nmm::Matrix6d C =
           nmm::segment_dashpot(*m.space, p.element, p.a, p.b, v.normal_impedance[i], v.shear_impedance[i], thick);

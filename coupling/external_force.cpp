@@ -23,6 +23,8 @@ Vec2 traction_at(const LoadCondition& load, double t, const Vec2& x, const Vec2&
     }
     case LoadCondition::Kind::Pressure:  // p > 0 pushes on the surface: t = −p n
       return -v[0](t, x.x(), x.y()) * n;
+    case LoadCondition::Kind::Incident:  // t = 2 (σ n + τ s), s = (−n_y, n_x)
+      return 2 * (v[0](t, x.x(), x.y()) * n + v[1](t, x.x(), x.y()) * Vec2(-n.y(), n.x()));
   }
   return {0, 0};
 }
@@ -56,6 +58,7 @@ ExternalForce::ExternalForce(const Model& model) : m_(model) {
   }
 
   for (const auto& load : m_.loads) {
+    if (!load.active) continue;
     bool by_position = false;
     for (const auto& v : load.values) by_position = by_position || v.depends_on_position();
     if (by_position) {
@@ -63,9 +66,9 @@ ExternalForce::ExternalForce(const Model& model) : m_(model) {
       continue;
     }
     TimeCondition c;
-    const int n_values = load.kind == LoadCondition::Kind::Stress ? 3
-                         : load.kind == LoadCondition::Kind::Traction ? 2
-                                                                      : 1;
+    const int n_values = load.kind == LoadCondition::Kind::Stress     ? 3
+                         : load.kind == LoadCondition::Kind::Pressure ? 1
+                                                                      : 2;
     for (int k = 0; k < n_values; ++k) c.values[k] = &load.values[k];
     for (const auto& piece : load.pieces) {
       const Vec2 n = outward_normal(piece);
@@ -84,6 +87,9 @@ ExternalForce::ExternalForce(const Model& model) : m_(model) {
         case LoadCondition::Kind::Pressure:
           g = {unit(-n), zero, zero};
           break;
+        case LoadCondition::Kind::Incident:
+          g = {unit(2 * n), unit(2 * Vec2(-n.y(), n.x())), zero};
+          break;
       }
       push(c, space.dofs(piece.element), g);
     }
@@ -92,7 +98,7 @@ ExternalForce::ExternalForce(const Model& model) : m_(model) {
 
   // Penalty pull toward prescribed displacements: k ∫ w ū ds.
   for (const auto& p : m_.penalties) {
-    if (!p.ux && !p.uy) continue;
+    if (!p.active || (!p.ux && !p.uy)) continue;
     if ((p.ux && p.ux->depends_on_position()) || (p.uy && p.uy->depends_on_position())) {
       position_penalties_.push_back(&p);
       continue;
@@ -140,6 +146,18 @@ Vec2 prescribed(const PenaltyCondition& p, double t, const Vec2& x) {
   return Vec2(p.ux ? (*p.ux)(t, x.x(), x.y()) : 0.0, p.uy ? (*p.uy)(t, x.x(), x.y()) : 0.0);
 }
 }  // namespace
+
+void add_condition_pull(const Model& m, const PenaltyCondition& p, double t, Eigen::VectorXd& F) {
+  if (!p.ux && !p.uy) return;
+  const auto& space = *m.space;
+  for (size_t i = 0; i < p.pieces.size(); ++i) {
+    const auto& piece = p.pieces[i];
+    auto u_bar = [&](const Vec2& x) { return prescribed(p, t, x); };
+    nmm::scatter_add(F, space.dofs(piece.element),
+                     nmm::segment_penalty_rhs(space, piece.element, piece.a, piece.b, p.stiffness[i], p.x, p.y, u_bar,
+                                              m.scene->thickness));
+  }
+}
 
 void ExternalForce::add_pull(double t, Eigen::VectorXd& F, double scale) const {
   for (const auto& c : pulls_) add_terms(c, t, scale, F);

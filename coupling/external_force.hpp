@@ -55,4 +55,8 @@ class ExternalForce {
   std::vector<const PenaltyCondition*> position_penalties_;  // integrated per call
 };
 
+/// F += P_p(t) = t ∫ k w ū ds of one bc.displacement (3-point Gauss along each piece): its
+/// springs' pull toward ū (zero for bc.fix).
+void add_condition_pull(const Model& m, const PenaltyCondition& p, double t, Eigen::VectorXd& F);
+
 }  // namespace nmmkit::coupling

@@ -175,7 +175,7 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log) {
 
   // Fixities and prescribed displacements: penalty springs k = factor · E / h (Pa/m).
   auto add_penalty = [&](const Range& range, bool x, bool y, std::optional<Value> ux, std::optional<Value> uy,
-                         const std::string& what, int line) {
+                         const std::string& what, int line, const StageWindow& window) {
     PenaltyCondition p;
     p.pieces = select_pieces(m, groups, range, what, line);
     for (const auto& piece : p.pieces)
@@ -186,21 +186,26 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log) {
     p.ux = std::move(ux);
     p.uy = std::move(uy);
     p.line = line;
+    p.window = window;
+    p.active = window.contains(0);
     m.penalties.push_back(std::move(p));
   };
-  for (const auto& f : scene.fixes) add_penalty(f.range, f.x, f.y, std::nullopt, std::nullopt, "bc.fix", f.line);
+  for (const auto& f : scene.fixes)
+    add_penalty(f.range, f.x, f.y, std::nullopt, std::nullopt, "bc.fix", f.line, f.window);
   for (const auto& d : scene.displacements)
-    add_penalty(d.range, d.x.has_value(), d.y.has_value(), d.x, d.y, "bc.displacement", d.line);
+    add_penalty(d.range, d.x.has_value(), d.y.has_value(), d.x, d.y, "bc.displacement", d.line, d.window);
 
+  auto add_load = [&](LoadCondition::Kind kind, const Range& range, std::array<Value, 3> values, const char* what,
+                      int line, const StageWindow& window) {
+    m.loads.push_back({kind, select_pieces(m, groups, range, what, line), std::move(values), line, window,
+                       window.contains(0)});
+  };
   for (const auto& t : scene.tractions)
-    m.loads.push_back({LoadCondition::Kind::Traction, select_pieces(m, groups, t.range, "bc.traction", t.line),
-                       {t.tx, t.ty, Value()}, t.line});
+    add_load(LoadCondition::Kind::Traction, t.range, {t.tx, t.ty, Value()}, "bc.traction", t.line, t.window);
   for (const auto& s : scene.boundary_stresses)
-    m.loads.push_back({LoadCondition::Kind::Stress, select_pieces(m, groups, s.range, "bc.stress", s.line),
-                       {s.sxx, s.syy, s.sxy}, s.line});
+    add_load(LoadCondition::Kind::Stress, s.range, {s.sxx, s.syy, s.sxy}, "bc.stress", s.line, s.window);
   for (const auto& p : scene.pressures)
-    m.loads.push_back({LoadCondition::Kind::Pressure, select_pieces(m, groups, p.range, "bc.pressure", p.line),
-                       {p.p, Value(), Value()}, p.line});
+    add_load(LoadCondition::Kind::Pressure, p.range, {p.p, Value(), Value()}, "bc.pressure", p.line, p.window);
   for (const auto& b : scene.body_forces) {
     require_kind(b.range, Range::Kind::Area, "load.body", b.line);
     auto& elements = m.body_force_elements.emplace_back();
@@ -218,6 +223,12 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log) {
       c.shear_impedance.push_back(mat.rho * s_wave_speed(mat));
     }
     c.line = v.line;
+    c.window = v.window;
+    c.active = v.window.contains(0);
+    if (v.incident_normal || v.incident_shear)
+      m.loads.push_back({LoadCondition::Kind::Incident, c.pieces,
+                         {v.incident_normal.value_or(Value()), v.incident_shear.value_or(Value()), Value()}, v.line,
+                         v.window, c.active});
     m.viscous.push_back(std::move(c));
   }
   // Joint interfaces: pair the faces of each joint and give its curve a law.

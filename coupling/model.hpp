@@ -22,19 +22,27 @@ struct BoundaryPiece {
   Vec2 a, b;  // material on the left of a -> b
 };
 
+// Each condition acts in the stages of its window; `active` says whether it does in the
+// current one (Stepper::enter_stage sets it; the model is built for stage 0).
 struct PenaltyCondition {  // bc.fix and bc.displacement
   std::vector<BoundaryPiece> pieces;
   std::vector<double> stiffness;  // Pa/m per piece: penalty_factor · E / h
   bool x = false, y = false;
   std::optional<Value> ux, uy;  // prescribed (m); unset = 0
   int line = 0;
+  StageWindow window;
+  bool active = true;
 };
 
-struct LoadCondition {  // bc.traction, bc.stress, bc.pressure
-  enum class Kind { Traction, Stress, Pressure } kind;
+// Incident: the wave input of a bc.viscous, the traction 2 (σ n + τ s) that enters an
+// incident wave of stress (σ, τ) through the dashpots with its full amplitude.
+struct LoadCondition {  // bc.traction, bc.stress, bc.pressure, bc.viscous{ incident }
+  enum class Kind { Traction, Stress, Pressure, Incident } kind;
   std::vector<BoundaryPiece> pieces;
-  std::array<Value, 3> values;  // traction: tx, ty; stress: sxx, syy, sxy; pressure: p
+  std::array<Value, 3> values;  // traction: tx, ty; stress: sxx, syy, sxy; pressure: p; incident: σ, τ
   int line = 0;
+  StageWindow window;
+  bool active = true;
 };
 
 /// bc.viscous (Lysmer): dashpots of impedance rho c_p (normal) and rho c_s (shear) per
@@ -43,6 +51,8 @@ struct ViscousCondition {
   std::vector<BoundaryPiece> pieces;
   std::vector<double> normal_impedance, shear_impedance;
   int line = 0;
+  StageWindow window;
+  bool active = true;
 };
 
 /// P- and S-wave speeds (m/s) of a material in the model's plane: c_p = sqrt(M/rho) with

@@ -3,6 +3,7 @@
 // coupling::build turns it into a Model. Each item keeps the deck line that made it so
 // later checks can name it (InputError::line).
 #include <array>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -71,16 +72,36 @@ struct Wall {
   int line = 0;
 };
 
-struct Fix { Range range; bool x = false, y = false; int line = 0; };
+// The stages a boundary condition acts in, by index into Scene::stages: from the first
+// stage declared after its bc.* call, up to (not including) the first stage declared
+// after its handle's :remove() (docs/deck.md, "Staged conditions").
+struct StageWindow {
+  int from = 0, until = std::numeric_limits<int>::max();
+  bool keep_reaction = true;  // a removed bc.fix / bc.displacement: its spring force stays as a load
+  int removed_line = 0;       // the :remove() call (0: never removed)
+  bool contains(int stage) const { return from <= stage && stage < until; }
+};
+
+struct Fix { Range range; bool x = false, y = false; int line = 0; StageWindow window; };
 struct PrescribedDisplacement {
   Range range;
   std::optional<Value> x, y;  // m, may depend on (t, x, y)
   int line = 0;
+  StageWindow window;
 };
-struct Traction { Range range; Value tx, ty; int line = 0; };          // Pa
-struct BoundaryStress { Range range; Value sxx, syy, sxy; int line = 0; };  // Pa, t = σ·n
-struct Pressure { Range range; Value p; int line = 0; };  // Pa, > 0 pushes on the surface
-struct Viscous { Range range; int line = 0; };
+struct Traction { Range range; Value tx, ty; int line = 0; StageWindow window; };          // Pa
+struct BoundaryStress { Range range; Value sxx, syy, sxy; int line = 0; StageWindow window; };  // Pa, t = σ·n
+struct Pressure { Range range; Value p; int line = 0; StageWindow window; };  // Pa, > 0 pushes on the surface
+// Lysmer dashpots; with an incident wave (Pa, functions of time: its normal stress σ,
+// tension positive, and shear stress τ along s = (−n_y, n_x) for the outward normal n)
+// the boundary also takes the traction 2 (σ n + τ s), which enters that wave with its
+// full amplitude while the dashpots absorb what comes back.
+struct Viscous {
+  Range range;
+  int line = 0;
+  StageWindow window;
+  std::optional<Value> incident_normal, incident_shear;
+};
 struct BodyForce { Range range; Value bx, by; int line = 0; };  // N/m³
 // The lithostatic part of an initial stress (coupling/initial_stress.hpp): the weight of
 // the rock above the point, σyy = ρ g_y (surface − y), σxx = k0 σyy.

@@ -101,7 +101,7 @@ void Stepper::residual(double t, Eigen::VectorXd& R, bool interfaces) const {
     sparse_add(sys_.Kpen, m_.displacement, R, -1);
   } else {
     for (const auto& p : m_.penalties)
-      for (size_t i = 0; i < p.pieces.size(); ++i) {
+      for (size_t i = 0; p.active && i < p.pieces.size(); ++i) {
         const auto& piece = p.pieces[i];
         const nmm::Matrix6d Kp =
             nmm::segment_penalty(space, piece.element, piece.a, piece.b, p.stiffness[i], p.x, p.y, thick);
@@ -216,18 +216,66 @@ void Stepper::setup_dynamic(const Stage& stage, double dt, StageReport* report) 
   effective_ = key;
 }
 
-void Stepper::reset_displacement() {
-  // The springs' force k ∫ w (0 − u) ds at the old displacement keeps acting.
+void Stepper::add_spring_force(const PenaltyCondition& p, const Eigen::VectorXd& d, Eigen::VectorXd& F) const {
   const double thick = m_.scene->thickness;
   const auto& space = *m_.space;
-  for (const auto& p : m_.penalties)
-    for (size_t i = 0; i < p.pieces.size(); ++i) {
-      const auto& piece = p.pieces[i];
-      const nmm::Matrix6d Kp =
-          nmm::segment_penalty(space, piece.element, piece.a, piece.b, p.stiffness[i], p.x, p.y, thick);
-      nmm::scatter_add(m_.locked_penalty_force, space.dofs(piece.element),
-                       -(Kp * space.gather(piece.element, m_.displacement)));
+  for (size_t i = 0; i < p.pieces.size(); ++i) {
+    const auto& piece = p.pieces[i];
+    const nmm::Matrix6d Kp = nmm::segment_penalty(space, piece.element, piece.a, piece.b, p.stiffness[i], p.x, p.y, thick);
+    nmm::scatter_add(F, space.dofs(piece.element), -(Kp * space.gather(piece.element, d)));
+  }
+}
+
+int Stepper::enter_stage(int index) {
+  int switched = 0;
+  auto note = [&](const char* what, int line, const char* how) {
+    ++switched;
+    if (log_)
+      log_(LogLevel::Info, "stage " + std::to_string(index + 1) + ": " + what + " (line " + std::to_string(line) +
+                               ") " + how);
+  };
+  for (auto& p : m_.penalties) {
+    const bool want = p.window.contains(index);
+    if (want == p.active) continue;
+    const char* what = p.ux || p.uy ? "bc.displacement" : "bc.fix";
+    if (!want && p.window.keep_reaction) {
+      // Its springs' force −K_p d + P_p(t) since the last reset stays (the part before
+      // it is in locked_penalty_force already).
+      add_spring_force(p, m_.displacement, m_.locked_penalty_force);
+      add_condition_pull(m_, p, m_.time, m_.locked_penalty_force);
+      note(what, p.line, "removed; the force it carried stays as a load");
+    } else if (!want) {
+      // Released: its share of the locked force goes too (active since stage 0, the deck
+      // checks, so it held through every reset: −K_p reset_offset).
+      Eigen::VectorXd share = Eigen::VectorXd::Zero(m_.n_dofs());
+      add_spring_force(p, reset_offset_, share);
+      m_.locked_penalty_force -= share;
+      note(what, p.line, "removed with the force it carried (released)");
+    } else {
+      note(what, p.line, "starts");
     }
+    p.active = want;
+  }
+  for (auto& l : m_.loads) {
+    const bool want = l.window.contains(index);
+    if (want == l.active) continue;
+    l.active = want;
+    note("a boundary load", l.line, want ? "starts" : "removed");
+  }
+  for (auto& v : m_.viscous) {
+    const bool want = v.window.contains(index);
+    if (want == v.active) continue;
+    v.active = want;
+    note("bc.viscous", v.line, want ? "starts" : "removed");
+  }
+  if (switched > 0) setup_system();
+  return switched;
+}
+
+void Stepper::reset_displacement() {
+  // The springs' force k ∫ w (0 − u) ds at the old displacement keeps acting.
+  for (const auto& p : m_.penalties)
+    if (p.active) add_spring_force(p, m_.displacement, m_.locked_penalty_force);
   reset_offset_ += m_.displacement;
   m_.displacement.setZero();
   m_.velocity.setZero();

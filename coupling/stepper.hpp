@@ -130,6 +130,12 @@ class Stepper {
   /// fixity spring forces that held the old displacement so the state stays in
   /// equilibrium.
   void reset_displacement();
+  /// Before stage `index` of Scene::stages: the conditions whose stage window starts or
+  /// ends here (bc.* after a model.solve, handle:remove()) are switched on or off. A
+  /// removed bc.fix / bc.displacement leaves the force its springs carry as a constant
+  /// load (keep_reaction), so a model in equilibrium stays so; or takes it away with it
+  /// (release). Returns the number of conditions switched (the system is rebuilt then).
+  int enter_stage(int index);
 
   /// The explicit scheme's stable step with Rayleigh stiffness damping β (s), for the
   /// elements and interface pieces (contacts add to it during a stage) with small covers
@@ -174,6 +180,9 @@ class Stepper {
 
  private:
   enum class Held { None, Stiffness, Effective, Mass };  // what solver_ holds a factor of
+
+  /// F += −K_p d: the spring force of penalty condition p at displacement d.
+  void add_spring_force(const PenaltyCondition& p, const Eigen::VectorXd& d, Eigen::VectorXd& F) const;
 
   Model& m_;
   Logger log_;

@@ -70,7 +70,7 @@ void SystemMatrices::assemble_stiffness(const Model& m, const InterfaceAssembly&
   kel = values_of(K);
   std::vector<Eigen::Triplet<double>> pen;
   for (const auto& p : m.penalties)
-    for (size_t i = 0; i < p.pieces.size(); ++i) {
+    for (size_t i = 0; p.active && i < p.pieces.size(); ++i) {
       const auto& piece = p.pieces[i];
       const nmm::Matrix6d Kp =
           nmm::segment_penalty(*m.space, piece.element, piece.a, piece.b, p.stiffness[i], p.x, p.y, thick);
@@ -140,12 +140,12 @@ void SystemMatrices::ensure_lumped_mass(const Model& m) {
 }
 
 void SystemMatrices::ensure_dashpots(const Model& m) {
-  if (has_cdash || m.viscous.empty()) return;
+  if (has_cdash || std::none_of(m.viscous.begin(), m.viscous.end(), [](const auto& v) { return v.active; })) return;
   const auto t0 = Clock::now();
   const double thick = m.scene->thickness;
   K.zero();
   for (const auto& v : m.viscous)
-    for (size_t i = 0; i < v.pieces.size(); ++i) {
+    for (size_t i = 0; v.active && i < v.pieces.size(); ++i) {
       const auto& p = v.pieces[i];
       K.add(p.element,
             nmm::segment_dashpot(*m.space, p.element, p.a, p.b, v.normal_impedance[i], v.shear_impedance[i], thick));

@@ -27,9 +27,10 @@ const std::vector<const std::vector<DeckFunction>*>& all_functions() {
   return lists;
 }
 
-// Tables whose functions describe the scene, which is the same for every stage.
+// Tables whose functions describe the scene, which is the same for every stage (bc.* are
+// staged: each acts from the next model.solve on, until its handle:remove()).
 bool unstaged(const std::string& table) {
-  return table != "model" && table != "range" && table != "history" && table != "output";
+  return table != "model" && table != "range" && table != "history" && table != "output" && table != "bc";
 }
 
 std::string label_of(const DeckFunction& f) {

@@ -1,9 +1,11 @@
 // bc.*, load.body, stress.initial: boundary conditions and loads. Boundary conditions
-// take boundary ranges, loads over the area take area ranges.
+// take boundary ranges, loads over the area take area ranges. Each bc.* returns a handle
+// whose :remove() ends the condition with the stages declared so far (coupling::StageWindow).
 #include <fmt/format.h>
 
 #include <lua.hpp>
 #include <memory>
+#include <stdexcept>
 
 #include "io/deck_args.hpp"
 #include "io/deck_builder.hpp"
@@ -16,6 +18,88 @@ namespace {
 
 using coupling::Value;
 
+// The handle a bc.* call returns: { remove = function(self, opts) }, the kind and the
+// index of its condition in the scene as the closure's upvalues.
+enum class ConditionKind { Fix, Displacement, Traction, Stress, Pressure, Viscous };
+
+coupling::StageWindow& window_of(Builder& b, ConditionKind kind, size_t i, const char*& what, int& line) {
+  auto& s = b.scene;
+  switch (kind) {
+    case ConditionKind::Fix: what = "bc.fix", line = s.fixes.at(i).line; return s.fixes.at(i).window;
+    case ConditionKind::Displacement:
+      what = "bc.displacement", line = s.displacements.at(i).line;
+      return s.displacements.at(i).window;
+    case ConditionKind::Traction: what = "bc.traction", line = s.tractions.at(i).line; return s.tractions.at(i).window;
+    case ConditionKind::Stress:
+      what = "bc.stress", line = s.boundary_stresses.at(i).line;
+      return s.boundary_stresses.at(i).window;
+    case ConditionKind::Pressure: what = "bc.pressure", line = s.pressures.at(i).line; return s.pressures.at(i).window;
+    case ConditionKind::Viscous: what = "bc.viscous", line = s.viscous.at(i).line; return s.viscous.at(i).window;
+  }
+  throw std::logic_error("window_of: unknown condition kind");
+}
+
+// handle:remove{ reaction = "keep" | "release" }: the condition ends with the stages
+// declared so far.
+void remove_condition(lua_State* L, Builder& b, ConditionKind kind, size_t index) {
+  const char* what = nullptr;
+  int line = 0;
+  coupling::StageWindow& w = window_of(b, kind, index, what, line);
+  if (w.removed_line > 0) fail(fmt::format("{} (line {}) was already removed at line {}", what, line, w.removed_line));
+  const int stages = static_cast<int>(b.scene.stages.size());
+  if (stages <= w.from)
+    fail(fmt::format("{} (line {}) is removed before any model.solve uses it: remove it after the stage that "
+                     "needs it",
+                     what, line));
+  const bool penalty = kind == ConditionKind::Fix || kind == ConditionKind::Displacement;
+  if (lua_gettop(L) >= 2 && !lua_isnil(L, 2)) {
+    TableArg t(L, 2, "argument 1", {"reaction"});
+    const std::string reaction = t.string_or("reaction", "keep");
+    if (!penalty && t.has("reaction"))
+      fail(fmt::format("{} carries no reaction: remove it with :remove()", what));
+    if (reaction != "keep" && reaction != "release")
+      fail(fmt::format("reaction must be \"keep\" (the force it carried stays as a load) or \"release\" (it "
+                       "goes with the condition), got \"{}\"",
+                       reaction));
+    w.keep_reaction = reaction == "keep";
+    if (!w.keep_reaction && w.from > 0)
+      fail(fmt::format("{} (line {}) starts after the first stage: only a condition of the first stage can be "
+                       "released (use reaction = \"keep\")",
+                       what, line));
+  }
+  w.until = stages;
+  w.removed_line = b.line;
+}
+
+int remove_dispatch(lua_State* L) {
+  const auto kind = static_cast<ConditionKind>(lua_tointeger(L, lua_upvalueindex(1)));
+  const auto index = static_cast<size_t>(lua_tointeger(L, lua_upvalueindex(2)));
+  try {
+    Builder& b = Builder::of(L);
+    b.line = b.state->current_line(1);
+    remove_condition(L, b, kind, index);
+    return 0;
+  } catch (const std::exception& e) {
+    const LuaState& state = LuaState::of(L);
+    const std::string message = state.where(state.current_line(1)) + "remove: " + e.what();
+    lua_pushlstring(L, message.data(), message.size());
+  }
+  return lua_error(L);
+}
+
+/// Records that the condition acts from the next stage on and pushes its handle.
+int push_handle(lua_State* L, Builder& b, ConditionKind kind, size_t index) {
+  const char* what = nullptr;
+  int line = 0;
+  window_of(b, kind, index, what, line).from = static_cast<int>(b.scene.stages.size());
+  lua_createtable(L, 0, 1);
+  lua_pushinteger(L, static_cast<lua_Integer>(kind));
+  lua_pushinteger(L, static_cast<lua_Integer>(index));
+  lua_pushcclosure(L, remove_dispatch, 2);
+  lua_setfield(L, -2, "remove");
+  return 1;
+}
+
 int fix(lua_State* L, Builder& b) {
   check_arg_count(L, 2, 2, "bc.fix(range.boundary(\"bottom\"), \"y\")");
   const coupling::Range r = to_boundary(L, 1, b, "argument 1");
@@ -23,7 +107,7 @@ int fix(lua_State* L, Builder& b) {
   if (c != "x" && c != "y" && c != "xy")
     fail(fmt::format("the fixed components must be \"x\", \"y\" or \"xy\", got \"{}\"", c));
   b.scene.fixes.push_back({r, c != "y", c != "x", b.line});
-  return 0;
+  return push_handle(L, b, ConditionKind::Fix, b.scene.fixes.size() - 1);
 }
 
 int displacement(lua_State* L, Builder& b) {
@@ -39,7 +123,7 @@ int displacement(lua_State* L, Builder& b) {
       (key[0] == 'x' ? d.x : d.y) = v;
     }
   b.scene.displacements.push_back(std::move(d));
-  return 0;
+  return push_handle(L, b, ConditionKind::Displacement, b.scene.displacements.size() - 1);
 }
 
 int traction(lua_State* L, Builder& b) {
@@ -47,7 +131,7 @@ int traction(lua_State* L, Builder& b) {
   const coupling::Range r = to_boundary(L, 1, b, "argument 1");
   auto [tx, ty] = to_vector_value(L, 2, b, "the traction (Pa)", Position::Allowed);
   b.scene.tractions.push_back({r, std::move(tx), std::move(ty), b.line});
-  return 0;
+  return push_handle(L, b, ConditionKind::Traction, b.scene.tractions.size() - 1);
 }
 
 // {sxx = ..., syy = ..., sxy = ...}; absent components are zero.
@@ -68,7 +152,7 @@ int stress(lua_State* L, Builder& b) {
   const coupling::Range r = to_boundary(L, 1, b, "argument 1");
   auto s = stress_components(L, b, Position::Allowed);
   b.scene.boundary_stresses.push_back({r, s[0], s[1], s[2], b.line});
-  return 0;
+  return push_handle(L, b, ConditionKind::Stress, b.scene.boundary_stresses.size() - 1);
 }
 
 int pressure(lua_State* L, Builder& b) {
@@ -76,13 +160,31 @@ int pressure(lua_State* L, Builder& b) {
   const coupling::Range r = to_boundary(L, 1, b, "argument 1");
   b.scene.pressures.push_back(
       {r, to_value(L, 2, b, "the pressure (Pa)", Position::Allowed), b.line});
-  return 0;
+  return push_handle(L, b, ConditionKind::Pressure, b.scene.pressures.size() - 1);
 }
 
 int viscous(lua_State* L, Builder& b) {
-  check_arg_count(L, 1, 1, "bc.viscous(range.boundary{\"left\", \"right\"})");
-  b.scene.viscous.push_back({to_boundary(L, 1, b, "argument 1"), b.line});
-  return 0;
+  check_arg_count(L, 1, 2, "bc.viscous(range.boundary{\"left\", \"right\"})");
+  coupling::Viscous v{to_boundary(L, 1, b, "argument 1"), b.line, {}, std::nullopt, std::nullopt};
+  if (lua_gettop(L) == 2) {
+    TableArg t(L, 2, "argument 2", {"incident"});
+    if (t.has("incident")) {
+      const int index = t.push("incident");
+      TableArg in(L, index, "incident", {"normal", "shear"}, "incident.");
+      if (!in.has("normal") && !in.has("shear"))
+        fail("incident needs normal = ... (the P wave's normal stress, Pa, tension positive) and/or shear = ... "
+             "(the S wave's shear stress, Pa)");
+      for (const char* key : {"normal", "shear"})
+        if (in.has(key)) {
+          const Value value = to_value(L, in.push(key), b, in.name(key), Position::NotAllowed);
+          lua_pop(L, 1);
+          (key[0] == 'n' ? v.incident_normal : v.incident_shear) = value;
+        }
+      lua_pop(L, 1);
+    }
+  }
+  b.scene.viscous.push_back(std::move(v));
+  return push_handle(L, b, ConditionKind::Viscous, b.scene.viscous.size() - 1);
 }
 
 int body(lua_State* L, Builder& b) {

@@ -197,6 +197,7 @@ RunSummary run(const RunOptions& options, const Logger& log) {
   };
   for (const auto& stage : scene.stages) {
     ++index;
+    stepper.enter_stage(index - 1);  // staged conditions (bc.* after a model.solve, :remove())
     if (stage.kind == coupling::Stage::Kind::ResetDisplacement) {
       stepper.reset_displacement();
       info("reset displacement");

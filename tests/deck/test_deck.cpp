@@ -332,17 +332,52 @@ TEST_F(Deck, ParamsBecomeNumbersOrStrings) {
 }
 
 TEST_F(Deck, PrintGoesToTheLogAndLateLoadsWarn) {
-  load(
-      "print('hello', 42)\nbc.fix(range.boundary('top'), 'x')\nbc.fix(range.boundary('left'), "
-      "'x')\n");
+  // bc.* after a model.solve are staged (they act from the next stage on): no warning;
+  // the unstaged scene (load.body here) warns once.
+  const Scene s = load(
+      "print('hello', 42)\nlocal top = bc.fix(range.boundary('top'), 'x')\n"
+      "load.body(range.all(), {0, -1})\nload.body(range.all(), {0, -2})\n");
   ASSERT_GE(log.lines.size(), 2u);
   EXPECT_EQ(log.lines[0].first, LogLevel::Info);
   EXPECT_EQ(log.lines[0].second, "hello\t42");
   EXPECT_EQ(log.lines[1].first, LogLevel::Warn);
-  EXPECT_NE(log.lines[1].second.find(":7: bc.fix comes after model.solve (line 5)"),
-            std::string::npos)
+  EXPECT_NE(log.lines[1].second.find(":8: load.body comes after model.solve (line 5)"), std::string::npos)
       << log.lines[1].second;
   EXPECT_EQ(log.lines.size(), 2u);  // warned once
+  ASSERT_FALSE(s.fixes.empty());
+  EXPECT_EQ(s.fixes.back().window.from, 1);
+  EXPECT_FALSE(s.fixes.back().window.contains(0));
+  EXPECT_TRUE(s.fixes.back().window.contains(1));
+}
+
+TEST_F(Deck, ConditionHandlesEndTheirStages) {
+  // Deck lines: the minimal deck's model.solve at 5 (stage 0), these from line 6.
+  const Scene s = load(
+      "local side = bc.fix(range.boundary('left'), 'x')\n"
+      "local push = bc.traction(range.boundary('top'), {0, -1e6})\n"
+      "model.solve{ static = true }\n"
+      "side:remove()\n"
+      "push:remove()\n"
+      "model.solve{ time = 0.01, dt = 1e-4 }\n");
+  ASSERT_EQ(s.fixes.size(), 1u);
+  const auto& w = s.fixes.front().window;
+  EXPECT_EQ(w.from, 1);
+  EXPECT_EQ(w.until, 2);
+  EXPECT_TRUE(w.keep_reaction);
+  EXPECT_EQ(w.removed_line, 9);
+  EXPECT_TRUE(w.contains(1));
+  EXPECT_FALSE(w.contains(0) || w.contains(2));
+  EXPECT_EQ(s.tractions.front().window.until, 2);
+  // Release needs a condition of the first stage (its share of the reactions locked by
+  // resets is known only then).
+  try {
+    (void)load("local side = bc.fix(range.boundary('left'), 'x')\nmodel.solve{ static = true }\n"
+               "side:remove{ reaction = 'release' }\nmodel.solve{ static = true }\n");
+    ADD_FAILURE() << "a late condition was released";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find(":8: remove: bc.fix (line 6) starts after the first stage"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST_F(Deck, SandboxHasNoFilesOrProcess) {

@@ -72,6 +72,8 @@ const BadDeck kBadDecks[] = {
     {"error_object", 2, "error(...) was given a table value instead of a message"},
     {"fracture_damping_range", 8, "fracture_damping must be in [0, 1)"},
     {"fracture_damping_newmark", 8, "fracture_damping belongs to the explicit scheme"},
+    {"remove_before_solve", 7, "bc.fix (line 6) is removed before any model.solve uses it"},
+    {"remove_reaction_of_load", 9, "bc.traction carries no reaction: remove it with :remove()"},
     {"initial_stress_function", 7, "syy as a function takes the position: write function(x, y) ... end (this one takes 1 argument)"},
 };
 

@@ -59,7 +59,9 @@ DeckRun run_deck(const std::string& deck, const Params& params = {},
   if (edit) edit(*r.scene);
   r.model = coupling::build_model(*r.scene, {});
   r.stepper = std::make_unique<coupling::Stepper>(*r.model, Logger{});
-  for (const auto& stage : r.scene->stages) {
+  for (size_t i = 0; i < r.scene->stages.size(); ++i) {
+    const auto& stage = r.scene->stages[i];
+    r.stepper->enter_stage(static_cast<int>(i));
     switch (stage.kind) {
       case Stage::Kind::Static:
         r.reports.push_back(r.stepper->static_stage());
@@ -499,6 +501,65 @@ TEST(Deck, DynamicStageNeedsDensity) {
     FAIL() << "rho = 0 was accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("needs a density"), std::string::npos) << e.what();
+  }
+}
+
+// Staged boundaries (docs/deck.md "Staged conditions"): a block in equilibrium with
+// gravity, a lithostatic stress and a tectonic σxx, held by rollers in the static stage,
+// keeps still when the rollers are removed with their reactions kept as loads and
+// viscous boundaries take their place: |v| < 1e-10 m/s through 0.01 s (three P-wave
+// transits), both schemes. The static stage leaves the state in equilibrium to the
+// solver's rounding, so the bound is rounding (measured ~1e-15 m/s); released instead,
+// the rollers' reactions vanish and the block moves at once (|v| > 1e-3 m/s), which
+// shows the test can fail.
+TEST(Dynamics, PrestressedBoxStaysAtRestWhenItsFixitiesBecomeViscousBoundaries) {
+  auto fastest = [](const DeckRun& r) {
+    double v = 0;
+    for (const char* name : {"vx_corner", "vy_mid"})
+      for (double x : r[name]) v = std::max(v, std::abs(x));
+    const auto& vel = r.model->velocity;
+    return std::max(v, vel.cwiseAbs().maxCoeff());
+  };
+  for (const char* scheme : {"newmark", "explicit"}) {
+    const DeckRun kept = run_deck("staged_box.lua", {{"scheme", scheme}});
+    const DeckRun released = run_deck("staged_box.lua", {{"scheme", scheme}, {"reaction", "release"}});
+    ASSERT_EQ(kept.reports.size(), 2u);
+    std::printf("staged box (%s): max |v| %.3g m/s with the reactions kept, %.3g m/s released\n", scheme,
+                fastest(kept), fastest(released));
+    EXPECT_LT(fastest(kept), 1e-10);
+    EXPECT_GT(fastest(released), 1e-3);
+    EXPECT_GT(kept["vy_mid"].size(), 100u);
+  }
+}
+
+// Wave input on a viscous boundary (bc.viscous{ incident = ... }, the 2ρc traction
+// form: the boundary takes 2 (σ n + τ s) while its dashpots absorb what returns, so the
+// wave enters with its full amplitude). A sin² pulse of 1 MPa and 10 ms enters a strip
+// at its left end and leaves through the viscous right end: at x ≈ 100 m the stress
+// peaks at the input amplitude within 2 % and at T/2 + x/c within 1 % (c_p of the
+// constrained modulus for P, c_s for S); after the pulse has left, the energy in the
+// strip is below 2 % of its peak. 38 (P) and 22 (S) elements per wavelength and 50 steps
+// per pulse: the mesh's dispersion and the trapezoidal rule's period error are well below
+// these bounds.
+TEST(Dynamics, WaveInputOnAViscousBoundaryEntersWithItsFullAmplitude) {
+  const double E = 30e9, nu = 0.25, rho = 2500, T = 0.01;
+  const double cp = std::sqrt(E * (1 - nu) / ((1 + nu) * (1 - 2 * nu)) / rho), cs = std::sqrt(E / (2 * (1 + nu)) / rho);
+  for (const char* wave : {"P", "S"}) {
+    const DeckRun r = run_deck("wave_input.lua", {{"wave", wave}});
+    const bool p = std::string(wave) == "P";
+    const std::vector<double>& sigma = r[p ? "sxx" : "sxy"];
+    const double x = r.model->element_centroid(r.model->locator->locate({100, 5})).x();
+    const Peak pk = peak(r.time, sigma, 0, 0.13, p ? -1 : 1);
+    const double arrival = T / 2 + x / (p ? cp : cs);
+    double e_max = 0;
+    for (double e : r.energy) e_max = std::max(e_max, e);
+    const double e_end = r.energy.back();
+    std::printf("wave input (%s): peak %.6g Pa at %.6g s (expected %.6g Pa at %.6g s); energy at the end %.3g of its "
+                "peak\n",
+                wave, pk.value, pk.time, p ? -1e6 : 1e6, arrival, e_end / e_max);
+    EXPECT_NEAR(std::abs(pk.value), 1e6, 0.02e6);
+    EXPECT_NEAR(pk.time, arrival, 0.01 * arrival);
+    EXPECT_LT(e_end, 0.02 * e_max);
   }
 }
 

@@ -43,7 +43,9 @@ inline Solved solve_deck(const std::string& path, const std::map<std::string, st
   s.scene = std::make_unique<coupling::Scene>(io::load_deck(path, params, {}));
   s.model = coupling::build_model(*s.scene, {});
   s.stepper = std::make_unique<coupling::Stepper>(*s.model, Logger{});
-  for (const auto& stage : s.scene->stages) {
+  for (size_t i = 0; i < s.scene->stages.size(); ++i) {
+    const auto& stage = s.scene->stages[i];
+    s.stepper->enter_stage(static_cast<int>(i));
     if (stage.kind == coupling::Stage::Kind::Static) s.stepper->static_stage();
     if (stage.kind == coupling::Stage::Kind::ResetDisplacement) s.stepper->reset_displacement();
   }
