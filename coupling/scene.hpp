@@ -129,6 +129,12 @@ struct VtkOutput {
   int line = 0;
 };
 
+// output.fragments: what counts as ejected (coupling/fragments.hpp).
+struct FragmentOutput {
+  double ejection_speed = 1.0;  // m/s: fragments faster than this are ejected
+  int line = 0;
+};
+
 struct Stage {
   enum class Kind { Static, ResetDisplacement, Dynamic };
   Kind kind = Kind::Static;
@@ -181,6 +187,7 @@ struct Scene {
 
   std::vector<History> histories;
   VtkOutput vtk;
+  FragmentOutput fragments;
   std::vector<Stage> stages;
 };
 

@@ -88,11 +88,23 @@ int output_vtk(lua_State* L, Builder& b) {
   return 0;
 }
 
+int output_fragments(lua_State* L, Builder& b) {
+  check_arg_count(L, 1, 1, "output.fragments{ ejection_speed = 2 }");
+  auto& f = b.scene.fragments;
+  if (f.line) fail(fmt::format("already called at line {}; call it once", f.line));
+  TableArg t(L, 1, "argument 1", {"ejection_speed"});
+  f.ejection_speed = t.number("ejection_speed", "the speed (m/s) above which a fragment counts as ejected");
+  check_positive(f.ejection_speed, "ejection_speed", " (m/s)");
+  f.line = b.line;
+  return 0;
+}
+
 }  // namespace
 
 const std::vector<DeckFunction>& output_functions() {
   static const std::vector<DeckFunction> fs = {{"history", "add", history_add},
-                                               {"output", "vtk", output_vtk}};
+                                               {"output", "vtk", output_vtk},
+                                               {"output", "fragments", output_fragments}};
   return fs;
 }
 

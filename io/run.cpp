@@ -11,6 +11,7 @@
 #include "coupling/model.hpp"
 #include "coupling/stepper.hpp"
 #include "common/input_error.hpp"
+#include "coupling/fragments.hpp"
 #include "io/atomic_file.hpp"
 #include "io/deck.hpp"
 #include "io/history_csv.hpp"
@@ -164,12 +165,20 @@ RunSummary run(const RunOptions& options, const Logger& log) {
     history.append(model.time, row);
     output_s += seconds_since(t_out);
   };
+  // fragments.csv: the fragments at every VTK frame (coupling/fragments.hpp), written
+  // with summary.json at the end.
+  std::string fragments_csv = "time,block,particles,mass,x,y,vx,vy,speed,kinetic_energy\n";
   auto record_vtk = [&]() {
     const auto t_out = Clock::now();
     vtk.write(model.time, element_frame(model));
     if (!model.pnmm.empty()) {
       vtk.write(model.time, particle_frame(model));
       vtk.write(model.time, crack_frame(model));
+      coupling::refresh_blocks(model);
+      for (const auto& f : coupling::fragments(model))
+        fragments_csv += fmt::format("{:.17g},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n",
+                                     model.time, f.block, f.particles, f.mass, f.centroid.x(), f.centroid.y(),
+                                     f.velocity.x(), f.velocity.y(), f.speed(), f.kinetic_energy);
     }
     output_s += seconds_since(t_out);
   };
@@ -332,6 +341,7 @@ RunSummary run(const RunOptions& options, const Logger& log) {
   for (const auto& l : table) info(l);
 
   const auto& s = stepper.solver_stats();
+  Json fragments_json = Json::object();
   if (!model.pnmm.empty()) {
     coupling::refresh_blocks(model);
     const auto& z = model.pnmm;
@@ -340,6 +350,23 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                      z.particles.size(), z.links.size(), z.n_broken(pnmm::LinkState::Tension),
                      z.n_broken(pnmm::LinkState::Shear), z.splits_elements, z.splits_covers, z.n_blocks,
                      z.crack_reached_zone_boundary ? "; a crack reached the PNMM zone boundary (it stops there)" : ""));
+    const coupling::FragmentSummary fs = coupling::summarize(coupling::fragments(model), scene.fragments.ejection_speed);
+    info(fmt::format("fragments: {} separated from the rock mass, {:.4g} kg, kinetic energy {:.4g} J; ejected (faster "
+                     "than {} m/s): {}, {:.4g} kg, fastest {:.4g} m/s, mean {:.4g} m/s, kinetic energy {:.4g} J",
+                     fs.count, fs.mass, fs.kinetic_energy, scene.fragments.ejection_speed, fs.ejected, fs.ejected_mass,
+                     fs.max_speed, fs.mean_speed, fs.ejected_kinetic_energy));
+    fragments_json = Json::object()
+                         .set("count", fs.count)
+                         .set("mass_kg", fs.mass)
+                         .set("kinetic_energy_j", fs.kinetic_energy)
+                         .set("ejection_speed_m_s", scene.fragments.ejection_speed)
+                         .set("ejected", Json::object()
+                                             .set("count", fs.ejected)
+                                             .set("mass_kg", fs.ejected_mass)
+                                             .set("max_speed_m_s", fs.max_speed)
+                                             .set("mean_speed_m_s", fs.mean_speed)
+                                             .set("kinetic_energy_j", fs.ejected_kinetic_energy));
+    write_file_atomic(summary.out_dir / "fragments.csv", fragments_csv);
   }
   summary.total_s = seconds_since(t_start);
   Json summary_json = Json::object();
@@ -377,11 +404,12 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                                                           stepper.boundary_solver_stats().factorizations)
                                                      .set("solves", stepper.boundary_solver_stats().solves)))
       .set("penalty_factor", scene.penalty_factor)
+      .set("fragments", fragments_json)
       .set("stages", stages)
       .set("deck_text", scene.deck_text);
   write_file_atomic(summary.out_dir / "summary.json", summary_json.dump());
-  info(fmt::format("wrote {} (history.csv, vtk/{}.pvd, summary.json) in {:.3f} s total",
-                   summary.out_dir.string(), scene.deck_name, summary.total_s));
+  info(fmt::format("wrote {} (history.csv, vtk/{}.pvd, {}summary.json) in {:.3f} s total", summary.out_dir.string(),
+                   scene.deck_name, model.pnmm.empty() ? "" : "fragments.csv, ", summary.total_s));
   return summary;
 }
 

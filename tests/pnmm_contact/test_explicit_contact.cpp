@@ -13,6 +13,7 @@
 #include <string>
 
 #include "coupling/model.hpp"
+#include "coupling/fragments.hpp"
 #include "coupling/stepper.hpp"
 #include "io/deck.hpp"
 #include "pnmm/particle_integrals.hpp"
@@ -185,6 +186,46 @@ TEST(ExplicitContact, EnergyBudgetHistoriesCloseEveryStep) {
   EXPECT_GT(damping, 0.0);
   EXPECT_EQ(last_error, r.reports[0].budget.closing);
   EXPECT_EQ(probe("external_work"), r.reports[0].budget.external);
+}
+
+// Burst measures (coupling/fragments.hpp): of the two blocks of decks/collide.lua (equal,
+// all PNMM) the heavier is the rock mass and the other the fragment; given a rigid
+// velocity (1, 0.5) m/s on its covers, it reports the mass ρ A t of its 0.99 m x 0.5 m
+// rectangle, that velocity and ½ m |v|², to rounding (1e-12 relative: sums over ~300
+// particles). With a second gap (three blocks) the two lighter blocks are the fragments.
+TEST(Fragments, AMovingBlockReportsItsMassVelocityAndKineticEnergy) {
+  DeckRun r = build("tests/pnmm_contact/decks/collide.lua", {{"scheme", "explicit"}});
+  coupling::Model& m = *r.model;
+  auto frags = coupling::fragments(m);
+  ASSERT_EQ(frags.size(), 1u);
+  const Id block = frags[0].block;
+  const auto& z = m.pnmm;
+  const Vec2 v(1.0, 0.5);
+  for (Id p = 0; p < z.particles.size(); ++p) {
+    if (z.particles.block[p] != block) continue;
+    const auto dofs = m.space->dofs(z.particles.element[p]);
+    for (int k = 0; k < 3; ++k) m.velocity[dofs[2 * k]] = v.x(), m.velocity[dofs[2 * k + 1]] = v.y();
+  }
+  frags = coupling::fragments(m);
+  ASSERT_EQ(frags.size(), 1u);
+  const double mass = 2000 * 0.99 * 0.5 * 1.0;
+  std::printf("fragment: %ld particles, %.15g kg, v (%.15g, %.15g), Ek %.15g J\n", frags[0].particles, frags[0].mass,
+              frags[0].velocity.x(), frags[0].velocity.y(), frags[0].kinetic_energy);
+  EXPECT_NEAR(frags[0].mass, mass, 1e-12 * mass);
+  EXPECT_NEAR((frags[0].velocity - v).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(frags[0].kinetic_energy, 0.5 * mass * v.squaredNorm(), 1e-12 * mass);
+  const Vec2 centre = frags[0].centroid.x() > 1 ? Vec2(1.505, 0.25) : Vec2(0.495, 0.25);
+  EXPECT_NEAR((frags[0].centroid - centre).norm(), 0.0, 1e-12);
+  const coupling::FragmentSummary s = coupling::summarize(frags, 1.0);
+  EXPECT_EQ(s.ejected, 1);  // 1.118 m/s > 1 m/s
+  EXPECT_NEAR(s.max_speed, v.norm(), 1e-12);
+  EXPECT_EQ(coupling::summarize(frags, 2.0).ejected, 0);
+
+  DeckRun three = build("tests/pnmm_contact/decks/collide.lua", {{"scheme", "explicit"}, {"gaps", "2"}});
+  ASSERT_EQ(three.model->pnmm.n_blocks, 3);
+  const auto two = coupling::fragments(*three.model);
+  ASSERT_EQ(two.size(), 2u);
+  for (const auto& f : two) EXPECT_GT(f.centroid.x(), 1.0);  // the right pieces; the left block is the rock mass
 }
 
 }  // namespace

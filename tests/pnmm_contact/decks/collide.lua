@@ -6,6 +6,10 @@ local h = param.hp or 0.05
 model.new{ title = "head-on collision", plane = "strain" }
 geom.domain{ polygon = {{0, 0}, {2.0, 0}, {2.0, 0.5}, {0, 0.5}}, edges = {"bottom", "right", "top", "left"} }
 geom.hole{ polygon = {{0.99, -0.1}, {1.01, -0.1}, {1.01, 0.6}, {0.99, 0.6}}, name = "gap" }
+-- param.gaps = 2: a second strip at x = 1.6 m cuts the right block in two (three blocks).
+if (param.gaps or 1) == 2 then
+  geom.hole{ polygon = {{1.59, -0.1}, {1.61, -0.1}, {1.61, 0.6}, {1.59, 0.6}}, name = "gap2" }
+end
 cover.mesh{ size = 0.2 }
 material.define("rock", { E = 1e9, nu = 0.25, rho = 2000, tensile = 1e12, cohesion = 1e12, friction = 40 })
 material.assign(range.all(), "rock")
