@@ -1,6 +1,7 @@
 #include "coupling/fragments.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "coupling/contact_set.hpp"
 
@@ -45,6 +46,37 @@ std::vector<Fragment> fragments(const Model& m) {
     out.push_back(f);
   }
   return out;
+}
+
+std::vector<double> failure_depth(const Model& m, int sectors) {
+  const auto& surface = m.failure_surface;
+  if (surface.empty() || sectors < 1) return {};
+  std::vector<double> depth(static_cast<size_t>(sectors), 0.0);
+  Vec2 centre(0, 0);
+  double length = 0;
+  for (const auto& p : surface) {
+    const double l = (p.b - p.a).norm();
+    centre += l * 0.5 * (p.a + p.b);
+    length += l;
+  }
+  centre /= length;
+  const auto& L = m.pnmm.links;
+  constexpr double kTwoPi = 6.283185307179586;
+  for (Id l = 0; l < L.size(); ++l) {
+    if (L.intact(l)) continue;
+    const Vec2 x = 0.5 * (L.p[l] + L.q[l]);
+    double d = 1e300;
+    for (const auto& p : surface) {  // distance to the segment a-b
+      const Vec2 ab = p.b - p.a;
+      const double s = std::clamp((x - p.a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      d = std::min(d, (x - (p.a + s * ab)).norm());
+    }
+    double angle = std::atan2(x.y() - centre.y(), x.x() - centre.x());
+    if (angle < 0) angle += kTwoPi;
+    const int k = std::min(sectors - 1, static_cast<int>(angle / kTwoPi * sectors));
+    depth[static_cast<size_t>(k)] = std::max(depth[static_cast<size_t>(k)], d);
+  }
+  return depth;
 }
 
 FragmentSummary summarize(const std::vector<Fragment>& fragments, double ejection_speed) {

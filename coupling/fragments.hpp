@@ -36,4 +36,11 @@ struct FragmentSummary {
 };
 FragmentSummary summarize(const std::vector<Fragment>& fragments, double ejection_speed);
 
+/// The failure depth (m) per angular sector: the farthest broken link (its facet's
+/// midpoint, reference coordinates) from the surface (Model::failure_surface), in each of
+/// `sectors` equal sectors of the angle about the surface's centre (the length-weighted
+/// mean of its pieces' midpoints), sector 0 starting at +x, counter-clockwise; 0 where
+/// no link broke. Empty without a surface.
+std::vector<double> failure_depth(const Model& m, int sectors);
+
 }  // namespace nmmkit::coupling

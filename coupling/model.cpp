@@ -231,6 +231,10 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log) {
                          v.window, c.active});
     m.viscous.push_back(std::move(c));
   }
+  if (!scene.fragments.surface.empty())
+    m.failure_surface = select_pieces(m, groups, Range::boundary({scene.fragments.surface}),
+                                      "output.fragments{ surface = \"" + scene.fragments.surface + "\" }",
+                                      scene.fragments.line);
   // Joint interfaces: pair the faces of each joint and give its curve a law.
   m.interfaces = nmm::pair_joint_faces(m.cut);
   m.interface_laws.assign(m.cut.curves.size(), nmm::crack_law(1.0));  // placeholder for non-joint curves

@@ -92,6 +92,7 @@ struct Model {
   std::vector<PenaltyCondition> penalties;
   std::vector<LoadCondition> loads;
   std::vector<ViscousCondition> viscous;
+  std::vector<BoundaryPiece> failure_surface;  // output.fragments{ surface }: the failure depth's origin
   std::vector<HistoryProbe> probes;
   /// Joint interfaces (nmm/interface.hpp): the paired faces of every joint and a law per
   /// cut curve (index = CutResult::curves; curves that are not joints get a placeholder

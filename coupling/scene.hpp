@@ -132,6 +132,8 @@ struct VtkOutput {
 // output.fragments: what counts as ejected (coupling/fragments.hpp).
 struct FragmentOutput {
   double ejection_speed = 1.0;  // m/s: fragments faster than this are ejected
+  std::string surface;          // a boundary name: the failure depth is measured from it
+  int sectors = 8;              // angular sectors of the failure depth about the surface's centre
   int line = 0;
 };
 

@@ -89,12 +89,16 @@ int output_vtk(lua_State* L, Builder& b) {
 }
 
 int output_fragments(lua_State* L, Builder& b) {
-  check_arg_count(L, 1, 1, "output.fragments{ ejection_speed = 2 }");
+  check_arg_count(L, 1, 1, "output.fragments{ ejection_speed = 2, surface = \"tunnel\" }");
   auto& f = b.scene.fragments;
   if (f.line) fail(fmt::format("already called at line {}; call it once", f.line));
-  TableArg t(L, 1, "argument 1", {"ejection_speed"});
-  f.ejection_speed = t.number("ejection_speed", "the speed (m/s) above which a fragment counts as ejected");
+  TableArg t(L, 1, "argument 1", {"ejection_speed", "surface", "sectors"});
+  f.ejection_speed = t.number_or("ejection_speed", f.ejection_speed);
   check_positive(f.ejection_speed, "ejection_speed", " (m/s)");
+  f.surface = t.string_or("surface", "");
+  f.sectors = t.integer_or("sectors", f.sectors);
+  if (f.sectors < 1 || f.sectors > 360) fail(fmt::format("sectors must be in 1..360, got {}", f.sectors));
+  if (!f.surface.empty()) b.boundary_refs.push_back({f.surface, b.line});
   f.line = b.line;
   return 0;
 }

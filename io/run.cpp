@@ -366,6 +366,18 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                                              .set("max_speed_m_s", fs.max_speed)
                                              .set("mean_speed_m_s", fs.mean_speed)
                                              .set("kinetic_energy_j", fs.ejected_kinetic_energy));
+    const std::vector<double> depth = coupling::failure_depth(model, scene.fragments.sectors);
+    if (!depth.empty()) {
+      Json sectors = Json::array();
+      std::string listed;
+      for (double d : depth) sectors.push(d), listed += fmt::format(" {:.3g}", d);
+      fragments_json.set("failure_depth_m", Json::object()
+                                                .set("surface", scene.fragments.surface)
+                                                .set("max", *std::max_element(depth.begin(), depth.end()))
+                                                .set("sectors", sectors));
+      info(fmt::format("failure depth from '{}' (m) in {} sectors counter-clockwise from +x:{}", scene.fragments.surface,
+                       depth.size(), listed));
+    }
     write_file_atomic(summary.out_dir / "fragments.csv", fragments_csv);
   }
   summary.total_s = seconds_since(t_start);

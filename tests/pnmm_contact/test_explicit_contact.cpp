@@ -228,5 +228,31 @@ TEST(Fragments, AMovingBlockReportsItsMassVelocityAndKineticEnergy) {
   for (const auto& f : two) EXPECT_GT(f.centroid.x(), 1.0);  // the right pieces; the left block is the rock mass
 }
 
+// The failure depth (coupling::failure_depth): two links marked broken at known places
+// of decks/collide.lua's left block, measured from its "left" edge (x = 0, centre
+// (0, 0.25)): each lands in the sector of its angle about that centre, at the distance of
+// its facet's midpoint from the edge (its x), exactly; the other sectors stay 0.
+TEST(Fragments, FailureDepthIsTheFarthestBrokenLinkPerSector) {
+  auto scene = std::make_unique<coupling::Scene>(
+      io::load_deck(std::string(NMMKIT_SOURCE_DIR) + "/tests/pnmm_contact/decks/collide.lua", {}, {}));
+  scene->fragments.surface = "left";
+  auto model = coupling::build_model(*scene, {});
+  auto& L = model->pnmm.links;
+  auto nearest = [&](const Vec2& x) {
+    Id best = -1;
+    for (Id l = 0; l < L.size(); ++l)
+      if (best < 0 || (0.5 * (L.p[l] + L.q[l]) - x).norm() < (0.5 * (L.p[best] + L.q[best]) - x).norm()) best = l;
+    return best;
+  };
+  const Id a = nearest({0.3, 0.4}), b = nearest({0.6, 0.1});
+  L.state[a] = L.state[b] = pnmm::LinkState::Tension;
+  const auto depth = coupling::failure_depth(*model, 8);
+  ASSERT_EQ(depth.size(), 8u);
+  const Vec2 ma = 0.5 * (L.p[a] + L.q[a]), mb = 0.5 * (L.p[b] + L.q[b]);
+  EXPECT_EQ(depth[0], ma.x());  // atan2(0.15, 0.3): 27 degrees
+  EXPECT_EQ(depth[7], mb.x());  // atan2(-0.15, 0.6): 346 degrees
+  for (int k = 1; k < 7; ++k) EXPECT_EQ(depth[k], 0.0) << k;
+}
+
 }  // namespace
 }  // namespace nmmkit::testing
