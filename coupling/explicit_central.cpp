@@ -171,12 +171,11 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   setup_dynamic(stage, h, &report);
   const bool damped = alpha != 0 || beta_r != 0 || beta_f != 0 || sys_.has_cdash;
   auto damping_force = [&](const Eigen::VectorXd& v, Eigen::VectorXd& R) {
-    // C v with C = α M + β K_el + β_f K_pnmm + C_dashpot (contact dashpots are in the
-    // contact forces).
+    // C v with C = α M + β K_el + β_f K_pnmm (the viscous boundaries' C_dashpot apart, in
+    // radiation_force; the contact dashpots are in the contact forces).
     if (alpha != 0) R.array() -= alpha * mexp_.array() * v.array();
     if (beta_r != 0) sys_.multiply_add(sys_.kfull0, v, R, -beta_r);
     if (beta_f != 0) elements_.subtract_pnmm_viscous_force(v, beta_f, R);
-    if (sys_.has_cdash) sparse_add(sys_.Cdash, v, R, -1);
   };
   // The fixity springs act at the displacement the step will reach (explicit_system.hpp):
   // R += P(t + h) − P(t) − h K_pen v.
@@ -190,6 +189,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   };
   forward_springs(t0, d_v, R_);
   if (damped) damping_force(d_v, R_);
+  if (sys_.has_cdash) sparse_add(sys_.Cdash, d_v, R_, -1);
   explicit_.solve(R_, d_a);
   report.initial_acceleration = "solved";
   report.energy_start = total_energy();
@@ -288,6 +288,11 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
         tmp_ = R_;
         damping_force(d_v, R_);
         E.damping += (tmp_ - R_).dot(d_v) * h;  // C v½ · v½ h
+        if (sys_.has_cdash) {  // the viscous boundaries: what they radiate out
+          tmp_ = R_;
+          sparse_add(sys_.Cdash, d_v, R_, -1);
+          E.radiated += (tmp_ - R_).dot(d_v) * h;
+        }
       }
       // Moving walls work on the model through their contacts: ½ (F_n + F_{n+1}) · v_W h.
       for (size_t w = 0; w < m_.pnmm.walls.size(); ++w) {

@@ -40,7 +40,7 @@ double Stepper::energy_error() const {
   if (!explicit_mode_) return E.closing;  // the last explicit stage's, as it ended
   return E.start + E.external -
          (kinetic_energy() + E.internal + explicit_totals_.stored + spring_energy() + E.friction + E.contact_dashpots +
-          E.damping);
+          E.damping + E.radiated);
 }
 
 double Stepper::probe(const HistoryProbe& p) const {
@@ -75,6 +75,7 @@ double Stepper::probe(const HistoryProbe& p) const {
   if (q == "friction_work") return budget_.friction;
   if (q == "dashpot_work") return budget_.contact_dashpots;
   if (q == "damping_work") return budget_.damping;
+  if (q == "radiated_work") return budget_.radiated;
   if (q == "energy_error") return energy_error();
   if (q == "broken_links_tension") return m_.pnmm.empty() ? 0.0 : static_cast<double>(m_.pnmm.links.count(pnmm::LinkState::Tension));
   if (q == "broken_links_shear") return m_.pnmm.empty() ? 0.0 : static_cast<double>(m_.pnmm.links.count(pnmm::LinkState::Shear));

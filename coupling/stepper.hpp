@@ -84,6 +84,7 @@ struct StageReport {
   struct Energy {
     double kinetic = 0, internal = 0, contact = 0, fixity = 0;
     double friction = 0, contact_dashpots = 0, damping = 0, external = 0, start = 0;
+    double radiated = 0;  // J: through the viscous boundaries (their dashpots' work; not in damping)
     double closing = 0;  // J
   } budget;
   int max_open_close = 0;         // most open-close iterations of one step (static: of the stage)

@@ -270,9 +270,10 @@ RunSummary run(const RunOptions& options, const Logger& log) {
       const double scale = std::max({std::abs(e.start + e.external), e.kinetic + e.internal, 1e-300});
       info(fmt::format("dynamic stage (line {}): energy (J): start {:.6g} + external work {:.6g} = kinetic {:.6g} + "
                        "internal {:.6g} + contact springs {:.6g} + fixity springs {:.6g} + friction {:.6g} + contact "
-                       "dashpots {:.6g} + damping {:.6g} + closing error {:.3g} ({:.2g} %)",
+                       "dashpots {:.6g} + damping {:.6g} + radiated through viscous boundaries {:.6g} + closing "
+                       "error {:.3g} ({:.2g} %)",
                        stage.line, e.start, e.external, e.kinetic, e.internal, e.contact, e.fixity, e.friction,
-                       e.contact_dashpots, e.damping, e.closing, 100 * e.closing / scale));
+                       e.contact_dashpots, e.damping, e.radiated, e.closing, 100 * e.closing / scale));
     }
     if (r.scheme == "explicit" && r.scaled_dofs > 0)
       info(fmt::format("dynamic stage (line {}): mass scaling added {:.3g} % of the mass on {} dofs of small covers",
@@ -312,6 +313,7 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                                     .set("friction", r.budget.friction)
                                     .set("contact_dashpots", r.budget.contact_dashpots)
                                     .set("damping", r.budget.damping)
+                                    .set("radiated", r.budget.radiated)
                                     .set("closing_error", r.budget.closing));
     st.set("factorizations", r.factorizations)
         .set("factor_reused", r.factor_reused)

@@ -561,6 +561,20 @@ TEST(Dynamics, WaveInputOnAViscousBoundaryEntersWithItsFullAmplitude) {
     EXPECT_NEAR(pk.time, arrival, 0.01 * arrival);
     EXPECT_LT(e_end, 0.02 * e_max);
   }
+  // The explicit stage's budget: what the input traction did (external work) leaves
+  // through the viscous boundaries (radiated), within 2 % once the pulse has passed out,
+  // and the budget closes within 1 % of it. The work is twice the wave's energy
+  // ∫ σ²/(ρ c_p) dt H = σ0² (3T/8) H / (ρ c_p) (3953 J): the input end's dashpots take
+  // half of it back (within 2 %).
+  const DeckRun ex = run_deck("wave_input.lua", {{"wave", "P"}, {"scheme", "explicit"}});
+  const auto& b = ex.reports.back().budget;
+  std::printf("wave input (P, explicit): external work %.6g J, radiated %.6g J, kinetic %.3g J, closing %.3g J\n",
+              b.external, b.radiated, b.kinetic, b.closing);
+  EXPECT_GT(b.external, 0.0);
+  EXPECT_NEAR(b.radiated, b.external, 0.02 * b.external);
+  const double wave = 1e12 * (3 * T / 8) * 10.0 / (rho * cp);
+  EXPECT_NEAR(b.external, 2 * wave, 0.02 * 2 * wave);
+  EXPECT_LT(std::abs(b.closing), 0.01 * b.external);
 }
 
 }  // namespace

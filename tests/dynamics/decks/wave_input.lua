@@ -22,4 +22,9 @@ bc.viscous(range.boundary("right"))
 history.add("sxx", "stress_xx", {100, 5})
 history.add("sxy", "stress_xy", {100, 5})
 history.add("Ek", "kinetic_energy")
-model.solve{ time = param.time or 0.13, dt = param.dt or 2e-4, scheme = param.scheme or "newmark", gamma = 0.5, beta = 0.25 }
+-- -D scheme=explicit: the explicit scheme (its own step); else undamped Newmark.
+if param.scheme == "explicit" then
+  model.solve{ time = param.time or 0.13, dt = param.dt or "auto", scheme = "explicit" }
+else
+  model.solve{ time = param.time or 0.13, dt = param.dt or 2e-4, scheme = "newmark", gamma = 0.5, beta = 0.25 }
+end
