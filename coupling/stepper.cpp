@@ -101,12 +101,7 @@ void Stepper::residual(double t, Eigen::VectorXd& R, bool interfaces) const {
     sparse_add(sys_.Kpen, m_.displacement, R, -1);
   } else {
     for (const auto& p : m_.penalties)
-      for (size_t i = 0; p.active && i < p.pieces.size(); ++i) {
-        const auto& piece = p.pieces[i];
-        const nmm::Matrix6d Kp =
-            nmm::segment_penalty(space, piece.element, piece.a, piece.b, p.stiffness[i], p.x, p.y, thick);
-        nmm::scatter_add(R, elements_.dofs(piece.element), -(Kp * space.gather(piece.element, m_.displacement)));
-      }
+      if (p.active) add_spring_force(p, m_.displacement, R);
   }
   if (interfaces) add_interface_forces(R);
 }

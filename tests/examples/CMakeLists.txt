@@ -80,39 +80,27 @@ nmmkit_example(brazilian_disc 2 -D time=2e-4 -D every=20)
 # which libvtk9-dev depends on).
 execute_process(COMMAND ${examples_python} -c "import vtk"
                 RESULT_VARIABLE examples_vtk_rc OUTPUT_QUIET ERROR_QUIET)
-if(examples_vtk_rc EQUAL 0)
-  set(out ${CMAKE_CURRENT_BINARY_DIR}/spalling_bar_spall)
-  add_test(NAME example_spalling_bar_spall_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${out})
-  set_tests_properties(example_spalling_bar_spall_clean PROPERTIES LABELS examples
-                       FIXTURES_SETUP example_spalling_bar_spall_clean)
-  add_test(NAME example_spalling_bar_spall_run
+# example_<name>: a clean output folder, the spalling bar run to 273 µs with `extra`
+# parameters, then check_spall.py on its outputs (15 %), as three chained fixtures.
+function(spall_check name)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/${name})
+  add_test(NAME example_${name}_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${out})
+  set_tests_properties(example_${name}_clean PROPERTIES LABELS examples FIXTURES_SETUP example_${name}_clean)
+  add_test(NAME example_${name}_run
            COMMAND $<TARGET_FILE:nmmkit> run ${examples_dir}/spalling_bar/deck.lua --out ${out}
-                   -D time=2.7320627127990063e-4 -D every=1000)
-  set_tests_properties(example_spalling_bar_spall_run PROPERTIES LABELS examples TIMEOUT 120
-                       FIXTURES_REQUIRED example_spalling_bar_spall_clean
-                       FIXTURES_SETUP example_spalling_bar_spall)
-  add_test(NAME example_spalling_bar_spall
-           COMMAND ${examples_python} ${CMAKE_CURRENT_SOURCE_DIR}/check_spall.py ${out} 0.15)
-  set_tests_properties(example_spalling_bar_spall PROPERTIES LABELS examples TIMEOUT 60
-                       FIXTURES_REQUIRED example_spalling_bar_spall)
+                   -D time=2.7320627127990063e-4 -D every=1000 ${ARGN})
+  set_tests_properties(example_${name}_run PROPERTIES LABELS examples TIMEOUT 120
+                       FIXTURES_REQUIRED example_${name}_clean FIXTURES_SETUP example_${name})
+  add_test(NAME example_${name} COMMAND ${examples_python} ${CMAKE_CURRENT_SOURCE_DIR}/check_spall.py ${out} 0.15)
+  set_tests_properties(example_${name} PROPERTIES LABELS examples TIMEOUT 60 FIXTURES_REQUIRED example_${name})
+endfunction()
+if(examples_vtk_rc EQUAL 0)
+  spall_check(spalling_bar_spall)
   # The same with the explicit scheme's defaults (-D scheme=explicit: no scheme named, dt
   # the output grid; fracture_damping 0.15): measured -1.5 % and -2.4 %, about 11 s.
   # Without the PNMM elements' damping the ringing behind the pulse's front broke the bar
   # at its loaded end within 9 µs (first links 0.995 m from the free end).
-  set(out ${CMAKE_CURRENT_BINARY_DIR}/spalling_bar_spall_explicit)
-  add_test(NAME example_spalling_bar_spall_explicit_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${out})
-  set_tests_properties(example_spalling_bar_spall_explicit_clean PROPERTIES LABELS examples
-                       FIXTURES_SETUP example_spalling_bar_spall_explicit_clean)
-  add_test(NAME example_spalling_bar_spall_explicit_run
-           COMMAND $<TARGET_FILE:nmmkit> run ${examples_dir}/spalling_bar/deck.lua --out ${out}
-                   -D time=2.7320627127990063e-4 -D every=1000 -D scheme=explicit)
-  set_tests_properties(example_spalling_bar_spall_explicit_run PROPERTIES LABELS examples TIMEOUT 120
-                       FIXTURES_REQUIRED example_spalling_bar_spall_explicit_clean
-                       FIXTURES_SETUP example_spalling_bar_spall_explicit)
-  add_test(NAME example_spalling_bar_spall_explicit
-           COMMAND ${examples_python} ${CMAKE_CURRENT_SOURCE_DIR}/check_spall.py ${out} 0.15)
-  set_tests_properties(example_spalling_bar_spall_explicit PROPERTIES LABELS examples TIMEOUT 60
-                       FIXTURES_REQUIRED example_spalling_bar_spall_explicit)
+  spall_check(spalling_bar_spall_explicit -D scheme=explicit)
 else()
   message(STATUS "examples: ${examples_python} cannot import vtk; example_spalling_bar_spall is skipped")
 endif()
