@@ -20,7 +20,18 @@ StageReport Stepper::static_stage() {
   // fails (bounded; each pass is a full solve).
   constexpr int kMaxFracturePasses = 200;
   for (int pass = 0;; ++pass) {
-    prepare();
+    try {
+      prepare();
+    } catch (const std::runtime_error& e) {
+      // Fracture in an earlier pass freed blocks nothing holds: a static state of loose
+      // fragments does not exist, so say that rather than "add bc.fix".
+      if (pass == 0) throw;
+      throw std::runtime_error(
+          "static stage: the fracture of this stage (" + std::to_string(m_.pnmm.n_broken(pnmm::LinkState::Tension) +
+                                                                        m_.pnmm.n_broken(pnmm::LinkState::Shear)) +
+          " links broken) left blocks that nothing holds, and a static stage has no state for loose fragments (" +
+          e.what() + "); run the stage dynamically (model.solve{ time = ... }) or give the material more strength");
+    }
     update_internal_force();  // the stress may have been set from outside since
     Eigen::VectorXd R = out_of_balance(m_.time);
     if (pass == 0) scale = std::max(R.norm(), 1e-300);

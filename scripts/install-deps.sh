@@ -14,7 +14,7 @@ packages=(
   liblua5.4-dev
   libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3-matplotlib python3-numpy
+  python3-matplotlib python3-numpy python3-vtk9  # the examples' figures (plot.py)
 )
 
 missing=()

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds Release and runs a deck.
-#   scripts/run.sh                      # the Kirsch example
+#   scripts/run.sh                      # the tunnel rockburst example: figure and burst summary
 #   scripts/run.sh my.lua --out res -D h=0.1
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -9,6 +9,19 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # run times in the READMEs were measured with one BLAS thread. Set it to use more.
 export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
 dir="$("$root/scripts/build.sh" | tail -n 1)"
-deck="${1:-$root/examples/kirsch/deck.lua}"
-[ $# -gt 0 ] && shift
-exec "$dir/nmmkit" run "$deck" "$@"
+if [ $# -gt 0 ]; then
+  deck="$1"
+  shift
+  exec "$dir/nmmkit" run "$deck" "$@"
+fi
+
+# No deck: the tunnel rockburst (examples/tunnel_rockburst, case a at the small size,
+# about 3 minutes on 2 cores), its figure, and the burst summary in words.
+example="$root/examples/tunnel_rockburst"
+out="$root/out/tunnel_rockburst"
+"$dir/nmmkit" run "$example/deck.lua" --out "$out" -D size=small
+if /usr/bin/python3 -c "import matplotlib, vtk" 2>/dev/null; then
+  MPLBACKEND=Agg /usr/bin/python3 "$example/plot.py" "$out" "$out/figure.png" > /dev/null
+fi
+echo
+/usr/bin/python3 "$example/summary.py" "$out"

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# The tunnel rockburst's speed/accuracy trade: runs examples/tunnel_rockburst over
+# near-field particle size, near-field ring radius, far-field cover size, time scheme
+# and time step, then prints each run's cost and its error against the finest run
+# (bench/tunnel_tradeoff.py) and writes the Pareto plot.
+#   bash bench/tunnel_tradeoff.sh [BUILD_DIR] [OUT_DIR]       (default build/release, out/tradeoff)
+#   CASE=c bash bench/tunnel_tradeoff.sh                       (another in-situ case; default a)
+# The runs are sequential; the whole sweep takes about an hour on 2 cores.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${1:-$root/build/release}"
+out="${2:-$root/out/tradeoff}"
+case_="${CASE:-a}"
+deck="$root/examples/tunnel_rockburst/deck.lua"
+mkdir -p "$out"
+: > "$out/runs.txt"
+
+run() {  # run <name> <-D parameters...>
+  local name="$1"; shift
+  local args=()
+  for p in "$@"; do args+=(-D "$p"); done
+  echo "== $name: $*" >&2
+  rm -rf "${out:?}/$name"
+  # A run that does not finish within LIMIT seconds (default 1200) is listed as such.
+  /usr/bin/time -f "%M" -o "$out/$name.rss" timeout "${LIMIT:-1200}" "$build/nmmkit" run "$deck" --out "$out/$name" \
+    -D "case=$case_" "${args[@]}" > "$out/$name.log" 2>&1 || true
+  echo "$name $(grep -E '^[0-9]+$' "$out/$name.rss" | tail -n 1 || echo 0) $*" >> "$out/runs.txt"
+}
+
+# The reference first: the finest particles, the widest ring, the finest far field.
+run finest          size=fine ring=2.5 h=0.125
+# Near-field particle size.
+run hp_0.05         size=default ring=2.5 h=0.125
+run hp_0.1          size=small ring=2.5 h=0.125
+# Ring radius (with the default particles).
+run ring_2.0        size=default ring=2.0 h=0.125
+run ring_1.5        size=default ring=1.5 h=0.125
+# Far-field cover size.
+run far_0.25        size=default ring=2.0 h=0.25
+run far_0.5         size=default ring=2.0 h=0.5
+# Time step: half the automatic one (the default is 0.9 of the critical step).
+run dt_half         size=default ring=2.0 h=0.25 dt=3e-6
+# The run.sh size.
+run small_default   size=small ring=2.0 h=0.25
+# Time scheme: Newmark (implicit, average acceleration) at the particle-crossing step.
+run newmark_small   size=small ring=2.0 h=0.25 scheme=newmark
+
+/usr/bin/python3 "$root/bench/tunnel_tradeoff.py" "$out" "$out/pareto.png" | tee "$out/table.md"

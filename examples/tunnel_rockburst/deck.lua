@@ -1,0 +1,105 @@
+-- Tunnel rockburst: a deep circular tunnel (radius a = 1 m) in granite, plane strain.
+-- Stage 1 (static) puts the rock mass under the in-situ stresses PH (horizontal) and PV
+-- (vertical); stage 2 (dynamic) sends a compressive P pulse in from the left boundary.
+-- A PNMM ring (a <= r <= ring·a) around the tunnel may fracture and eject; the rest is a
+-- far field of plain NMM covers whose outer boundaries become viscous (Lysmer) in the
+-- dynamic stage, carrying the in-situ tractions, so the pulse leaves the model.
+--
+-- Cases (Li & Zhao's PNMM rockburst study): -D case=a (PH/PV = 20/10 MPa, the default),
+-- b (10/1) or c (20/2); or -D PH=<Pa> -D PV=<Pa> (compression positive).
+-- Resolution: -D size=small (run.sh: particles 0.1 m), default (0.05 m), fine (0.025 m).
+-- Other parameters: -D P0=<pulse peak> (Pa), -D T=<pulse duration> (s), -D ring=<near
+-- field outer radius / a>, -D L=<half width of the model> (m), -D hp=<particle size> (m),
+-- -D h=<far-field cover size> (m), -D time=<dynamic stage duration> (s), -D dt=<time step>
+-- (s; explicit: at most the critical step, default "auto"), -D vtk_interval=<s between VTK
+-- frames>, -D ejection_speed=<m/s>, -D m=<Weibull shape> (0: uniform),
+-- -D scheme=newmark|explicit, -D pnmm=0 (no near field: pure NMM), -D tensile=<link
+-- tensile strength> (Pa), -D cohesion=<Pa>, -D fracture_damping=<ratio>, -D seed=<Weibull
+-- seed>, -D stages=static (the in-situ stage only).
+local cases = { a = {20e6, 10e6}, b = {10e6, 1e6}, c = {20e6, 2e6} }
+local case = param.case or "a"
+assert(cases[case], "-D case must be a, b or c")
+local PH = param.PH or cases[case][1]            -- Pa, compression positive
+local PV = param.PV or cases[case][2]
+
+local sizes = { small = 0.1, default = 0.05, fine = 0.025 }
+local size = param.size or "default"
+assert(sizes[size], "-D size must be small, default or fine")
+local hp = param.hp or sizes[size]               -- near-field particle size, m
+
+local a = 1.0                                    -- tunnel radius, m
+local ring = param.ring or 2.0                   -- near field: a <= r <= ring * a
+local L = param.L or 10.0                        -- model half width: boundaries 4.5 D from the wall
+local h = param.h or 0.125                      -- far-field cover size, m: 15 per pulse wavelength
+
+-- Granite (Beishan-like): E = 50 GPa, nu = 0.25, rho = 2650 kg/m³: c_p = 4.77 km/s.
+local E, nu, rho = 50e9, 0.25, 2650
+local cp = math.sqrt(E * (1 - nu) / ((1 + nu) * (1 - 2 * nu)) / rho)
+-- The pulse: a half sine of duration T and peak P0 (compressive), entered through the
+-- left viscous boundary. T = 0.4 ms gives a wavelength cp T = 1.9 m, about the diameter.
+local P0 = param.P0 or 50e6
+local T = param.T or 0.4e-3
+
+model.new{ title = string.format("tunnel rockburst, case %s: PH = %g MPa, PV = %g MPa", case, PH / 1e6, PV / 1e6),
+           plane = "strain" }
+geom.domain{ polygon = {{-L, -L}, {L, -L}, {L, L}, {-L, L}}, edges = {"bottom", "right", "top", "left"} }
+geom.hole{ circle = {center = {0, 0}, radius = a}, segments = param.segments or 96, name = "tunnel" }
+cover.mesh{ size = h, refine = { {range = range.circle{center = {0, 0}, radius = ring * a}, size = 2 * hp} } }
+
+local weibull_m = param.m or 10                  -- Weibull shape of strength and modulus (0: uniform)
+material.define("granite", { E = E, nu = nu, rho = rho,
+                             tensile = param.tensile or 25e6, cohesion = param.cohesion or 40e6, friction = 40,
+                             weibull_m = weibull_m > 0 and weibull_m or nil,
+                             seed = weibull_m > 0 and (param.seed or 1) or nil })
+material.assign(range.all(), "granite")
+if (param.pnmm or 1) == 1 then
+  zone.method("pnmm", range.circle{center = {0, 0}, radius = ring * a}, { particle_size = hp })
+end
+
+-- Stage 1: the in-situ state. The initial stress is the far field; the outer boundary
+-- carries it; two short pieces at the middle of the left and right edges hold the rigid
+-- body motion (their reactions are ~0: the model is balanced but for the hole).
+stress.initial(range.all(), { sxx = -PH, syy = -PV, sxy = 0 })
+bc.stress(range.boundary{"left", "right", "top", "bottom"}, { sxx = -PH, syy = -PV, sxy = 0 })
+local pin = range.box{min = {-L - 1, -h}, max = {-L + 1, h}}
+local hold_left = bc.fix(range.boundary("left") * pin, "xy")
+local hold_right = bc.fix(range.boundary("right") * range.box{min = {L - 1, -h}, max = {L + 1, h}}, "y")
+
+-- Wall hoop stress just inside the rock (r = 1.05 a) at the sidewalls (θ = 0°, 180°) and
+-- the crown (θ = 90°), the radial velocity at the left wall, and the free field the pulse
+-- crosses 3 m left of the wall (x = -4, y = -4: off the tunnel's shadow).
+local r = 1.05 * a
+history.add("hoop_right", "stress_yy", {r, 0.0})
+history.add("hoop_left", "stress_yy", {-r, 0.0})
+history.add("hoop_crown", "stress_xx", {0.0, r})
+history.add("sxx_free", "stress_xx", {-4.0, -4.0})
+history.add("vx_left_wall", "velocity_x", {-r, 0.0})
+history.add("broken", "broken_links")
+history.add("broken_tension", "broken_links_tension")
+history.add("broken_shear", "broken_links_shear")
+history.add("Ek", "kinetic_energy")
+output.vtk{ interval = param.vtk_interval or 0.5e-3 }
+output.fragments{ ejection_speed = param.ejection_speed or 1.0, surface = "tunnel", sectors = 8 }
+
+model.solve{ static = true }
+if param.stages == "static" then return end       -- -D stages=static: the in-situ stage only
+
+-- Stage 2: the fixities go (their ~zero reactions stay), the outer boundary becomes
+-- viscous and keeps the in-situ tractions (bc.stress stays); the pulse enters at left.
+hold_left:remove()
+hold_right:remove()
+bc.viscous(range.boundary{"right", "top", "bottom"})
+bc.viscous(range.boundary("left"), { incident = { normal = function(t)
+  local tt = t - (param.t0 or 0)
+  if tt <= 0 or tt >= T then return 0 end
+  return -P0 * math.sin(math.pi * tt / T)
+end } })
+-- The pulse needs (L - a) / cp = 1.9 ms to reach the wall; the run goes on 2.6 ms more.
+local time = param.time or 4.5e-3
+if param.scheme == "newmark" then
+  model.solve{ time = time, dt = param.dt or hp / cp, scheme = "newmark" }
+else
+  -- The explicit step from the critical one ("auto": 0.9 of it at the stage start, cut into
+  -- sub-steps where fragments and contacts need them): a history row every step.
+  model.solve{ time = time, dt = param.dt or "auto", scheme = "explicit", fracture_damping = param.fracture_damping }
+end

@@ -1,0 +1,212 @@
+// The tunnel rockburst example (examples/tunnel_rockburst): its in-situ stage against
+// Kirsch, its coupled model against pure NMM, and a static stage whose fracture frees
+// blocks refused with the cure.
+//
+// Kirsch (tension positive, far field Sx = −PH, Sy = −PV, θ from +x):
+//   σθθ(r, θ) = (Sx+Sy)/2 (1 + a²/r²) − (Sx−Sy)/2 (1 + 3a⁴/r⁴) cos 2θ,
+//   u_r(a, θ) = a/(4G) [(Sx+Sy) + (Sx−Sy)(3 − 4ν) cos 2θ]   (the excavation displacement).
+// The wall values: at the sidewalls (θ = 0°, 180°) σθθ(a) = 3 Sy − Sx = PH − 3 PV (compression negative),
+// at the crown σθθ(a) = 3 Sx − Sy = PV − 3 PH.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <vector>
+
+#include "pipeline.hpp"
+
+namespace nmmkit::testing {
+namespace {
+
+constexpr double a = 1.0, E = 50e9, nu = 0.25;  // the deck's tunnel radius (m) and granite
+constexpr double G = E / (2 * (1 + nu));
+
+struct Case {
+  const char* name;
+  double PH, PV;  // Pa, compression positive
+};
+constexpr Case kCases[] = {{"a", 20e6, 10e6}, {"b", 10e6, 1e6}, {"c", 20e6, 2e6}};
+
+double kirsch_hoop(const Case& c, double r, double theta) {
+  const double Sx = -c.PH, Sy = -c.PV;
+  return (Sx + Sy) / 2 * (1 + a * a / (r * r)) - (Sx - Sy) / 2 * (1 + 3 * std::pow(a / r, 4)) * std::cos(2 * theta);
+}
+double kirsch_wall_radial(const Case& c, double theta) {
+  const double Sx = -c.PH, Sy = -c.PV;
+  return a / (4 * G) * ((Sx + Sy) + (Sx - Sy) * (3 - 4 * nu) * std::cos(2 * theta));
+}
+
+double angle_between(double t, double t0) { return std::abs(std::remainder(t - t0, 2 * M_PI)); }
+
+// The area-weighted mean hoop stress of the elements whose centroid lies in the wall
+// window a <= r <= a + depth, |θ − θ0| <= half_angle, and the same mean of Kirsch at
+// those centroids. Order-0 covers give each element a constant stress, so one element
+// against the closed form at a point scatters by the stress gradient across it (±10 %
+// at the wall, where σθθ changes by 3a⁴/r⁵ per m); the window's mean compares like
+// with like and leaves the discretisation error.
+struct WindowMean {
+  double model = 0, kirsch = 0;
+};
+WindowMean wall_window(const Solved& s, const Case& c, double theta0, double depth, double half_angle) {
+  const auto& m = *s.model;
+  double area = 0;
+  WindowMean w;
+  for (Id e = 0; e < m.n_elements(); ++e) {
+    const Vec2 x = m.element_centroid(e);
+    const double r = x.norm(), t = std::atan2(x.y(), x.x());
+    if (r < a || r > a + depth || angle_between(t, theta0) > half_angle) continue;
+    const Eigen::Vector3d& sg = m.stress[e];
+    const double ct = std::cos(t), st = std::sin(t);
+    const double hoop = sg[0] * st * st + sg[1] * ct * ct - 2 * sg[2] * st * ct;
+    const double A = m.space->area(e);
+    w.model += A * hoop;
+    w.kirsch += A * kirsch_hoop(c, r, t);
+    area += A;
+  }
+  w.model /= area;
+  w.kirsch /= area;
+  return w;
+}
+
+// In-situ stage, the deck's default resolution (near-field covers 0.1 m, particles 0.05
+// m, Weibull m = 10): the wall windows (0.3 m deep, ±10°) at both sidewalls and the
+// crown within 3 % of the largest wall stress |PV − 3 PH| of the case (the issue's
+// tolerance: the sidewall value alone is small in case b, 3PV − PH = −7 MPa, its window
+// mean −3.6 MPa), and the wall's radial displacement within 3 %. The square model's
+// boundary at L = 10 a adds about (a/L)² = 1 %.
+TEST(Tunnel, InSituStageMatchesKirschForTheThreeCases) {
+  for (const Case& c : kCases) {
+    const Solved s = solve_deck(source_path("examples/tunnel_rockburst/deck.lua"), {{"case", c.name}, {"stages", "static"}});
+    const double scale = std::abs(c.PV - 3 * c.PH);
+    for (double theta : {0.0, M_PI, M_PI / 2, -M_PI / 2}) {
+      const WindowMean w = wall_window(s, c, theta, 0.3, 10 * M_PI / 180);
+      std::printf("tunnel case %s θ = %4.0f°: wall window hoop %.4g MPa vs Kirsch %.4g MPa (%.2f %% of %.3g MPa)\n",
+                  c.name, theta * 180 / M_PI, w.model / 1e6, w.kirsch / 1e6, 100 * (w.model - w.kirsch) / scale,
+                  scale / 1e6);
+      EXPECT_NEAR(w.model, w.kirsch, 0.03 * scale) << "case " << c.name << " at θ = " << theta;
+    }
+  }
+}
+
+// The in-situ stage's wall displacement, from opposite points, (u(p) − u(−p)) · p̂ / 2:
+// the deck holds the rigid-body motion at the left edge's middle, which shifts the whole
+// model by the far field's displacement there; the difference cancels the shift. The
+// displacement feels the boundary's distance as a/L (the stresses as (a/L)²): at the
+// deck's L = 10 a the sidewall's u_r is 3.4 % above Kirsch in case c, at L = 20 a 0.5 %
+// (measured). So this runs at L = 20 a (far-field covers 0.25 m: the static field is smooth
+// there), within 3 % of the case's largest wall |u_r| (the crown's is small in case a,
+// −0.125 mm against −0.625 mm at the sidewalls). Measured within 0.6 %.
+TEST(Tunnel, InSituWallDisplacementMatchesKirsch) {
+  for (const Case& c : kCases) {
+    const Solved s = solve_deck(source_path("examples/tunnel_rockburst/deck.lua"),
+                                {{"case", c.name}, {"stages", "static"}, {"L", "20"}, {"h", "0.25"}});
+    const double scale = std::max(std::abs(kirsch_wall_radial(c, 0)), std::abs(kirsch_wall_radial(c, M_PI / 2)));
+    for (double theta : {0.0, M_PI / 2}) {
+      const Vec2 n(std::cos(theta), std::sin(theta)), off(-1e-3 * n.y(), 1e-3 * n.x());
+      const Vec2 p = (a + 1e-3) * n + off;
+      const double ur = 0.5 * (s.displacement_at(p) - s.displacement_at(-p)).dot(n);
+      const double expected = kirsch_wall_radial(c, theta);
+      std::printf("tunnel case %s θ = %4.0f°: wall u_r %.5g mm vs Kirsch %.5g mm (%.2f %% of %.4g mm)\n", c.name,
+                  theta * 180 / M_PI, 1e3 * ur, 1e3 * expected, 100 * (ur - expected) / scale, 1e3 * scale);
+      EXPECT_NEAR(ur, expected, 0.03 * scale) << "case " << c.name << " at θ = " << theta;
+    }
+  }
+}
+
+// A static stage whose fracture cascade frees blocks has no equilibrium: refused with
+// what to do (run it dynamically or raise the strength), not "add bc.fix". Case c's
+// sidewalls carry 14 MPa of hoop tension; links of 5 MPa break there.
+TEST(Tunnel, StaticFractureThatFreesBlocksIsRefusedWithTheCure) {
+  try {
+    (void)solve_deck(source_path("examples/tunnel_rockburst/deck.lua"),
+                     {{"case", "c"}, {"stages", "static"}, {"size", "small"}, {"tensile", "5e6"}});
+    FAIL() << "the static stage should have been refused";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("nothing holds"), std::string::npos) << what;
+    EXPECT_NE(what.find("run the stage dynamically"), std::string::npos) << what;
+  }
+}
+
+// Every stage of a deck, static and dynamic, with the histories at every step.
+struct Histories {
+  std::vector<double> time;
+  std::map<std::string, std::vector<double>> h;
+};
+Histories run_all_stages(const std::map<std::string, std::string>& params) {
+  const coupling::Scene scene = io::load_deck(source_path("examples/tunnel_rockburst/deck.lua"), params, {});
+  auto model = coupling::build_model(scene, {});
+  coupling::Stepper stepper(*model, Logger{});
+  Histories out;
+  auto record = [&] {
+    out.time.push_back(model->time);
+    for (const auto& p : model->probes) out.h[p.name].push_back(stepper.probe(p));
+  };
+  for (size_t i = 0; i < scene.stages.size(); ++i) {
+    const auto& stage = scene.stages[i];
+    stepper.enter_stage(static_cast<int>(i));
+    if (stage.kind == coupling::Stage::Kind::Static) {
+      stepper.static_stage();
+      record();
+    } else if (stage.kind == coupling::Stage::Kind::Dynamic) {
+      stepper.dynamic_stage(stage, [&](const coupling::StepInfo&) { record(); });
+    }
+  }
+  return out;
+}
+
+// A homogeneous PNMM element is its NMM element (coupling/pnmm_state.hpp: the particle
+// sums of K, M and f are exact), so a near field that cannot break (strengths 1e15 Pa,
+// no Weibull draw, no fracture damping, which acts on PNMM elements only) must give the
+// pure NMM model's histories on the same covers: the explicit dynamic stage through the
+// pulse's arrival at the wall and its reflection (2.6 ms), to 1e-10 of each history's
+// largest value (rounding of the particle sums, ~1e-15 relative, grows with the steps;
+// measured 2e-14). dt = 5e-6 s is below both models' critical steps (7.0e-6 s, a cut
+// cover at the wall), so both take the same steps.
+TEST(Tunnel, UnbreakableCoupledNearFieldEqualsPureNmm) {
+  std::map<std::string, std::string> params{{"size", "small"}, {"tensile", "1e15"}, {"cohesion", "1e15"},
+                                            {"m", "0"}, {"fracture_damping", "0"}, {"time", "2.6e-3"}, {"dt", "5e-6"}};
+  const Histories coupled = run_all_stages(params);
+  params["pnmm"] = "0";
+  const Histories nmm = run_all_stages(params);
+  ASSERT_EQ(coupled.time.size(), nmm.time.size());
+  for (const char* name : {"hoop_right", "hoop_left", "hoop_crown", "sxx_free", "vx_left_wall"}) {
+    const auto& c = coupled.h.at(name);
+    const auto& n = nmm.h.at(name);
+    double scale = 0, diff = 0;
+    for (size_t i = 0; i < c.size(); ++i) {
+      scale = std::max(scale, std::abs(n[i]));
+      diff = std::max(diff, std::abs(c[i] - n[i]));
+    }
+    std::printf("tunnel coupled vs NMM: %-12s largest %.4g, largest difference %.3g (%.2g relative)\n", name, scale,
+                diff, diff / scale);
+    EXPECT_LE(diff, 1e-10 * scale) << name;
+  }
+  EXPECT_EQ(coupled.h.at("broken").back(), 0);
+}
+
+// The pulse through the far field: the half sine of peak P0 = 50 MPa and T = 0.4 ms
+// entered on the left viscous boundary (x = −10 m) reaches the free-field point (−4, −4)
+// (off the tunnel's shadow; the wall's reflection comes back 1 ms after the peak) with
+// its peak σxx − σxx,in-situ within 2 % of −P0 at 6 m / c_p + T/2 within 1 % (the
+// issue's tolerances). The default far field (covers 0.125 m, 15 per wavelength c_p T =
+// 1.9 m) measured +0.4 % and +0.5 %; 0.25 m covers overshoot by 6.5 % (dispersion).
+// Pure NMM (-D pnmm=0): the near field is not what is tested.
+TEST(Tunnel, PulseArrivesInTheFreeFieldWithTheInputAmplitude) {
+  const Histories r = run_all_stages({{"pnmm", "0"}, {"time", "1.8e-3"}});
+  const auto& s = r.h.at("sxx_free");
+  size_t peak = 0;
+  for (size_t i = 0; i < s.size(); ++i)
+    if (s[i] < s[peak]) peak = i;
+  const double cp = std::sqrt(E * (1 - nu) / ((1 + nu) * (1 - 2 * nu)) / 2650.0);
+  const double amplitude = s[peak] - s.front(), expected_time = 6.0 / cp + 0.2e-3;
+  std::printf("tunnel free field: pulse %.4g MPa (input -50), peak at %.4g ms (expected %.4g ms)\n",
+              amplitude / 1e6, 1e3 * r.time[peak], 1e3 * expected_time);
+  EXPECT_NEAR(amplitude, -50e6, 0.02 * 50e6);
+  EXPECT_NEAR(r.time[peak], expected_time, 0.01 * expected_time);
+}
+
+}  // namespace
+}  // namespace nmmkit::testing
