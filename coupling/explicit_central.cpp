@@ -205,6 +205,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   auto external_force = [&](double t, Eigen::VectorXd& f) {
     f.setZero(m_.n_dofs());
     force_->add_loads(t, f);
+    m_.add_excavation_hold(t, f);  // its work is the strain energy the excavation releases
   };
   external_force(t0, f_ext);
   const bool pulled = force_->has_pull();

@@ -164,6 +164,12 @@ FractureChange apply_fracture(Model& m, const std::vector<Id>& broken) {
   }
   const Id n = space.n_dofs();
   for (auto* v : {&m.displacement, &m.velocity, &m.acceleration, &m.locked_penalty_force}) grow(*v, n, out.new_covers);
+  if (m.excavation_hold) {  // the hold stays on the parent covers: new ones take none of it
+    auto& f = m.excavation_hold->force;
+    const Eigen::Index old = f.size();
+    f.conservativeResize(n);
+    f.tail(n - old).setZero();
+  }
 
   if (!children.empty()) {
     // Conditions and probes on a split element move to the part holding the particle

@@ -26,9 +26,10 @@ void require_kind(const Range& r, Range::Kind kind, const std::string& what, int
                    line);
 }
 
-/// Boundary pieces (outer edges, holes, joint faces) that a boundary range selects.
+/// Boundary pieces (outer edges, holes, joint faces) that a boundary range selects. An
+/// empty selection is an error unless `may_be_empty` (a condition outside the model's span).
 std::vector<BoundaryPiece> select_pieces(const Model& m, const GroupResolver& groups, const Range& range,
-                                         const std::string& what, int line) {
+                                         const std::string& what, int line, bool may_be_empty = false) {
   require_kind(range, Range::Kind::Boundary, what, line);
   std::vector<BoundaryPiece> pieces;
   auto take = [&](Id e, const geometry::Segment& s) {
@@ -40,7 +41,7 @@ std::vector<BoundaryPiece> select_pieces(const Model& m, const GroupResolver& gr
     for (const auto& s : m.cut.elements[e].boundary) take(e, s);
     for (const auto& s : m.cut.elements[e].joint_faces) take(e, s);
   }
-  if (pieces.empty())
+  if (pieces.empty() && !may_be_empty)
     throw InputError(what + " selects no boundary segment: check the boundary names and any range it is "
                             "intersected with",
                      line);
@@ -94,7 +95,7 @@ geometry::SizeField cover_size_field(const Scene& scene) {
   };
 }
 
-std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log) {
+std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log, const ModelSpan& span) {
   auto owner = std::make_unique<Model>();
   Model& m = *owner;
   m.scene = &scene;
@@ -173,11 +174,16 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log) {
   // PNMM zones: particles, their materials and stresses, links (coupling/pnmm_build.hpp).
   build_pnmm(m, groups, log);
 
+  // A condition acting in none of this model's stages may select nothing yet.
+  auto outside_span = [&](const StageWindow& w) {
+    return w.until <= span.first_stage || w.from >= span.until_stage;
+  };
+
   // Fixities and prescribed displacements: penalty springs k = factor · E / h (Pa/m).
   auto add_penalty = [&](const Range& range, bool x, bool y, std::optional<Value> ux, std::optional<Value> uy,
                          const std::string& what, int line, const StageWindow& window) {
     PenaltyCondition p;
-    p.pieces = select_pieces(m, groups, range, what, line);
+    p.pieces = select_pieces(m, groups, range, what, line, outside_span(window));
     for (const auto& piece : p.pieces)
       p.stiffness.push_back(scene.penalty_factor * m.element_material[piece.element]->E /
                             m.space->size(piece.element));
@@ -187,7 +193,7 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log) {
     p.uy = std::move(uy);
     p.line = line;
     p.window = window;
-    p.active = window.contains(0);
+    p.active = window.contains(span.first_stage);
     m.penalties.push_back(std::move(p));
   };
   for (const auto& f : scene.fixes)
@@ -197,8 +203,8 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log) {
 
   auto add_load = [&](LoadCondition::Kind kind, const Range& range, std::array<Value, 3> values, const char* what,
                       int line, const StageWindow& window) {
-    m.loads.push_back({kind, select_pieces(m, groups, range, what, line), std::move(values), line, window,
-                       window.contains(0)});
+    m.loads.push_back({kind, select_pieces(m, groups, range, what, line, outside_span(window)), std::move(values),
+                       line, window, window.contains(span.first_stage)});
   };
   for (const auto& t : scene.tractions)
     add_load(LoadCondition::Kind::Traction, t.range, {t.tx, t.ty, Value()}, "bc.traction", t.line, t.window);
@@ -216,7 +222,7 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log) {
   }
   for (const auto& v : scene.viscous) {
     ViscousCondition c;
-    c.pieces = select_pieces(m, groups, v.range, "bc.viscous", v.line);
+    c.pieces = select_pieces(m, groups, v.range, "bc.viscous", v.line, outside_span(v.window));
     for (const auto& piece : c.pieces) {
       const Material& mat = *m.element_material[piece.element];
       c.normal_impedance.push_back(mat.rho * p_wave_speed(mat, scene.plane));
@@ -224,7 +230,7 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log) {
     }
     c.line = v.line;
     c.window = v.window;
-    c.active = v.window.contains(0);
+    c.active = v.window.contains(span.first_stage);
     if (v.incident_normal || v.incident_shear)
       m.loads.push_back({LoadCondition::Kind::Incident, c.pieces,
                          {v.incident_normal.value_or(Value()), v.incident_shear.value_or(Value()), Value()}, v.line,
@@ -292,6 +298,14 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log) {
     for (size_t w = 0; w < scene.walls.size(); ++w)
       if (!h.target.empty() && scene.walls[w].name == h.target) probe.wall = static_cast<Id>(w);
     if (h.point) {
+      for (int st = span.first_stage; st < static_cast<int>(scene.stages.size()); ++st) {
+        const Stage& stage = scene.stages[st];
+        if (stage.kind == Stage::Kind::Excavate && geometry::contains(stage.excavation.outline.ring, *h.point))
+          throw InputError("history '" + h.name + "': the point " + fmt_point(*h.point) +
+                               " lies in the excavation of line " + std::to_string(stage.line) +
+                               ", which removes its rock; move it into the rock that stays",
+                           h.line);
+      }
       probe.point = *h.point;
       probe.element = m.locator->locate(*h.point);
       if (probe.element < 0)

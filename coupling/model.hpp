@@ -2,7 +2,9 @@
 // The model built from a scene: geometry cut into covers and elements, materials,
 // the boundary pieces each condition acts on, and the state (displacement, stress).
 #include <Eigen/Core>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -122,6 +124,22 @@ struct Model {
   Eigen::VectorXd displacement, velocity, acceleration;
   std::vector<Eigen::Vector3d> stress;
   Eigen::VectorXd locked_penalty_force;  // spring forces kept over reset_displacement
+  /// model.excavate{ relax = T }: the force the excavated rock exerted on what stays (N
+  /// per dof), held in full at `start` and going linearly to zero at start + duration
+  /// (coupling/excavation.hpp). A static stage releases what is left at once.
+  struct ExcavationHold {
+    Eigen::VectorXd force;
+    double start = 0, duration = 0;  // s
+    int line = 0;                    // the model.excavate
+    double factor(double t) const { return t >= start + duration ? 0.0 : t <= start ? 1.0 : 1 - (t - start) / duration; }
+  };
+  std::optional<ExcavationHold> excavation_hold;
+  /// F += the excavation's hold at time t (nothing without one).
+  void add_excavation_hold(double t, Eigen::VectorXd& F) const {
+    if (!excavation_hold) return;
+    const double f = excavation_hold->factor(t);
+    if (f > 0) F.noalias() += f * excavation_hold->force;
+  }
   double time = 0;
 
   Id n_dofs() const { return space->n_dofs(); }
@@ -130,9 +148,18 @@ struct Model {
 };
 
 
+/// The stages a model serves, [first_stage, until_stage) of Scene::stages: a deck with
+/// excavations has one model per span between them (coupling/excavation.hpp). Conditions
+/// start as that first stage has them; one that acts in none of the span's stages may
+/// select nothing (a bc.* on the surface an excavation makes, declared after it).
+struct ModelSpan {
+  int first_stage = 0;
+  int until_stage = std::numeric_limits<int>::max();
+};
+
 /// Builds the model. Throws InputError naming the deck line of the offending item.
 /// On the heap because parts of it (the point locator) point into other parts.
-std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log);
+std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log, const ModelSpan& span = {});
 
 /// The cover size field of the scene: h(x) = min(size, min_r(size_r + g·d_r(x))) with
 /// the grading g = 0.3 (a size grows by at most 0.3 m per metre away from a refinement).

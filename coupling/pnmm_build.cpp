@@ -174,9 +174,7 @@ void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log) {
   }
 
   z.links = pnmm::make_links(z.particles, m.cut);
-  z.link_strength.resize(z.links.size());
-  for (Id l = 0; l < z.links.size(); ++l)
-    z.link_strength[l] = mean(z.strength[z.links.a[l]], z.strength[z.links.b[l]]);
+  refresh_link_strengths(m);
   z.topology = pnmm::make_topology(m.cut, z.particles);
   z.n_blocks = pnmm::relabel_blocks(z.particles, z.links);
 
@@ -205,6 +203,13 @@ void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log) {
   if (log) {
     log(LogLevel::Info, "PNMM links: " + std::to_string(z.links.size()) + ", blocks: " + std::to_string(z.n_blocks));
   }
+}
+
+void refresh_link_strengths(Model& m) {
+  PnmmState& z = m.pnmm;
+  z.link_strength.resize(z.links.size());
+  for (Id l = 0; l < z.links.size(); ++l)
+    z.link_strength[l] = mean(z.strength[z.links.a[l]], z.strength[z.links.b[l]]);
 }
 
 void refresh_pnmm_element(Model& m, Id e) {

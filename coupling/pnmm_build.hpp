@@ -20,6 +20,10 @@ void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log);
 /// split, or at build). Nothing for an element without particles.
 void refresh_pnmm_element(Model& m, Id e);
 
+/// Recomputes every link's strength as the mean of its two particles' (after their
+/// strengths were set from outside, e.g. carried over by an excavation).
+void refresh_link_strengths(Model& m);
+
 /// Default contact stiffness for particle contacts (walls, other blocks): contact.params
 /// kn, else 10 E_max / particle size (Pa/m): a closed contact then overlaps about a tenth
 /// of a particle's elastic strain times its size.

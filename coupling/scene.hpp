@@ -137,9 +137,16 @@ struct FragmentOutput {
   int line = 0;
 };
 
+// model.excavate between stages: the rock inside the outline goes (coupling/excavation.hpp).
+struct Excavation {
+  geometry::Hole outline;  // cut into the covers like a geom.hole; its name names the new surface
+  double relax = 0;        // s: the excavated surface's tractions go linearly over this time (0: at once)
+};
+
 struct Stage {
-  enum class Kind { Static, ResetDisplacement, Dynamic };
+  enum class Kind { Static, ResetDisplacement, Dynamic, Excavate };
   Kind kind = Kind::Static;
+  Excavation excavation;  // Kind::Excavate only
   double time = 0, dt = 0;  // s
   std::string scheme = "newmark";
   bool scheme_given = true;   // false (a deck without scheme): the stepper picks, explicit for PNMM, joints, walls

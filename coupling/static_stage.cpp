@@ -12,6 +12,14 @@ StageReport Stepper::static_stage() {
   StageReport report;
   report.kind = Stage::Kind::Static;
   enter_explicit_mode(false);
+  if (m_.excavation_hold && m_.excavation_hold->factor(m_.time) > 0) {
+    // A static stage has no time to relax over: the excavation's tractions go at once.
+    if (log_)
+      log_(LogLevel::Info, "static stage: the excavation of line " + std::to_string(m_.excavation_hold->line) +
+                               " releases what its relax time still held (" +
+                               fmt_g(100 * m_.excavation_hold->factor(m_.time)) + " %) at once");
+    m_.excavation_hold.reset();
+  }
   contact_time_ = m_.time;
   if (has_pnmm() && find_contacts(m_.time)) setup_system();
   double scale = 0;

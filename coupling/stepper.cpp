@@ -96,6 +96,7 @@ void Stepper::residual(double t, Eigen::VectorXd& R, bool interfaces) const {
       nmm::scatter_add(R, elements_.dofs(e), nmm::initial_stress_force(space, e, m_.stress[e], thick));
   }
   force_->add(t, R);
+  m_.add_excavation_hold(t, R);
   // Penalty springs: −K_pen d (their pull toward ū is in force_).
   if (sys_.assembled) {
     sparse_add(sys_.Kpen, m_.displacement, R, -1);

@@ -178,6 +178,18 @@ class Stepper {
   /// The displacement since the model was built: the current one plus those that
   /// reset_displacement took away (m).
   void total_displacement(Eigen::VectorXd& out) const { out = m_.displacement + reset_offset_; }
+  /// What reset_displacement took away (m per dof); set by an excavation that carries a
+  /// state into a new model (coupling/excavation.hpp).
+  const Eigen::VectorXd& reset_offset() const { return reset_offset_; }
+  void set_reset_offset(const Eigen::VectorXd& offset) { reset_offset_ = offset; }
+  /// F += −K_p d summed over the active fixities and prescribed displacements.
+  void add_active_spring_forces(const Eigen::VectorXd& d, Eigen::VectorXd& F) const {
+    for (const auto& p : m_.penalties)
+      if (p.active) add_spring_force(p, d, F);
+  }
+  /// The out-of-balance force at time t for the current state (N per dof): loads, the
+  /// internal force of the stress, fixity springs and interface forces.
+  Eigen::VectorXd out_of_balance(double t) const;
 
  private:
   enum class Held { None, Stiffness, Effective, Mass };  // what solver_ holds a factor of
@@ -231,7 +243,6 @@ class Stepper {
   /// interface and contact forces of the trial states are included unless `interfaces`
   /// is false (the explicit scheme adds its own).
   void residual(double t, Eigen::VectorXd& R, bool interfaces = true) const;
-  Eigen::VectorXd out_of_balance(double t) const;
   /// d += dd and σ_e += D_e B_e dd_e, and the internal force of the new stress.
   void apply_increment(const Eigen::VectorXd& dd);
   void update_internal_force();

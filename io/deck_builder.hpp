@@ -55,6 +55,12 @@ const std::vector<DeckFunction>& load_functions();      // bc.*, load.body, stre
 const std::vector<DeckFunction>& output_functions();    // history.add, output.vtk
 const std::vector<DeckFunction>& stage_functions();     // model.solve, reset_displacement
 
+class TableArg;  // io/deck_args.hpp
+/// An outline as geom.hole and model.excavate take it from table `t`: circle = {center,
+/// radius} (a polygon of `segments` vertices, default 64) or polygon = {{x, y}, ...}, and
+/// its name (default `default_name`). `what` names it in errors ("hole").
+geometry::Hole read_outline(lua_State* L, const TableArg& t, const char* what, const std::string& default_name);
+
 /// Pushes `f` as a Lua C function that runs it with the deck's error handling.
 void push_deck_function(lua_State* L, const DeckFunction& f);
 

@@ -65,7 +65,9 @@ void check_required(const Builder& b, int last_line, std::vector<Problem>& out) 
        "the deck assigns no material: add e.g. material.assign(range.all(), \"rock\")");
   need(std::any_of(
            s.stages.begin(), s.stages.end(),
-           [](const auto& st) { return st.kind != coupling::Stage::Kind::ResetDisplacement; }),
+           [](const auto& st) {
+             return st.kind == coupling::Stage::Kind::Static || st.kind == coupling::Stage::Kind::Dynamic;
+           }),
        "the deck never calls model.solve, so nothing would run: end it with e.g. "
        "model.solve{ static = true }");
 }

@@ -48,35 +48,7 @@ int domain(lua_State* L, Builder& b) {
 int hole(lua_State* L, Builder& b) {
   check_arg_count(L, 1, 1, "geom.hole{ circle = {center = {0,0}, radius = 1}, name = \"tunnel\" }");
   TableArg t(L, 1, "argument 1", {"circle", "segments", "polygon", "name"});
-  const bool circle = t.has("circle");
-  if (circle == t.has("polygon"))
-    fail(
-        "give the hole as exactly one of circle = {center = {x, y}, radius = r} or "
-        "polygon = {{x, y}, ...}");
-  geometry::Hole h;
-  if (circle) {
-    const int at = t.push("circle");
-    TableArg c(L, at, "circle", {"center", "radius"}, "circle.");
-    const Vec2 center = c.vec2("center", "e.g. circle = {center = {0, 0}, radius = 1}");
-    const double r = c.number("radius", "in m, e.g. circle = {center = {0, 0}, radius = 1}");
-    lua_pop(L, 1);
-    check_positive(r, "circle.radius", " (m)");
-    const int n = t.integer_or("segments", 64);
-    if (n < 3) fail(fmt::format("segments must be >= 3 (the circle is a polygon), got {}", n));
-    for (int i = 0; i < n; ++i) {
-      // Vertices on the axes are exact (cos 90° is 6e-17 in floating point), so a hole
-      // centred on a symmetry edge meets it exactly instead of leaving a sliver.
-      const int quarter = 4 * i % n == 0 ? 4 * i / n : -1;
-      const double a = 2 * kPi * i / n;
-      const double cx = quarter == 0 ? 1 : quarter == 2 ? -1 : (quarter == 1 || quarter == 3) ? 0 : std::cos(a);
-      const double sy = quarter == 1 ? 1 : quarter == 3 ? -1 : (quarter == 0 || quarter == 2) ? 0 : std::sin(a);
-      h.ring.emplace_back(center.x() + r * cx, center.y() + r * sy);
-    }
-  } else {
-    if (t.has("segments")) fail("segments applies to a circle hole only: remove it");
-    h.ring = polygon_of(t, "polygon", "e.g. polygon = {{0,0},{1,0},{1,1}}");
-  }
-  h.name = t.string_or("name", fmt::format("hole{}", b.scene.domain.holes.size()));
+  geometry::Hole h = read_outline(L, t, "hole", fmt::format("hole{}", b.scene.domain.holes.size()));
   h.line = b.line;
   b.scene.domain.holes.push_back(std::move(h));
   return 0;
@@ -137,6 +109,39 @@ int cover_mesh(lua_State* L, Builder& b) {
 }
 
 }  // namespace
+
+geometry::Hole read_outline(lua_State* L, const TableArg& t, const char* what, const std::string& default_name) {
+  const bool circle = t.has("circle");
+  if (circle == t.has("polygon"))
+    fail(fmt::format("give the {} as exactly one of circle = {{center = {{x, y}}, radius = r}} or "
+                     "polygon = {{{{x, y}}, ...}}",
+                     what));
+  geometry::Hole h;
+  if (circle) {
+    const int at = t.push("circle");
+    TableArg c(L, at, "circle", {"center", "radius"}, "circle.");
+    const Vec2 center = c.vec2("center", "e.g. circle = {center = {0, 0}, radius = 1}");
+    const double r = c.number("radius", "in m, e.g. circle = {center = {0, 0}, radius = 1}");
+    lua_pop(L, 1);
+    check_positive(r, "circle.radius", " (m)");
+    const int n = t.integer_or("segments", 64);
+    if (n < 3) fail(fmt::format("segments must be >= 3 (the circle is a polygon), got {}", n));
+    for (int i = 0; i < n; ++i) {
+      // Vertices on the axes are exact (cos 90° is 6e-17 in floating point), so a hole
+      // centred on a symmetry edge meets it exactly instead of leaving a sliver.
+      const int quarter = 4 * i % n == 0 ? 4 * i / n : -1;
+      const double a = 2 * kPi * i / n;
+      const double cx = quarter == 0 ? 1 : quarter == 2 ? -1 : (quarter == 1 || quarter == 3) ? 0 : std::cos(a);
+      const double sy = quarter == 1 ? 1 : quarter == 3 ? -1 : (quarter == 0 || quarter == 2) ? 0 : std::sin(a);
+      h.ring.emplace_back(center.x() + r * cx, center.y() + r * sy);
+    }
+  } else {
+    if (t.has("segments")) fail(fmt::format("segments applies to a circle {} only: remove it", what));
+    h.ring = polygon_of(t, "polygon", "e.g. polygon = {{0,0},{1,0},{1,1}}");
+  }
+  h.name = t.string_or("name", default_name);
+  return h;
+}
 
 const std::vector<DeckFunction>& geometry_functions() {
   static const std::vector<DeckFunction> fs = {{"geom", "domain", domain},

@@ -137,6 +137,31 @@ int model_reset_displacement(lua_State* L, Builder& b) {
   return 0;
 }
 
+// model.excavate{ circle = ..., name = "tunnel", relax = 0.01 }: the rock inside the
+// outline goes between the stages before and after it (coupling/excavation.hpp).
+int model_excavate(lua_State* L, Builder& b) {
+  check_arg_count(L, 1, 1,
+                  "model.excavate{ circle = {center = {0,0}, radius = 1}, name = \"tunnel\", relax = 0.01 }");
+  TableArg t(L, 1, "argument 1", {"circle", "segments", "polygon", "name", "relax"});
+  const bool solved = std::any_of(b.scene.stages.begin(), b.scene.stages.end(), [](const Stage& st) {
+    return st.kind == Stage::Kind::Static || st.kind == Stage::Kind::Dynamic;
+  });
+  if (!solved)
+    fail("an excavation comes after a stage (it removes rock from a solved, pre-stressed model): put a "
+         "model.solve before it, or make the opening a geom.hole");
+  int n_excavations = 0;
+  for (const auto& st : b.scene.stages) n_excavations += st.kind == Stage::Kind::Excavate;
+  Stage stage;
+  stage.kind = Stage::Kind::Excavate;
+  stage.line = b.line;
+  stage.excavation.outline = read_outline(L, t, "excavation", fmt::format("excavation{}", n_excavations));
+  stage.excavation.outline.line = b.line;
+  stage.excavation.relax = t.number_or("relax", 0.0);
+  check_non_negative(stage.excavation.relax, "relax", " (s: the time over which the excavated surface's tractions go)");
+  b.scene.stages.push_back(stage);
+  return 0;
+}
+
 }  // namespace
 
 const std::vector<DeckFunction>& model_functions() {
@@ -146,7 +171,9 @@ const std::vector<DeckFunction>& model_functions() {
 
 const std::vector<DeckFunction>& stage_functions() {
   static const std::vector<DeckFunction> fs = {
-      {"model", "solve", model_solve}, {"model", "reset_displacement", model_reset_displacement}};
+      {"model", "solve", model_solve},
+      {"model", "reset_displacement", model_reset_displacement},
+      {"model", "excavate", model_excavate}};
   return fs;
 }
 

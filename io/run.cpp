@@ -8,6 +8,7 @@
 
 #include "common/clock.hpp"
 #include "common/parallel.hpp"
+#include "coupling/excavation.hpp"
 #include "coupling/model.hpp"
 #include "coupling/stepper.hpp"
 #include "common/input_error.hpp"
@@ -98,23 +99,24 @@ RunSummary run(const RunOptions& options, const Logger& log) {
   const double deck_s = seconds_since(t0);
   info(fmt::format("deck '{}' read in {:.3f} s", options.deck_path, deck_s));
 
-  std::unique_ptr<coupling::Model> owner;
+  // The model, its stepper and the scenes they point into; an excavation replaces them.
+  coupling::Simulation sim;
+  sim.deck = &scene;
   try {
-    owner = coupling::build_model(scene, log);
+    sim.model = coupling::build_model(scene, log, coupling::ModelSpan{0, coupling::next_excavation(scene, -1)});
   } catch (const InputError& e) {
     throw located(options.deck_path, e);
   }
-  coupling::Model& model = *owner;
-  const auto& t = model.times;
-  info(fmt::format("model: {} covers, {} elements ({} cut triangles), {} blocks, {} dofs", model.cut.covers.size(),
-                   model.n_elements(), model.cut.n_cut_triangles, model.cut.n_blocks, model.n_dofs()));
+  const auto& t = sim.model->times;
+  info(fmt::format("model: {} covers, {} elements ({} cut triangles), {} blocks, {} dofs", sim.model->cut.covers.size(),
+                   sim.model->n_elements(), sim.model->cut.n_cut_triangles, sim.model->cut.n_blocks, sim.model->n_dofs()));
   info(fmt::format("build: mesh {:.3f} s, cut {:.3f} s, covers {:.3f} s, conditions {:.3f} s", t.mesh, t.cut,
                    t.cover_space, t.setup));
 
   RunSummary summary;
-  summary.n_covers = static_cast<long>(model.cut.covers.size());
-  summary.n_elements = model.n_elements();
-  summary.n_dofs = model.n_dofs();
+  summary.n_covers = static_cast<long>(sim.model->cut.covers.size());
+  summary.n_elements = sim.model->n_elements();
+  summary.n_dofs = sim.model->n_dofs();
   summary.out_dir = options.out_dir.empty() ? std::filesystem::path("out") / scene.deck_name : options.out_dir;
   if (options.check_only) {
     summary.total_s = seconds_since(t_start);
@@ -123,46 +125,55 @@ RunSummary run(const RunOptions& options, const Logger& log) {
 
   // Check every stage and factorise before anything is written: a bad time step or an
   // unsupported model fails here, cleanly.
-  coupling::Stepper stepper(model, log);
-  try {
-    for (const auto& stage : scene.stages) stepper.check_stage(stage);
-  } catch (const InputError& e) {
-    throw located(options.deck_path, e);
-  }
-  for (const auto& stage : scene.stages) {
-    if (stage.kind == coupling::Stage::Kind::ResetDisplacement) continue;
+  sim.stepper = std::make_unique<coupling::Stepper>(*sim.model, log);
+  // The checks of the stages one model serves (up to the next excavation, which makes a
+  // new model and checks its own): a stage's dt against that model's critical step.
+  const int n_stages = static_cast<int>(scene.stages.size());
+  auto check_span = [&](int from) {
+    const int until = std::min(n_stages, coupling::next_excavation(scene, from - 1));
     try {
-      stepper.prepare_stage(stage);
-    } catch (const std::runtime_error& e) {
-      throw std::runtime_error(fmt::format("{}:{}: model.solve: {}", options.deck_path, stage.line, e.what()));
+      for (int i = from; i < until; ++i) sim.stepper->check_stage(scene.stages[i]);
+    } catch (const InputError& e) {
+      throw located(options.deck_path, e);
     }
-    break;
-  }
-  for (const auto& stage : scene.stages)  // a later static stage must not fail half-way
-    if (stage.kind == coupling::Stage::Kind::Static) {
+    for (int i = from; i < until; ++i) {
+      const auto& stage = scene.stages[i];
+      if (stage.kind == coupling::Stage::Kind::ResetDisplacement) continue;
       try {
-        stepper.prepare();
+        sim.stepper->prepare_stage(stage);
       } catch (const std::runtime_error& e) {
         throw std::runtime_error(fmt::format("{}:{}: model.solve: {}", options.deck_path, stage.line, e.what()));
       }
       break;
     }
+    for (int i = from; i < until; ++i)  // a later static stage must not fail half-way
+      if (scene.stages[i].kind == coupling::Stage::Kind::Static) {
+        try {
+          sim.stepper->prepare();
+        } catch (const std::runtime_error& e) {
+          throw std::runtime_error(
+              fmt::format("{}:{}: model.solve: {}", options.deck_path, scene.stages[i].line, e.what()));
+        }
+        break;
+      }
+  };
+  check_span(0);
 
   std::filesystem::create_directories(summary.out_dir / "vtk");
   std::vector<std::string> names;
-  for (const auto& p : model.probes) names.push_back(p.name);
+  for (const auto& p : sim.model->probes) names.push_back(p.name);
   HistoryCsv history(summary.out_dir / "history.csv", names);
   VtkSeries vtk(summary.out_dir / "vtk", scene.deck_name);
 
   Json stages = Json::array();
   double output_s = 0;
   std::vector<double> row;
-  row.reserve(model.probes.size());
+  row.reserve(sim.model->probes.size());
   auto record_history = [&]() {
     const auto t_out = Clock::now();
     row.clear();
-    for (const auto& p : model.probes) row.push_back(stepper.probe(p));
-    history.append(model.time, row);
+    for (const auto& p : sim.model->probes) row.push_back(sim.stepper->probe(p));
+    history.append(sim.model->time, row);
     output_s += seconds_since(t_out);
   };
   // fragments.csv: the fragments at every VTK frame (coupling/fragments.hpp), written
@@ -170,14 +181,14 @@ RunSummary run(const RunOptions& options, const Logger& log) {
   std::string fragments_csv = "time,block,particles,mass,x,y,vx,vy,speed,kinetic_energy\n";
   auto record_vtk = [&]() {
     const auto t_out = Clock::now();
-    vtk.write(model.time, element_frame(model));
-    if (!model.pnmm.empty()) {
-      vtk.write(model.time, particle_frame(model));
-      vtk.write(model.time, crack_frame(model));
-      coupling::refresh_blocks(model);
-      for (const auto& f : coupling::fragments(model))
+    vtk.write(sim.model->time, element_frame(*sim.model));
+    if (!sim.model->pnmm.empty()) {
+      vtk.write(sim.model->time, particle_frame(*sim.model));
+      vtk.write(sim.model->time, crack_frame(*sim.model));
+      coupling::refresh_blocks(*sim.model);
+      for (const auto& f : coupling::fragments(*sim.model))
         fragments_csv += fmt::format("{:.17g},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n",
-                                     model.time, f.block, f.particles, f.mass, f.centroid.x(), f.centroid.y(),
+                                     sim.model->time, f.block, f.particles, f.mass, f.centroid.x(), f.centroid.y(),
                                      f.velocity.x(), f.velocity.y(), f.speed(), f.kinetic_energy);
     }
     output_s += seconds_since(t_out);
@@ -197,8 +208,8 @@ RunSummary run(const RunOptions& options, const Logger& log) {
   // stage (its factorisation) included in that stage.
   int factor0 = 0, solves0 = 0;
   auto counted = [&](int& factorizations, int& solves) {
-    const int f = stepper.solver_stats().factorizations + stepper.boundary_solver_stats().factorizations;
-    const int n = stepper.solver_stats().solves + stepper.boundary_solver_stats().solves;
+    const int f = sim.stepper->solver_stats().factorizations + sim.stepper->boundary_solver_stats().factorizations;
+    const int n = sim.stepper->solver_stats().solves + sim.stepper->boundary_solver_stats().solves;
     factorizations = f - factor0;
     solves = n - solves0;
     factor0 = f;
@@ -206,22 +217,40 @@ RunSummary run(const RunOptions& options, const Logger& log) {
   };
   for (const auto& stage : scene.stages) {
     ++index;
-    stepper.enter_stage(index - 1);  // staged conditions (bc.* after a model.solve, :remove())
+    sim.stepper->enter_stage(index - 1);  // staged conditions (bc.* after a model.solve, :remove())
     if (stage.kind == coupling::Stage::Kind::ResetDisplacement) {
-      stepper.reset_displacement();
+      sim.stepper->reset_displacement();
       info("reset displacement");
       stages.push(Json::object().set("kind", "reset_displacement").set("line", stage.line));
-      table_line(index, stage, "reset", "-", 0, 0, model.time, 0, 0, 0);
+      table_line(index, stage, "reset", "-", 0, 0, sim.model->time, 0, 0, 0);
       continue;
     }
     const auto t_stage = Clock::now();
+    if (stage.kind == coupling::Stage::Kind::Excavate) {
+      try {
+        coupling::excavate(sim, index - 1, log);
+      } catch (const InputError& e) {
+        throw located(options.deck_path, e);
+      }
+      check_span(index);
+      factor0 = solves0 = 0;  // a new stepper counts from zero
+      stages.push(Json::object()
+                      .set("kind", "excavate")
+                      .set("line", stage.line)
+                      .set("name", stage.excavation.outline.name)
+                      .set("relax", stage.excavation.relax)
+                      .set("elements", static_cast<long>(sim.model->n_elements()))
+                      .set("dofs", static_cast<long>(sim.model->n_dofs())));
+      table_line(index, stage, "excavate", "-", 0, 0, sim.model->time, seconds_since(t_stage), 0, 0);
+      continue;
+    }
     if (stage.kind == coupling::Stage::Kind::Static) {
-      const coupling::StageReport r = stepper.static_stage();
+      const coupling::StageReport r = sim.stepper->static_stage();
       stress_s += r.stress_s;
-      const auto& s = stepper.solver_stats();
+      const auto& s = sim.stepper->solver_stats();
       info(fmt::format("static stage (line {}): {:.3f} s; assemble {:.3f} s, analyse {:.3f} s, factorise {:.3f} s, "
                        "solve {:.3f} s; residual {:.2e}",
-                       stage.line, seconds_since(t_stage), stepper.assemble_seconds(), s.analyse_s, s.factorize_s,
+                       stage.line, seconds_since(t_stage), sim.stepper->assemble_seconds(), s.analyse_s, s.factorize_s,
                        s.solve_s, r.residual_ratio));
       stages.push(Json::object()
                       .set("kind", "static")
@@ -234,7 +263,7 @@ RunSummary run(const RunOptions& options, const Logger& log) {
       vtk_written = true;
       int nf = 0, ns = 0;
       counted(nf, ns);
-      table_line(index, stage, "static", "-", 0, 0, model.time, seconds_since(t_stage), nf, ns);
+      table_line(index, stage, "static", "-", 0, 0, sim.model->time, seconds_since(t_stage), nf, ns);
       continue;
     }
 
@@ -243,8 +272,8 @@ RunSummary run(const RunOptions& options, const Logger& log) {
       record_vtk();  // the initial state
       vtk_written = true;
     }
-    VtkSchedule schedule(scene.vtk, stage, model.time);
-    const coupling::StageReport r = stepper.dynamic_stage(stage, [&](const coupling::StepInfo& step) {
+    VtkSchedule schedule(scene.vtk, stage, sim.model->time);
+    const coupling::StageReport r = sim.stepper->dynamic_stage(stage, [&](const coupling::StepInfo& step) {
       record_history();
       if (schedule.due(step)) record_vtk();
     });
@@ -335,24 +364,24 @@ RunSummary run(const RunOptions& options, const Logger& log) {
     stages.push(st);
     int nf = 0, ns = 0;
     counted(nf, ns);
-    table_line(index, stage, "dynamic", scheme, r.steps, r.dt, model.time, seconds_since(t_stage), nf, ns);
+    table_line(index, stage, "dynamic", scheme, r.steps, r.dt, sim.model->time, seconds_since(t_stage), nf, ns);
   }
   history.commit();
   info(fmt::format("{:>5} {:>5}  {:<8} {:<20} {:>8} {:>10} {:>11} {:>9} {:>7} {:>8}", "stage", "line", "kind",
                    "scheme", "steps", "dt_s", "t_end_s", "wall_s", "factor", "solves"));
   for (const auto& l : table) info(l);
 
-  const auto& s = stepper.solver_stats();
+  const auto& s = sim.stepper->solver_stats();
   Json fragments_json = Json::object();
-  if (!model.pnmm.empty()) {
-    coupling::refresh_blocks(model);
-    const auto& z = model.pnmm;
+  if (!sim.model->pnmm.empty()) {
+    coupling::refresh_blocks(*sim.model);
+    const auto& z = sim.model->pnmm;
     info(fmt::format("PNMM: {} particles, {} links, broken {} in tension and {} in shear; {} elements and {} covers "
                      "split; {} blocks{}",
                      z.particles.size(), z.links.size(), z.n_broken(pnmm::LinkState::Tension),
                      z.n_broken(pnmm::LinkState::Shear), z.splits_elements, z.splits_covers, z.n_blocks,
                      z.crack_reached_zone_boundary ? "; a crack reached the PNMM zone boundary (it stops there)" : ""));
-    const coupling::FragmentSummary fs = coupling::summarize(coupling::fragments(model), scene.fragments.ejection_speed);
+    const coupling::FragmentSummary fs = coupling::summarize(coupling::fragments(*sim.model), scene.fragments.ejection_speed);
     info(fmt::format("fragments: {} separated from the rock mass, {:.4g} kg, kinetic energy {:.4g} J; ejected (faster "
                      "than {} m/s): {}, {:.4g} kg, fastest {:.4g} m/s, mean {:.4g} m/s, kinetic energy {:.4g} J",
                      fs.count, fs.mass, fs.kinetic_energy, scene.fragments.ejection_speed, fs.ejected, fs.ejected_mass,
@@ -368,7 +397,7 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                                              .set("max_speed_m_s", fs.max_speed)
                                              .set("mean_speed_m_s", fs.mean_speed)
                                              .set("kinetic_energy_j", fs.ejected_kinetic_energy));
-    const std::vector<double> depth = coupling::failure_depth(model, scene.fragments.sectors);
+    const std::vector<double> depth = coupling::failure_depth(*sim.model, scene.fragments.sectors);
     if (!depth.empty()) {
       Json sectors = Json::array();
       std::string listed;
@@ -388,8 +417,8 @@ RunSummary run(const RunOptions& options, const Logger& log) {
       .set("deck", scene.deck_path)
       .set("title", scene.title)
       .set("plane", scene.plane == coupling::Plane::Strain ? "strain" : "stress")
-      .set("counts", counts_json(model).set("fracture_events", stepper.fracture_events())
-                                        .set("unsettled_contact_steps", stepper.unsettled_contact_steps()))
+      .set("counts", counts_json(*sim.model).set("fracture_events", sim.stepper->fracture_events())
+                                        .set("unsettled_contact_steps", sim.stepper->unsettled_contact_steps()))
       .set("timings_s", Json::object()
                             .set("deck", deck_s)
                             .set("validate", t.validate)
@@ -397,10 +426,10 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                             .set("cut", t.cut)
                             .set("cover_space", t.cover_space)
                             .set("conditions", t.setup)
-                            .set("assemble", stepper.assemble_seconds())
+                            .set("assemble", sim.stepper->assemble_seconds())
                             .set("analyse", s.analyse_s)
                             .set("factorize", s.factorize_s)
-                            .set("solve", s.solve_s + stepper.boundary_solver_stats().solve_s)
+                            .set("solve", s.solve_s + sim.stepper->boundary_solver_stats().solve_s)
                             .set("stress", stress_s)
                             .set("step_rhs", step_rhs_s)
                             .set("step_solve", step_solve_s)
@@ -413,17 +442,17 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                          .set("factorizations", s.factorizations)
                          .set("solves", s.solves)
                          .set("explicit_system", Json::object()
-                                                     .set("analyses", stepper.boundary_solver_stats().analyses)
+                                                     .set("analyses", sim.stepper->boundary_solver_stats().analyses)
                                                      .set("factorizations",
-                                                          stepper.boundary_solver_stats().factorizations)
-                                                     .set("solves", stepper.boundary_solver_stats().solves)))
+                                                          sim.stepper->boundary_solver_stats().factorizations)
+                                                     .set("solves", sim.stepper->boundary_solver_stats().solves)))
       .set("penalty_factor", scene.penalty_factor)
       .set("fragments", fragments_json)
       .set("stages", stages)
       .set("deck_text", scene.deck_text);
   write_file_atomic(summary.out_dir / "summary.json", summary_json.dump());
   info(fmt::format("wrote {} (history.csv, vtk/{}.pvd, {}summary.json) in {:.3f} s total", summary.out_dir.string(),
-                   scene.deck_name, model.pnmm.empty() ? "" : "fragments.csv, ", summary.total_s));
+                   scene.deck_name, sim.model->pnmm.empty() ? "" : "fragments.csv, ", summary.total_s));
   return summary;
 }
 

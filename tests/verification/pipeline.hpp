@@ -1,9 +1,11 @@
 #pragma once
 // Runs a deck in-process (read, build, all stages) and keeps the model for inspection.
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
 
+#include "coupling/excavation.hpp"
 #include "coupling/model.hpp"
 #include "coupling/stepper.hpp"
 #include "io/deck.hpp"
@@ -12,8 +14,9 @@ namespace nmmkit::testing {
 
 struct Solved {
   std::unique_ptr<coupling::Scene> scene;  // the model points into it: keep it put
-  std::unique_ptr<coupling::Model> model;  // the stepper holds a reference to it
-  std::unique_ptr<coupling::Stepper> stepper;
+  coupling::Simulation sim;                // the model, its stepper, the excavated scenes
+  coupling::Model* model = nullptr;        // sim's, after the last excavation
+  coupling::Stepper* stepper = nullptr;
 
   double probe(const std::string& name) const {
     for (const auto& p : model->probes)
@@ -38,18 +41,43 @@ struct Solved {
   }
 };
 
-inline Solved solve_deck(const std::string& path, const std::map<std::string, std::string>& params = {}) {
+/// Reads and builds the deck and runs its stages: static ones, resets and excavations
+/// always, dynamic ones when `dynamic` is true, calling `on_step` after every step (and
+/// after every static stage).
+inline Solved run_deck_stages(const std::string& path, const std::map<std::string, std::string>& params, bool dynamic,
+                              const std::function<void(const Solved&)>& on_step = {}) {
   Solved s;
   s.scene = std::make_unique<coupling::Scene>(io::load_deck(path, params, {}));
-  s.model = coupling::build_model(*s.scene, {});
-  s.stepper = std::make_unique<coupling::Stepper>(*s.model, Logger{});
+  s.sim = coupling::start_simulation(*s.scene, {});
+  s.model = s.sim.model.get();
+  s.stepper = s.sim.stepper.get();
   for (size_t i = 0; i < s.scene->stages.size(); ++i) {
     const auto& stage = s.scene->stages[i];
     s.stepper->enter_stage(static_cast<int>(i));
-    if (stage.kind == coupling::Stage::Kind::Static) s.stepper->static_stage();
-    if (stage.kind == coupling::Stage::Kind::ResetDisplacement) s.stepper->reset_displacement();
+    switch (stage.kind) {
+      case coupling::Stage::Kind::Static:
+        s.stepper->static_stage();
+        if (on_step) on_step(s);
+        break;
+      case coupling::Stage::Kind::ResetDisplacement:
+        s.stepper->reset_displacement();
+        break;
+      case coupling::Stage::Kind::Excavate:
+        coupling::excavate(s.sim, static_cast<int>(i), {});
+        s.model = s.sim.model.get();
+        s.stepper = s.sim.stepper.get();
+        break;
+      case coupling::Stage::Kind::Dynamic:
+        if (dynamic) s.stepper->dynamic_stage(stage, [&](const coupling::StepInfo&) { if (on_step) on_step(s); });
+        break;
+    }
   }
   return s;
+}
+
+/// The static stages (and resets, excavations) of a deck.
+inline Solved solve_deck(const std::string& path, const std::map<std::string, std::string>& params = {}) {
+  return run_deck_stages(path, params, false);
 }
 
 inline std::string source_path(const std::string& relative) {

@@ -136,24 +136,11 @@ struct Histories {
   std::map<std::string, std::vector<double>> h;
 };
 Histories run_all_stages(const std::map<std::string, std::string>& params) {
-  const coupling::Scene scene = io::load_deck(source_path("examples/tunnel_rockburst/deck.lua"), params, {});
-  auto model = coupling::build_model(scene, {});
-  coupling::Stepper stepper(*model, Logger{});
   Histories out;
-  auto record = [&] {
-    out.time.push_back(model->time);
-    for (const auto& p : model->probes) out.h[p.name].push_back(stepper.probe(p));
-  };
-  for (size_t i = 0; i < scene.stages.size(); ++i) {
-    const auto& stage = scene.stages[i];
-    stepper.enter_stage(static_cast<int>(i));
-    if (stage.kind == coupling::Stage::Kind::Static) {
-      stepper.static_stage();
-      record();
-    } else if (stage.kind == coupling::Stage::Kind::Dynamic) {
-      stepper.dynamic_stage(stage, [&](const coupling::StepInfo&) { record(); });
-    }
-  }
+  (void)run_deck_stages(source_path("examples/tunnel_rockburst/deck.lua"), params, true, [&](const Solved& s) {
+    out.time.push_back(s.model->time);
+    for (const auto& p : s.model->probes) out.h[p.name].push_back(s.stepper->probe(p));
+  });
   return out;
 }
 
