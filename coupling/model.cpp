@@ -237,10 +237,16 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log, const 
                          v.window, c.active});
     m.viscous.push_back(std::move(c));
   }
-  if (!scene.fragments.surface.empty())
+  if (!scene.fragments.surface.empty()) {
+    // The surface of a later excavation is not there yet.
+    bool later = false;
+    for (int st = span.first_stage; st < static_cast<int>(scene.stages.size()); ++st)
+      later |= scene.stages[st].kind == Stage::Kind::Excavate &&
+               scene.stages[st].excavation.outline.name == scene.fragments.surface;
     m.failure_surface = select_pieces(m, groups, Range::boundary({scene.fragments.surface}),
                                       "output.fragments{ surface = \"" + scene.fragments.surface + "\" }",
-                                      scene.fragments.line);
+                                      scene.fragments.line, later);
+  }
   // Joint interfaces: pair the faces of each joint and give its curve a law.
   m.interfaces = nmm::pair_joint_faces(m.cut);
   m.interface_laws.assign(m.cut.curves.size(), nmm::crack_law(1.0));  // placeholder for non-joint curves

@@ -37,8 +37,9 @@ std::vector<std::string> keys_of(const Map& m) {
   return k;
 }
 
-// The names range.boundary may use: domain edges (named, or "edge<i>"), holes, joints.
-std::vector<std::string> boundary_names(const geometry::DomainSpec& d) {
+// The names range.boundary may use: domain edges (named, or "edge<i>"), holes, joints,
+// and the surfaces that excavations make.
+std::vector<std::string> boundary_names(const geometry::DomainSpec& d, const std::vector<coupling::Stage>& stages) {
   std::vector<std::string> names;
   for (std::size_t i = 0; i < d.edge_names.size(); ++i) {
     const std::string n = d.edge_names[i].empty() ? "edge" + std::to_string(i) : d.edge_names[i];
@@ -46,6 +47,8 @@ std::vector<std::string> boundary_names(const geometry::DomainSpec& d) {
   }
   for (const auto& h : d.holes) names.push_back(h.name);
   for (const auto& j : d.joints) names.push_back(j.name);
+  for (const auto& st : stages)
+    if (st.kind == coupling::Stage::Kind::Excavate) names.push_back(st.excavation.outline.name);
   return names;
 }
 
@@ -96,13 +99,13 @@ void check_names(const Builder& b, std::vector<Problem>& out) {
                                          suggestion(r.name, groups, "groups",
                                                     "zone.group(\"name\", range)"))});
 
-  const auto boundaries = boundary_names(s.domain);
+  const auto boundaries = boundary_names(s.domain, s.stages);
   for (const auto& r : b.boundary_refs)
     if (std::find(boundaries.begin(), boundaries.end(), r.name) == boundaries.end())
       out.push_back({r.line, fmt::format("boundary '{}' is not defined{}", r.name,
                                          suggestion(r.name, boundaries,
-                                                    "boundaries (edges of geom.domain, holes "
-                                                    "and joints)",
+                                                    "boundaries (edges of geom.domain, holes, "
+                                                    "joints and excavations)",
                                                     "geom.domain{ ..., edges = {...} }"))});
 
   std::vector<std::string> walls;
@@ -116,7 +119,8 @@ void check_names(const Builder& b, std::vector<Problem>& out) {
 
 // Hole and joint names must be new: an edge name may repeat (an edge set), but a hole
 // or joint that shares a name would silently take the other's boundary conditions.
-void check_curve_names(const geometry::DomainSpec& d, std::vector<Problem>& out) {
+void check_curve_names(const geometry::DomainSpec& d, const std::vector<coupling::Stage>& stages,
+                       std::vector<Problem>& out) {
   std::map<std::string, std::string> used;  // name -> what used it
   for (const auto& e : d.edge_names)
     if (!e.empty()) used.emplace(e, fmt::format("an edge of geom.domain (line {})", d.line));
@@ -129,6 +133,8 @@ void check_curve_names(const geometry::DomainSpec& d, std::vector<Problem>& out)
   };
   for (const auto& h : d.holes) claim(h.name, "hole", h.line);
   for (const auto& j : d.joints) claim(j.name, "joint", j.line);
+  for (const auto& st : stages)
+    if (st.kind == coupling::Stage::Kind::Excavate) claim(st.excavation.outline.name, "excavation", st.line);
 }
 
 // A group defined through itself (zone.group("a", range.group("b")) and "b" through
@@ -168,7 +174,7 @@ void check_complete(const Builder& b, int last_line) {
   check_required(b, last_line, problems);
   if (problems.empty()) {  // name errors are noise while whole parts are missing
     check_names(b, problems);
-    check_curve_names(b.scene.domain, problems);
+    check_curve_names(b.scene.domain, b.scene.stages, problems);
     check_group_cycles(b.scene, problems);
   }
   if (problems.empty()) return;

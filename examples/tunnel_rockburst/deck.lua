@@ -13,7 +13,7 @@
 -- -D h=<far-field cover size> (m), -D time=<dynamic stage duration> (s), -D dt=<time step>
 -- (s; explicit: at most the critical step, default "auto"), -D vtk_interval=<s between VTK
 -- frames>, -D ejection_speed=<m/s>, -D m=<Weibull shape> (0: uniform),
--- -D scheme=newmark|explicit, -D pnmm=0 (no near field: pure NMM), -D tensile=<link
+-- -D scheme=newmark|explicit, -D pnmm=0 (no near field: pure NMM), -D excavate=1 (below), -D tensile=<link
 -- tensile strength> (Pa), -D cohesion=<Pa>, -D fracture_damping=<ratio>, -D seed=<Weibull
 -- seed>, -D stages=static (the in-situ stage only).
 local cases = { a = {20e6, 10e6}, b = {10e6, 1e6}, c = {20e6, 2e6} }
@@ -43,9 +43,19 @@ local T = param.T or 0.4e-3
 model.new{ title = string.format("tunnel rockburst, case %s: PH = %g MPa, PV = %g MPa", case, PH / 1e6, PV / 1e6),
            plane = "strain" }
 geom.domain{ polygon = {{-L, -L}, {L, -L}, {L, L}, {-L, L}}, edges = {"bottom", "right", "top", "left"} }
-geom.hole{ circle = {center = {0, 0}, radius = a}, segments = param.segments or 96, name = "tunnel" }
+-- -D excavate=1: the tunnel is excavated from the pre-stressed rock (model.excavate after
+-- an in-situ stage without it, released at once, then a static stage); otherwise it is
+-- there from the start and the in-situ stage is its excavation. Both give the same state.
+local tunnel = { circle = {center = {0, 0}, radius = a}, segments = param.segments or 96, name = "tunnel" }
+local excavate = (param.excavate or 0) == 1
+if not excavate then geom.hole(tunnel) end
 cover.mesh{ size = h, refine = { {range = range.circle{center = {0, 0}, radius = ring * a}, size = 2 * hp} } }
 
+-- Link strength: tensile 25 MPa, cohesion 40 MPa, friction 40°, Weibull m = 10 (each
+-- particle draws its strength and modulus). Case c's sidewalls start at 14 MPa of hoop
+-- tension (3 PV - PH); with a mean tensile strength of 20 MPa or less the weakest links
+-- there already break in the in-situ stage (README), so 25 MPa keeps every case intact
+-- until the pulse.
 local weibull_m = param.m or 10                  -- Weibull shape of strength and modulus (0: uniform)
 material.define("granite", { E = E, nu = nu, rho = rho,
                              tensile = param.tensile or 25e6, cohesion = param.cohesion or 40e6, friction = 40,
@@ -82,6 +92,10 @@ output.vtk{ interval = param.vtk_interval or 0.5e-3 }
 output.fragments{ ejection_speed = param.ejection_speed or 1.0, surface = "tunnel", sectors = 8 }
 
 model.solve{ static = true }
+if excavate then
+  model.excavate(tunnel)
+  model.solve{ static = true }
+end
 if param.stages == "static" then return end       -- -D stages=static: the in-situ stage only
 
 -- Stage 2: the fixities go (their ~zero reactions stay), the outer boundary becomes

@@ -74,6 +74,9 @@ const BadDeck kBadDecks[] = {
     {"fracture_damping_newmark", 8, "fracture_damping belongs to the explicit scheme"},
     {"remove_before_solve", 7, "bc.fix (line 6) is removed before any model.solve uses it"},
     {"remove_reaction_of_load", 9, "bc.traction carries no reaction: remove it with :remove()"},
+    {"excavate_before_solve", 6, "an excavation comes after a stage"},
+    {"excavation_name_clash", 8, "the excavation name 'top' is already used by an edge of geom.domain"},
+    {"excavation_relax", 8, "relax must be >= 0"},
     {"initial_stress_function", 7, "syy as a function takes the position: write function(x, y) ... end (this one takes 1 argument)"},
 };
 

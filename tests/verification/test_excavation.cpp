@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "common/input_error.hpp"
 #include "pipeline.hpp"
 
 namespace nmmkit::testing {
@@ -193,6 +194,20 @@ TEST(Excavation, RelaxedExcavationMatchesTheRampedCavityResponse) {
   EXPECT_LE(worst, 0.03 * peak);
   EXPECT_GT(work, 0);
   EXPECT_LE(std::abs(error), 1e-3 * work);
+}
+
+// A history point in rock that an excavation removes is refused when the model is built,
+// at the history's line, before anything runs.
+TEST(Excavation, HistoryPointInTheExcavationIsRefused) {
+  coupling::Scene scene = io::load_deck(kDeck, {}, {});
+  scene.histories.push_back({"inside", "displacement_x", Vec2(0.5, 0.5), "", 99});
+  try {
+    (void)coupling::start_simulation(scene, {});
+    FAIL() << "a history point in the excavation was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 99);
+    EXPECT_NE(std::string(e.what()).find("lies in the excavation of line"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -115,6 +115,35 @@ TEST(Tunnel, InSituWallDisplacementMatchesKirsch) {
   }
 }
 
+// The tunnel excavated from the pre-stressed rock (-D excavate=1: an in-situ stage
+// without it, model.excavate, a static stage) equals the tunnel built with its hole
+// (the in-situ stage is then its excavation): the PNMM ring's particles carried over
+// from the rock they were part of. Without the Weibull draw (-D m=0) the element and
+// particle stresses agree to 1e-10 of the largest (measured ~1e-15); with it they
+// differ by design: the excavated rock keeps its own draw, a model built with the hole
+// draws anew for its own particles (5–12 % at single wall points).
+TEST(Tunnel, ExcavatedTunnelEqualsTheTunnelBuiltWithItsHole) {
+  const std::map<std::string, std::string> base{{"size", "small"}, {"m", "0"}, {"h", "0.5"}, {"stages", "static"}};
+  auto with = base;
+  with["excavate"] = "1";
+  const Solved ex = solve_deck(source_path("examples/tunnel_rockburst/deck.lua"), with);
+  const Solved hole = solve_deck(source_path("examples/tunnel_rockburst/deck.lua"), base);
+  ASSERT_EQ(ex.model->n_elements(), hole.model->n_elements());
+  ASSERT_EQ(ex.model->pnmm.particles.size(), hole.model->pnmm.particles.size());
+  double ds = 0, smax = 0;
+  for (Id e = 0; e < ex.model->n_elements(); ++e) {
+    ds = std::max(ds, (ex.model->stress[e] - hole.model->stress[e]).cwiseAbs().maxCoeff());
+    smax = std::max(smax, hole.model->stress[e].cwiseAbs().maxCoeff());
+  }
+  double dp = 0;
+  for (Id p = 0; p < ex.model->pnmm.particles.size(); ++p)
+    dp = std::max(dp, (ex.model->pnmm.stress[p] - hole.model->pnmm.stress[p]).cwiseAbs().maxCoeff());
+  std::printf("tunnel excavated vs built with the hole: element stress %.3g, particle stress %.3g of %.3g Pa\n", ds,
+              dp, smax);
+  EXPECT_LE(ds, 1e-10 * smax);
+  EXPECT_LE(dp, 1e-10 * smax);
+}
+
 // A static stage whose fracture cascade frees blocks has no equilibrium: refused with
 // what to do (run it dynamically or raise the strength), not "add bc.fix". Case c's
 // sidewalls carry 14 MPa of hoop tension; links of 5 MPa break there.
