@@ -95,15 +95,19 @@ def main():
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        fig, ax = plt.subplots(figsize=(7.5, 4.8))
+        fig, ax = plt.subplots(figsize=(8, 5))
+        for key, label, marker in (("hoop", "wall hoop history before fracture", "o"),
+                                   ("e_broken", "broken links", "s"), ("e_ejected_mass", "ejected mass", "^")):
+            xs = [r["wall"] / ref_wall for r in rows[1:]]
+            ys = [100 * r[key] for r in rows[1:]]
+            ax.scatter(xs, ys, marker=marker, label=label)
         for r in rows[1:]:
-            worst = max(r["hoop"], r["e_broken"], r["e_ejected_mass"])
-            ax.scatter(r["wall"] / ref_wall, 100 * worst, color="tab:blue")
-            ax.annotate(r["name"], (r["wall"] / ref_wall, 100 * worst), fontsize=7, xytext=(3, 3),
+            ax.annotate(r["name"], (r["wall"] / ref_wall, 100 * r["e_broken"]), fontsize=7, xytext=(3, 3),
                         textcoords="offset points")
+        ax.legend(fontsize=8)
         ax.set_xscale("log")
         ax.set_xlabel("wall time / the finest run's")
-        ax.set_ylabel("worst error of hoop history, broken links, ejected mass (%)")
+        ax.set_ylabel("error against the finest run (%)")
         ax.set_title("tunnel rockburst: cost against error (bench/tunnel_tradeoff.sh)")
         ax.grid(True, lw=0.4, alpha=0.6)
         fig.tight_layout()

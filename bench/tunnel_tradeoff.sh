@@ -5,6 +5,7 @@
 # (bench/tunnel_tradeoff.py) and writes the Pareto plot.
 #   bash bench/tunnel_tradeoff.sh [BUILD_DIR] [OUT_DIR]       (default build/release, out/tradeoff)
 #   CASE=c bash bench/tunnel_tradeoff.sh                       (another in-situ case; default a)
+#   SWEEP=particles bash bench/tunnel_tradeoff.sh              (only the particle sizes, ring 2, far 0.125 m)
 # The runs are sequential; the whole sweep takes about an hour on 2 cores.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -26,6 +27,14 @@ run() {  # run <name> <-D parameters...>
     -D "case=$case_" "${args[@]}" > "$out/$name.log" 2>&1 || true
   echo "$name $(grep -E '^[0-9]+$' "$out/$name.rss" | tail -n 1 || echo 0) $*" >> "$out/runs.txt"
 }
+
+if [ "${SWEEP:-all}" = particles ]; then
+  run finest        size=fine ring=2.0 h=0.125
+  run hp_0.05       size=default ring=2.0 h=0.125
+  run hp_0.1        size=small ring=2.0 h=0.125
+  /usr/bin/python3 "$root/bench/tunnel_tradeoff.py" "$out" "$out/pareto.png" | tee "$out/table.md"
+  exit 0
+fi
 
 # The reference first: the finest particles, the widest ring, the finest far field.
 run finest          size=fine ring=2.5 h=0.125

@@ -85,6 +85,10 @@ void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log) {
       size = size > 0 ? std::min(size, h) : h;
     }
   }
+  // The smallest particle size (refinements included): the scale of contact defaults.
+  for (const auto& zm : scene.zone_methods)
+    for (const auto& r : zm.refine)
+      if (!selected.empty() && zm.method == "pnmm") size = std::min(size, r.size);
   for (size_t i = 0; i < used.size(); ++i)
     if (!used[i] && log)
       log(LogLevel::Warn, "zone.method at line " + std::to_string(scene.zone_methods[i].line) + " selects no element");
@@ -110,7 +114,33 @@ void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log) {
                        scene.material_assigns.empty() ? 0 : scene.material_assigns.back().line);
     return index.at(found);
   };
-  const geometry::ParticleMesh mesh = geometry::mesh_elements(m.cut, selected, size);
+  // One particle size for all zones: CGAL's own size criteria. Zones of different sizes,
+  // or refined ones: a size field, the particle size of the last PNMM zone holding the
+  // point (the smallest where none does: a face of an element whose centroid is in a
+  // zone but not this point), each refine rule's size + 0.3 · distance below it. One
+  // mesh for all elements, so it conforms where the size changes.
+  bool uniform = true;
+  for (const auto& zm : scene.zone_methods)
+    if (zm.method == "pnmm") uniform = uniform && zm.particle_size == size && zm.refine.empty();
+  geometry::ParticleMesh mesh;
+  if (uniform) {
+    mesh = geometry::mesh_elements(m.cut, selected, size);
+  } else {
+    constexpr double grading = 0.3;  // m of size per m of distance, as cover.mesh
+    const geometry::SizeField field = [&scene, &groups, size](const Vec2& x) {
+      double h = 0;
+      const ZoneMethod* zone = nullptr;
+      const auto in_group = groups.at(x);
+      for (const auto& zm : scene.zone_methods)
+        if (zm.range.contains(x, in_group)) zone = &zm;
+      if (zone && zone->method == "pnmm") h = zone->particle_size;
+      if (!(h > 0)) h = size;
+      if (zone)
+        for (const auto& r : zone->refine) h = std::min(h, r.size + grading * r.range.distance(x));
+      return h;
+    };
+    mesh = geometry::mesh_elements(m.cut, selected, field);
+  }
   z.particles = pnmm::make_particles(mesh, m.cut, material_at);
   const Id np = z.particles.size();
   if (log) {

@@ -39,9 +39,16 @@ struct JointMaterial {
 
 struct MaterialAssign { Range range; std::string material; int line = 0; };
 struct Group { std::string name; Range range; int line = 0; };
-struct ZoneMethod { std::string method; Range range; double particle_size = 0; int line = 0; };
-
 struct Refine { Range range; double size = 0; int line = 0; };
+// zone.method: "pnmm" zones carry their particle size (m) and may refine it (graded by
+// 0.3 m per m away from each refine range, as cover.mesh).
+struct ZoneMethod {
+  std::string method;
+  Range range;
+  double particle_size = 0;
+  int line = 0;
+  std::vector<Refine> refine;
+};
 struct CoverSpec {
   double size = 0;  // m; 0 = not given
   std::vector<Refine> refine;

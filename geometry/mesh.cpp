@@ -17,6 +17,7 @@
 
 #include "common/input_error.hpp"
 #include "geometry/polygon.hpp"
+#include "geometry/size_field_criteria.hpp"
 
 namespace nmmkit::geometry {
 namespace {
@@ -28,73 +29,7 @@ using Fb = CGAL::Delaunay_mesh_face_base_2<K>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds>;
 
-// Refinement criteria for CGAL's Delaunay mesher (the model of DelaunayMeshCriteria_2,
-// written after Delaunay_mesh_size_criteria_2 but with a size field). A face is
-//   imperatively bad when its longest edge ℓ exceeds h(centroid): ℓ² / h² > 1;
-//   bad when its smallest angle θ is too small: sin²θ < B (B = 0.125: θ ≈ 20.7°),
-// with sin²θ = (2A)² / (ℓ₁² ℓ₂²), A the area and ℓ₁ ≥ ℓ₂ the two longest edges (the
-// smallest angle lies between them).
-class SizeFieldCriteria {
- public:
-  static constexpr double kShapeBound = 0.125;
-
-  struct Quality {
-    double squared_sine = 1;  // sin² of the smallest angle
-    double size_ratio = 0;    // ℓ² / h(centroid)²
-    // CGAL refines the smallest Quality first: oversized faces, largest first, then
-    // the worst-shaped faces.
-    bool operator<(const Quality& q) const {
-      const bool big = size_ratio > 1, q_big = q.size_ratio > 1;
-      if (big != q_big) return big;
-      if (big) return size_ratio > q.size_ratio;
-      return squared_sine < q.squared_sine;
-    }
-  };
-
-  class Is_bad {
-   public:
-    Is_bad(const SizeField* h, double scale) : h_(h), scale_(scale) {}
-
-    CGAL::Mesh_2::Face_badness operator()(const Quality q) const {
-      if (q.size_ratio > 1) return CGAL::Mesh_2::IMPERATIVELY_BAD;
-      if (q.squared_sine < kShapeBound) return CGAL::Mesh_2::BAD;
-      return CGAL::Mesh_2::NOT_BAD;
-    }
-
-    CGAL::Mesh_2::Face_badness operator()(const CDT::Face_handle& fh, Quality& q) const {
-      const K::Point_2& a = fh->vertex(0)->point();
-      const K::Point_2& b = fh->vertex(1)->point();
-      const K::Point_2& c = fh->vertex(2)->point();
-      double l2[3] = {CGAL::squared_distance(b, c), CGAL::squared_distance(c, a),
-                      CGAL::squared_distance(a, b)};
-      std::sort(l2, l2 + 3);
-      const Vec2 centroid((a.x() + b.x() + c.x()) / 3, (a.y() + b.y() + c.y()) / 3);
-      const double h = scale_ * (*h_)(centroid);
-      if (!(h > 0) || !std::isfinite(h)) {
-        std::ostringstream s;
-        s << "mesh size must be positive and finite, but h(" << centroid.x() << ", " << centroid.y()
-          << ") = " << h << "; fix the size field";
-        throw InputError(s.str());
-      }
-      const double twice_area = CGAL::area(a, b, c) * 2;
-      q.size_ratio = l2[2] / (h * h);
-      q.squared_sine = twice_area * twice_area / (l2[2] * l2[1]);
-      return (*this)(q);
-    }
-
-   private:
-    const SizeField* h_;
-    double scale_;
-  };
-
-  /// Targets edges of scale · h(x).
-  explicit SizeFieldCriteria(const SizeField& h, double scale = 1) : h_(&h), scale_(scale) {}
-  Is_bad is_bad_object() const { return Is_bad(h_, scale_); }
-
- private:
-  const SizeField* h_;
-  double scale_;
-};
+using Criteria = SizeFieldCriteria<CDT>;
 
 bool is_boundary_edge(const CDT& cdt, CDT::Face_handle f, int opposite_vertex) {
   const CDT::Face_handle other = f->neighbor(opposite_vertex);
@@ -229,9 +164,9 @@ TriangleMesh mesh_polygon(const Polygon& outer, const SizeField& h) {
   // of CGAL's refinement) sees few faces. Without seeds the mesher marks the faces inside
   // the constraints as in_domain(), on each call.
   constexpr int kSplit = 4;
-  CGAL::refine_Delaunay_mesh_2(cdt, SizeFieldCriteria(h, kSplit));
+  CGAL::refine_Delaunay_mesh_2(cdt, Criteria(h, kSplit));
   split_inside_triangles(cdt, kSplit);
-  CGAL::refine_Delaunay_mesh_2(cdt, SizeFieldCriteria(h));
+  CGAL::refine_Delaunay_mesh_2(cdt, Criteria(h));
 
   // Number the vertices used by inside faces, in the triangulation's (deterministic)
   // storage order.

@@ -19,6 +19,7 @@
 
 #include "common/input_error.hpp"
 #include "geometry/polygon.hpp"
+#include "geometry/size_field_criteria.hpp"
 
 namespace nmmkit::geometry {
 namespace {
@@ -37,7 +38,6 @@ using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predi
 // Longest edge at most the particle size, smallest angle about 20.7° (B = 0.125), the
 // same shape bound as mesh_polygon.
 using Criteria = CGAL::Delaunay_mesh_size_criteria_2<CDT>;
-using Mesher = CGAL::Delaunay_mesher_2<CDT, Criteria>;
 
 /// A directed edge of a selected atom ring with the atom on its left.
 struct RingEdge {
@@ -104,13 +104,11 @@ std::vector<std::pair<CDT::Face_handle, Id>> atoms_of_faces(CDT& cdt, const std:
 
 }  // namespace
 
-ParticleMesh mesh_elements(const CutResult& cut, const std::vector<Id>& elements,
-                           double particle_size) {
-  if (!(particle_size > 0) || !std::isfinite(particle_size)) {
-    std::ostringstream s;
-    s << "particle size must be positive and finite, but it is " << particle_size;
-    throw InputError(s.str());
-  }
+namespace {
+
+/// The particle mesh of the selected elements, refined by the mesher criteria `criteria`.
+template <class MeshCriteria>
+ParticleMesh mesh_with(const CutResult& cut, const std::vector<Id>& elements, const MeshCriteria& criteria) {
   const Id n_elements = static_cast<Id>(cut.elements.size());
   std::vector<Id> atom_element(cut.atoms.size(), -1);
   std::vector<Id> atoms;
@@ -191,7 +189,7 @@ ParticleMesh mesh_elements(const CutResult& cut, const std::vector<Id>& elements
   // not finite (CGAL then fails on a NaN point).
   for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->set_in_domain(false);
   for (const auto& fa : atoms_of_faces(cdt, ring_edges)) fa.first->set_in_domain(true);
-  Mesher mesher(cdt, Criteria(0.125, particle_size));
+  CGAL::Delaunay_mesher_2<CDT, MeshCriteria> mesher(cdt, criteria);
   mesher.init(true);  // keep our marks
   mesher.refine_mesh();
 
@@ -212,6 +210,21 @@ ParticleMesh mesh_elements(const CutResult& cut, const std::vector<Id>& elements
     out.element.push_back(atom_element[atom]);
   }
   return out;
+}
+
+}  // namespace
+
+ParticleMesh mesh_elements(const CutResult& cut, const std::vector<Id>& elements, double particle_size) {
+  if (!(particle_size > 0) || !std::isfinite(particle_size)) {
+    std::ostringstream s;
+    s << "particle size must be positive and finite, but it is " << particle_size;
+    throw InputError(s.str());
+  }
+  return mesh_with(cut, elements, Criteria(0.125, particle_size));
+}
+
+ParticleMesh mesh_elements(const CutResult& cut, const std::vector<Id>& elements, const SizeField& particle_size) {
+  return mesh_with(cut, elements, SizeFieldCriteria<CDT>(particle_size));
 }
 
 }  // namespace nmmkit::geometry

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "geometry/cut.hpp"
+#include "geometry/mesh.hpp"
 
 namespace nmmkit::geometry {
 
@@ -30,5 +31,11 @@ struct ParticleMesh {
 /// range. An empty selection gives an empty mesh.
 ParticleMesh mesh_elements(const CutResult& cut, const std::vector<Id>& elements,
                            double particle_size);
+
+/// The same with a size field: triangles whose longest edge is at most about
+/// particle_size(centroid) (m), one mesh for all elements, so it conforms where the size
+/// changes (zones of different particle sizes, grading). Throws InputError where the
+/// field is not positive and finite.
+ParticleMesh mesh_elements(const CutResult& cut, const std::vector<Id>& elements, const SizeField& particle_size);
 
 }  // namespace nmmkit::geometry

@@ -61,6 +61,10 @@ class TableArg;  // io/deck_args.hpp
 /// its name (default `default_name`). `what` names it in errors ("hole").
 geometry::Hole read_outline(lua_State* L, const TableArg& t, const char* what, const std::string& default_name);
 
+/// The `refine = { {range = ..., size = ...}, ... }` list of table `t` (cover.mesh,
+/// zone.method): area ranges with a distance, sizes > 0 (m). Empty when absent.
+std::vector<coupling::Refine> read_refine(lua_State* L, Builder& b, const TableArg& t);
+
 /// Pushes `f` as a Lua C function that runs it with the deck's error handling.
 void push_deck_function(lua_State* L, const DeckFunction& f);
 

@@ -79,36 +79,41 @@ int cover_mesh(lua_State* L, Builder& b) {
   auto& c = b.scene.cover;
   c.size = t.number("size", "the target triangle edge length in m, e.g. size = 1.0");
   check_positive(c.size, "size", " (m)");
-  if (t.has("refine")) {
-    const int list = t.push("refine");
-    const int n = list_length(L, list, "refine");
-    for (int i = 1; i <= n; ++i) {
-      lua_rawgeti(L, list, i);
-      const std::string prefix = fmt::format("refine[{}].", i);
-      TableArg r(L, -1, "refine[" + std::to_string(i) + "]", {"range", "size"}, prefix);
-      lua_pushstring(L, "range");
-      lua_rawget(L, -2);
-      if (lua_isnil(L, -1)) r.missing("range", "where to refine, e.g. range = range.circle{...}");
-      const coupling::Range& range = to_area(L, -1, b, prefix + "range");
-      try {
-        (void)range.distance(Vec2(0, 0));
-      } catch (const std::invalid_argument&) {
-        fail(prefix +
-             "range cannot use range.fn or range.group: grading the size needs a "
-             "distance; use box, circle, annulus, polygon or halfplane");
-      }
-      const double size = r.number("size", "the size in m inside the range, e.g. size = 0.1");
-      check_positive(size, prefix + "size", " (m)");
-      c.refine.push_back({range, size, b.line});
-      lua_pop(L, 2);
-    }
-    lua_pop(L, 1);
-  }
+  c.refine = read_refine(L, b, t);
   c.line = b.line;
   return 0;
 }
 
 }  // namespace
+
+std::vector<coupling::Refine> read_refine(lua_State* L, Builder& b, const TableArg& t) {
+  std::vector<coupling::Refine> out;
+  if (!t.has("refine")) return out;
+  const int list = t.push("refine");
+  const int n = list_length(L, list, "refine");
+  for (int i = 1; i <= n; ++i) {
+    lua_rawgeti(L, list, i);
+    const std::string prefix = fmt::format("refine[{}].", i);
+    TableArg r(L, -1, "refine[" + std::to_string(i) + "]", {"range", "size"}, prefix);
+    lua_pushstring(L, "range");
+    lua_rawget(L, -2);
+    if (lua_isnil(L, -1)) r.missing("range", "where to refine, e.g. range = range.circle{...}");
+    const coupling::Range& range = to_area(L, -1, b, prefix + "range");
+    try {
+      (void)range.distance(Vec2(0, 0));
+    } catch (const std::invalid_argument&) {
+      fail(prefix +
+           "range cannot use range.fn or range.group: grading the size needs a "
+           "distance; use box, circle, annulus, polygon or halfplane");
+    }
+    const double size = r.number("size", "the size in m inside the range, e.g. size = 0.1");
+    check_positive(size, prefix + "size", " (m)");
+    out.push_back({range, size, b.line});
+    lua_pop(L, 2);
+  }
+  lua_pop(L, 1);
+  return out;
+}
 
 geometry::Hole read_outline(lua_State* L, const TableArg& t, const char* what, const std::string& default_name) {
   const bool circle = t.has("circle");

@@ -115,14 +115,16 @@ int zone_method(lua_State* L, Builder& b) {
   if (z.method == "pnmm") {
     if (lua_gettop(L) < 3)
       fail("pnmm needs options: zone.method(\"pnmm\", range, { particle_size = 0.05 })");
-    TableArg t(L, 3, "argument 3", {"particle_size"});
+    TableArg t(L, 3, "argument 3", {"particle_size", "refine"});
     z.particle_size = t.number("particle_size",
                                "the particle edge length in m, e.g. "
                                "particle_size = 0.05");
     check_positive(z.particle_size, "particle_size", " (m)");
+    z.refine = read_refine(L, b, t);
   } else if (lua_gettop(L) == 3) {
-    TableArg t(L, 3, "argument 3", {"particle_size"});
-    if (t.has("particle_size")) fail("particle_size applies to \"pnmm\" only: remove it");
+    TableArg t(L, 3, "argument 3", {"particle_size", "refine"});
+    if (t.has("particle_size") || t.has("refine"))
+      fail("particle_size and refine apply to \"pnmm\" only: remove them");
   }
   b.scene.zone_methods.push_back(std::move(z));
   return 0;

@@ -170,6 +170,62 @@ TEST(PnmmBarTension, ExplicitDefaultsBreakAtTheTensileStrengthAcrossTheBand) {
   expect_crack_across_the_band(r);
 }
 
+// Two PNMM zones of particle sizes h = 0.025 m (x < 0.5) and 2h (x > 0.5) meeting across
+// the weak band, on 0.2 m covers: one particle mesh of both (a size field), so it
+// conforms where they meet: the particles tile the bar (areas sum to 0.2 m² within
+// 1e-12), every particle edge inside the bar is shared by exactly two particles and is
+// one link, and each edge on the bar's outline is used once. The right half's particles
+// are larger (measured 2.8 times the left's mean area; 4 for an ideal halving of the
+// edge, less in the transition). On covers about the particle size (0.05 m) the element
+// edges, all constraints, carry the fine size across the whole mesh (a Delaunay
+// refinement cascade), so zones of different sizes need covers coarser than their
+// particles (docs/deck.md). With the explicit defaults, to 0.5 ms past the first failure
+// (as ExplicitDefaultsBreakAtTheTensileStrengthAcrossTheBand), the bar breaks at σt
+// within 2 % (as with one size), across the band.
+TEST(PnmmBarTension, TwoParticleSizesConformAndBreakAtTheTensileStrength) {
+  BarRun r = run_bar({{"h", "0.2"}, {"hp", "0.025"}, {"hp2", "0.05"}, {"scheme", "explicit"}}, false, 5e-4);
+  const auto& z = r.model->pnmm;
+  double area = 0, left = 0, right = 0;
+  long n_left = 0, n_right = 0;
+  std::map<std::pair<Id, Id>, int> edges;
+  for (Id p = 0; p < z.particles.size(); ++p) {
+    area += z.particles.area[p];
+    (z.particles.centroid[p].x() < 0.5 ? left : right) += z.particles.area[p];
+    ++(z.particles.centroid[p].x() < 0.5 ? n_left : n_right);
+    const auto& n = z.particles.nodes[p];
+    for (int k = 0; k < 3; ++k) ++edges[{std::min(n[k], n[(k + 1) % 3]), std::max(n[k], n[(k + 1) % 3])}];
+  }
+  long interior = 0;
+  for (const auto& [e, count] : edges) {
+    ASSERT_LE(count, 2);
+    if (count == 2) {
+      ++interior;
+      continue;
+    }
+    // An edge used once lies on the bar's outline.
+    const Vec2 a = z.particles.vertices[e.first], b = z.particles.vertices[e.second];
+    const bool on_outline = (std::abs(a.x()) < 1e-12 && std::abs(b.x()) < 1e-12) ||
+                            (std::abs(a.x() - 1) < 1e-12 && std::abs(b.x() - 1) < 1e-12) ||
+                            (std::abs(a.y()) < 1e-12 && std::abs(b.y()) < 1e-12) ||
+                            (std::abs(a.y() - 0.2) < 1e-12 && std::abs(b.y() - 0.2) < 1e-12);
+    EXPECT_TRUE(on_outline) << a.transpose() << " - " << b.transpose();
+  }
+  const double ratio = (right / n_right) / (left / n_left);
+  std::printf("two sizes: %d particles, area %.15g m², mean area right / left %.3g, %ld interior edges, %d links\n",
+              static_cast<int>(z.particles.size()), area, ratio, interior, static_cast<int>(z.links.size()));
+  EXPECT_NEAR(area, 0.2, 0.2 * 1e-12);
+  EXPECT_EQ(interior, static_cast<long>(z.links.size()));
+  EXPECT_GT(ratio, 2.0);
+  EXPECT_LT(ratio, 5.0);
+  ASSERT_GT(r.first_break_time, 0) << "no link broke";
+  ASSERT_GT(r.separated_time, 0) << "the bar did not separate";
+  std::printf("two sizes: first failure at %s MPa, peak %s MPa\n", fmt(r.first_break_stress / 1e6).c_str(),
+              fmt(r.peak_stress / 1e6).c_str());
+  EXPECT_NEAR(r.first_break_stress / 10e6, 1.0, 0.02);
+  EXPECT_NEAR(r.peak_stress / 10e6, 1.0, 0.02);
+  expect_crack_across_the_band(r);
+}
+
 // Facet criterion: the first failure is the closed form σ* (measured 13.908 MPa vs
 // σ* = 13.906 MPa, 1.39 σt on this mesh).
 TEST(PnmmBarTension, FacetCriterionFailsAtTheWeakestFacetsStrengthAndTheCrackCrossesTheBand) {
