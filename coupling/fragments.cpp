@@ -48,18 +48,23 @@ std::vector<Fragment> fragments(const Model& m) {
   return out;
 }
 
-std::vector<double> failure_depth(const Model& m, int sectors) {
-  const auto& surface = m.failure_surface;
-  if (surface.empty() || sectors < 1) return {};
-  std::vector<double> depth(static_cast<size_t>(sectors), 0.0);
+std::optional<Vec2> surface_centre(const Model& m) {
+  if (m.failure_surface.empty()) return std::nullopt;
   Vec2 centre(0, 0);
   double length = 0;
-  for (const auto& p : surface) {
+  for (const auto& p : m.failure_surface) {
     const double l = (p.b - p.a).norm();
     centre += l * 0.5 * (p.a + p.b);
     length += l;
   }
-  centre /= length;
+  return centre / length;
+}
+
+std::vector<double> failure_depth(const Model& m, int sectors) {
+  const auto& surface = m.failure_surface;
+  if (surface.empty() || sectors < 1) return {};
+  std::vector<double> depth(static_cast<size_t>(sectors), 0.0);
+  const Vec2 centre = *surface_centre(m);
   const auto& L = m.pnmm.links;
   constexpr double kTwoPi = 6.283185307179586;
   for (Id l = 0; l < L.size(); ++l) {
@@ -79,7 +84,8 @@ std::vector<double> failure_depth(const Model& m, int sectors) {
   return depth;
 }
 
-FragmentSummary summarize(const std::vector<Fragment>& fragments, double ejection_speed) {
+FragmentSummary summarize(const std::vector<Fragment>& fragments, double ejection_speed,
+                          const std::optional<Vec2>& opening) {
   FragmentSummary s;
   double momentum = 0;
   for (const auto& f : fragments) {
@@ -87,6 +93,7 @@ FragmentSummary summarize(const std::vector<Fragment>& fragments, double ejectio
     s.mass += f.mass;
     s.kinetic_energy += f.kinetic_energy;
     if (!(f.speed() > ejection_speed)) continue;
+    if (opening && !(f.velocity.dot(*opening - f.centroid) > 0)) continue;  // not into the opening
     ++s.ejected;
     s.ejected_mass += f.mass;
     s.ejected_kinetic_energy += f.kinetic_energy;

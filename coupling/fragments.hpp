@@ -6,6 +6,7 @@
 // fragment. Sums over the block's particles: m = Σ ρ A t, x̄ = Σ m x / m (current
 // positions), v̄ = Σ m v / m, E_k = Σ ½ m |v|² (each particle at its centroid's
 // velocity, the particle-lumped mass).
+#include <optional>
 #include <vector>
 
 #include "coupling/model.hpp"
@@ -34,7 +35,14 @@ struct FragmentSummary {
   long ejected = 0;
   double ejected_mass = 0, ejected_kinetic_energy = 0, max_speed = 0, mean_speed = 0;  // mean: mass-weighted
 };
-FragmentSummary summarize(const std::vector<Fragment>& fragments, double ejection_speed);
+/// With `opening` (the centre of output.fragments{ surface }, an opening such as the
+/// tunnel), a fast fragment is ejected only if it moves into the opening: v̄ · (c − x̄) > 0.
+FragmentSummary summarize(const std::vector<Fragment>& fragments, double ejection_speed,
+                          const std::optional<Vec2>& opening = std::nullopt);
+
+/// The centre of the failure surface (the length-weighted mean of its pieces' midpoints),
+/// or none without one.
+std::optional<Vec2> surface_centre(const Model& m);
 
 /// The failure depth (m) per angular sector: the farthest broken link (its facet's
 /// midpoint, reference coordinates) from the surface (Model::failure_surface), in each of

@@ -381,7 +381,8 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                      z.particles.size(), z.links.size(), z.n_broken(pnmm::LinkState::Tension),
                      z.n_broken(pnmm::LinkState::Shear), z.splits_elements, z.splits_covers, z.n_blocks,
                      z.crack_reached_zone_boundary ? "; a crack reached the PNMM zone boundary (it stops there)" : ""));
-    const coupling::FragmentSummary fs = coupling::summarize(coupling::fragments(*sim.model), scene.fragments.ejection_speed);
+    const coupling::FragmentSummary fs = coupling::summarize(coupling::fragments(*sim.model), scene.fragments.ejection_speed,
+                                                            coupling::surface_centre(*sim.model));
     info(fmt::format("fragments: {} separated from the rock mass, {:.4g} kg, kinetic energy {:.4g} J; ejected (faster "
                      "than {} m/s): {}, {:.4g} kg, fastest {:.4g} m/s, mean {:.4g} m/s, kinetic energy {:.4g} J",
                      fs.count, fs.mass, fs.kinetic_energy, scene.fragments.ejection_speed, fs.ejected, fs.ejected_mass,

@@ -67,8 +67,9 @@ nmmkit_example(cavern_wave 2 -D h=1.5 -D time=0.004)
 nmmkit_example(sliding_block 2 -D time=0.2)
 nmmkit_example(spalling_bar 2 -D h=0.025 -D hp=0.025)
 nmmkit_example(brazilian_disc 2 -D time=2e-4 -D every=20)
-# The pulse reaches the tunnel wall at 1.9 ms; 2.4 ms sees the first links break.
-nmmkit_example(tunnel_rockburst 2 -D size=small -D time=2.4e-3)
+# The pulse reaches the tunnel wall at 1.9 ms; 2.4 ms sees the first links break. Far-field
+# covers of 0.5 m (the default 0.125 m carries the pulse to 0.4 %: ctest Tunnel.*) keep it short.
+nmmkit_example(tunnel_rockburst 2 -D size=small -D h=0.5 -D time=2.4e-3)
 # scripts/run.sh ends with this burst summary of the run.
 add_test(NAME example_tunnel_rockburst_summary
          COMMAND ${examples_python} ${examples_dir}/tunnel_rockburst/summary.py

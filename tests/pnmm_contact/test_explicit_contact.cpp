@@ -220,6 +220,9 @@ TEST(Fragments, AMovingBlockReportsItsMassVelocityAndKineticEnergy) {
   EXPECT_EQ(s.ejected, 1);  // 1.118 m/s > 1 m/s
   EXPECT_NEAR(s.max_speed, v.norm(), 1e-12);
   EXPECT_EQ(coupling::summarize(frags, 2.0).ejected, 0);
+  // Into an opening only: ahead of the fragment (along v) it is ejected, behind it not.
+  EXPECT_EQ(coupling::summarize(frags, 1.0, frags[0].centroid + 3 * v).ejected, 1);
+  EXPECT_EQ(coupling::summarize(frags, 1.0, frags[0].centroid - 3 * v).ejected, 0);
 
   DeckRun three = build("tests/pnmm_contact/decks/collide.lua", {{"scheme", "explicit"}, {"gaps", "2"}});
   ASSERT_EQ(three.model->pnmm.n_blocks, 3);
