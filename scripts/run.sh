@@ -15,11 +15,11 @@ if [ $# -gt 0 ]; then
   exec "$dir/nmmkit" run "$deck" "$@"
 fi
 
-# No deck: the tunnel rockburst (examples/tunnel_rockburst, case a at the small size,
+# No deck: the tunnel rockburst (examples/tunnel_rockburst, case a at the default size,
 # about 3 minutes on 2 cores), its figure, and the burst summary in words.
 example="$root/examples/tunnel_rockburst"
 out="$root/out/tunnel_rockburst"
-"$dir/nmmkit" run "$example/deck.lua" --out "$out" -D size=small
+"$dir/nmmkit" run "$example/deck.lua" --out "$out"
 if /usr/bin/python3 -c "import matplotlib, vtk" 2>/dev/null; then
   MPLBACKEND=Agg /usr/bin/python3 "$example/plot.py" "$out" "$out/figure.png" > /dev/null
 fi
