@@ -19,7 +19,7 @@
 
 #include "common/input_error.hpp"
 #include "geometry/polygon.hpp"
-#include "geometry/size_field_criteria.hpp"
+#include "geometry/internal/size_field_criteria.hpp"
 
 namespace nmmkit::geometry {
 namespace {
