@@ -16,7 +16,7 @@ if [ $# -gt 0 ]; then
 fi
 
 # No deck: the tunnel rockburst (examples/tunnel_rockburst, case a at the default size,
-# about 3 minutes on 2 cores), its figure, and the burst summary in words.
+# 86 s on 2 cores), its figure, and the burst summary in words.
 example="$root/examples/tunnel_rockburst"
 out="$root/out/tunnel_rockburst"
 "$dir/nmmkit" run "$example/deck.lua" --out "$out"
