@@ -27,7 +27,8 @@ def main():
         parts = [f"{360 * i / n:.0f}-{360 * (i + 1) / n:.0f}° {d:.2f}" for i, d in enumerate(depth["sectors"])]
         lines.append("  failure depth from the tunnel wall (m) by sector, counter-clockwise from the right sidewall (0°): " + ", ".join(parts))
     lines.append(f"  fragments separated from the rock mass: {fr.get('count', 0)}, {fr.get('mass_kg', 0):.1f} kg")
-    lines.append(f"  ejected (faster than {fr.get('ejection_speed_m_s', 0):g} m/s): {ej.get('count', 0)} fragments, "
+    into = " into the tunnel" if fr.get("failure_depth_m") else ""
+    lines.append(f"  ejected (faster than {fr.get('ejection_speed_m_s', 0):g} m/s{into}): {ej.get('count', 0)} fragments, "
                  f"{ej.get('mass_kg', 0):.1f} kg, fastest {ej.get('max_speed_m_s', 0):.2f} m/s, mean "
                  f"{ej.get('mean_speed_m_s', 0):.2f} m/s, kinetic energy {ej.get('kinetic_energy_j', 0):.4g} J")
     dyn = [st for st in s.get("stages", []) if st.get("kind") == "dynamic" and "energy_budget" in st]
