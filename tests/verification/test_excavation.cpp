@@ -133,31 +133,47 @@ std::vector<double> cavity_reference(double p0, double r_probe, const std::vecto
   return out;
 }
 
-TEST(Excavation, SuddenDynamicExcavationMatchesTheCylindricalCavityResponse) {
+// The cavity unloaded in the deck's explicit stage (relax 0: at once), u_r at r = 2a,
+// θ = 30° at every step until the far edges' reflection returns (t < (2R − 3a)/c_p,
+// R = 8a), against cavity_reference with the same relaxation.
+struct CavityRun {
+  Solved solved;
+  std::vector<double> times, model, reference;
+  double peak = 0, worst = 0, t_end = 0;
+};
+CavityRun run_cavity(double relax) {
   constexpr double p0 = 10e6, R = 8.0;
-  std::vector<double> time, ur;
   const double c30 = std::cos(M_PI / 6), s30 = std::sin(M_PI / 6);
-  (void)run_deck_stages(kDeck, {{"PH", "10e6"}, {"PV", "10e6"}, {"after", "dynamic"}, {"time", "5e-3"}}, true,
-                        [&](const Solved& s) {
-                          time.push_back(s.model->time);
-                          ur.push_back(s.probe("ux_2a") * c30 + s.probe("uy_2a") * s30);
-                        });
+  std::map<std::string, std::string> params{{"PH", "10e6"}, {"PV", "10e6"}, {"after", "dynamic"}, {"time", "5e-3"}};
+  if (relax > 0) params["relax"] = std::to_string(relax);
   const double lambda = E * nu / ((1 + nu) * (1 - 2 * nu)), cp = std::sqrt((lambda + 2 * G) / rho);
-  const double t_end = (2 * R - 3 * a) / cp;
-  std::vector<double> times, model;
-  for (size_t i = 0; i < time.size(); ++i)
-    if (time[i] > 0 && time[i] < t_end) times.push_back(time[i]), model.push_back(ur[i]);
-  ASSERT_GT(times.size(), 50u);
+  CavityRun r;
+  r.t_end = (2 * R - 3 * a) / cp;
+  r.solved = run_deck_stages(kDeck, params, true, [&](const Solved& s) {
+    if (s.model->time > 0 && s.model->time < r.t_end) {
+      r.times.push_back(s.model->time);
+      r.model.push_back(s.probe("ux_2a") * c30 + s.probe("uy_2a") * s30);
+    }
+  });
   // The in-situ stage left u = 0 (to rounding): the whole displacement is the excavation's.
-  const std::vector<double> ref = cavity_reference(p0, 2 * a, times);
-  double peak = 0, worst = 0;
-  for (size_t i = 0; i < ref.size(); ++i) peak = std::max(peak, std::abs(ref[i]));
-  for (size_t i = 0; i < ref.size(); ++i) worst = std::max(worst, std::abs(model[i] - ref[i]));
+  r.reference = cavity_reference(p0, 2 * a, r.times, relax);
+  for (size_t i = 0; i < r.reference.size(); ++i) {
+    r.peak = std::max(r.peak, std::abs(r.reference[i]));
+    r.worst = std::max(r.worst, std::abs(r.model[i] - r.reference[i]));
+  }
+  for (size_t i = 0; i < r.reference.size(); i += std::max<size_t>(1, r.reference.size() / 8))
+    std::printf("  t = %.3f ms: nmmkit %.5g mm, reference %.5g mm\n", 1e3 * r.times[i], 1e3 * r.model[i],
+                1e3 * r.reference[i]);
+  return r;
+}
+
+TEST(Excavation, SuddenDynamicExcavationMatchesTheCylindricalCavityResponse) {
+  const CavityRun r = run_cavity(0);
+  ASSERT_GT(r.times.size(), 50u);
   std::printf("cavity: u_r(2a) largest %.4g mm (static %.4g mm), worst difference %.3g %% over %zu steps to %.3g ms\n",
-              1e3 * peak, -1e3 * p0 * a * a / (2 * G * 2 * a), 100 * worst / peak, times.size(), 1e3 * t_end);
-  for (size_t i = 0; i < ref.size(); i += ref.size() / 8)
-    std::printf("  t = %.3f ms: nmmkit %.5g mm, reference %.5g mm\n", 1e3 * times[i], 1e3 * model[i], 1e3 * ref[i]);
-  EXPECT_LE(worst, 0.03 * peak);
+              1e3 * r.peak, -1e3 * 10e6 * a * a / (2 * G * 2 * a), 100 * r.worst / r.peak, r.times.size(),
+              1e3 * r.t_end);
+  EXPECT_LE(r.worst, 0.03 * r.peak);
 }
 
 // Relaxed excavation (relax = 2 ms, about 4 a/c_p): the cavity's face traction goes
@@ -167,31 +183,13 @@ TEST(Excavation, SuddenDynamicExcavationMatchesTheCylindricalCavityResponse) {
 // closes within 1e-3 of the hold's work (the strain energy the excavation releases,
 // counted in external work).
 TEST(Excavation, RelaxedExcavationMatchesTheRampedCavityResponse) {
-  constexpr double p0 = 10e6, R = 8.0, relax = 2e-3;
-  std::vector<double> time, ur;
-  const double c30 = std::cos(M_PI / 6), s30 = std::sin(M_PI / 6);
-  const Solved dyn = run_deck_stages(
-      kDeck, {{"PH", "10e6"}, {"PV", "10e6"}, {"after", "dynamic"}, {"time", "5e-3"}, {"relax", "2e-3"}}, true,
-      [&](const Solved& s) {
-        time.push_back(s.model->time);
-        ur.push_back(s.probe("ux_2a") * c30 + s.probe("uy_2a") * s30);
-      });
-  const double lambda = E * nu / ((1 + nu) * (1 - 2 * nu)), cp = std::sqrt((lambda + 2 * G) / rho);
-  const double t_end = (2 * R - 3 * a) / cp;
-  std::vector<double> times, model;
-  for (size_t i = 0; i < time.size(); ++i)
-    if (time[i] > 0 && time[i] < t_end) times.push_back(time[i]), model.push_back(ur[i]);
-  const std::vector<double> ref = cavity_reference(p0, 2 * a, times, relax);
-  double peak = 0, worst = 0;
-  for (size_t i = 0; i < ref.size(); ++i) peak = std::max(peak, std::abs(ref[i]));
-  for (size_t i = 0; i < ref.size(); ++i) worst = std::max(worst, std::abs(model[i] - ref[i]));
-  const double work = dyn.probe("W_ext"), error = dyn.probe("E_err");
+  const CavityRun r = run_cavity(2e-3);
+  ASSERT_GT(r.times.size(), 50u);
+  const double work = r.solved.probe("W_ext"), error = r.solved.probe("E_err");
   std::printf("relaxed cavity: u_r(2a) largest %.4g mm, worst difference %.3g %%; external work %.5g J, energy "
               "error %.3g J\n",
-              1e3 * peak, 100 * worst / peak, work, error);
-  for (size_t i = 0; i < ref.size(); i += ref.size() / 6)
-    std::printf("  t = %.3f ms: nmmkit %.5g mm, reference %.5g mm\n", 1e3 * times[i], 1e3 * model[i], 1e3 * ref[i]);
-  EXPECT_LE(worst, 0.03 * peak);
+              1e3 * r.peak, 100 * r.worst / r.peak, work, error);
+  EXPECT_LE(r.worst, 0.03 * r.peak);
   EXPECT_GT(work, 0);
   EXPECT_LE(std::abs(error), 1e-3 * work);
 }
