@@ -201,25 +201,29 @@ void warn_if_after_solve(Builder& b, const std::string& function) {
 }  // namespace detail
 
 coupling::Scene load_deck(const std::string& path, const std::map<std::string, std::string>& params,
-                          const Logger& log) {
+                          const Logger& log, const DeckLimits& limits) {
   using namespace detail;
   const std::string text = read_file(path);
 
   Builder b;
-  b.state = std::make_shared<LuaState>(path, log);
+  b.state = std::make_shared<LuaState>(path, log, limits);
   lua_State* L = b.state->L();
+  // A memory error has no position (Lua's message handler does not run for it).
+  auto failed = [&](int status) {
+    if (status == LUA_ERRMEM) return DeckError(path + ": the deck ran out of memory (Lua: not enough memory)");
+    return DeckError(b.state->full_message(lua_tostring(L, -1)));
+  };
   open_sandbox(L);
   open_deck_api(L);
   set_params(L, params);
 
   const std::string chunk = "@" + path;
   lua_pushcfunction(L, message_handler);
-  if (luaL_loadbufferx(L, text.data(), text.size(), chunk.c_str(), "t") != LUA_OK)
-    throw DeckError(b.state->full_message(lua_tostring(L, -1)));
+  if (const int status = luaL_loadbufferx(L, text.data(), text.size(), chunk.c_str(), "t"); status != LUA_OK)
+    throw failed(status);
   {
     RunningBuilder running(L, &b);
-    if (lua_pcall(L, 0, 0, 1) != LUA_OK)
-      throw DeckError(b.state->full_message(lua_tostring(L, -1)));
+    if (const int status = lua_pcall(L, 0, 0, 1); status != LUA_OK) throw failed(status);
   }
   lua_settop(L, 0);
   check_complete(b, line_count(text));

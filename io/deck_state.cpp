@@ -1,6 +1,8 @@
 #include "io/deck_state.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <lua.hpp>
 #include <utility>
 
@@ -10,13 +12,52 @@ namespace nmmkit::io::detail {
 
 namespace {
 const char kStateKey = 0;  // its address keys the LuaState* in the registry
+constexpr int kHookEvery = 1000;  // instructions between two calls of the count hook
+
+// As luaL_newstate's: an error outside any protected call is a bug; say what it was.
+int panic(lua_State* L) {
+  const char* message = lua_tostring(L, -1);
+  std::fprintf(stderr, "nmmkit: unprotected Lua error: %s\n", message ? message : "(not a string)");
+  return 0;  // Lua aborts
+}
+}  // namespace
+
+// Lua's allocator contract (lua_Alloc): free at new_size 0; `old_size` is the block's size
+// only when `block` is not null. Refuses growth past limits_.max_memory.
+void* LuaState::allocate(void* self, void* block, std::size_t old_size, std::size_t new_size) {
+  auto* s = static_cast<LuaState*>(self);
+  const auto held = static_cast<long long>(block ? old_size : 0);
+  if (new_size == 0) {
+    std::free(block);
+    s->bytes_ -= held;
+    return nullptr;
+  }
+  const auto grow = static_cast<long long>(new_size) - held;
+  if (grow > 0 && s->bytes_ + grow > static_cast<long long>(s->limits_.max_memory)) return nullptr;
+  void* p = std::realloc(block, new_size);
+  if (p) s->bytes_ += grow;
+  return p;
 }
 
-LuaState::LuaState(std::string path, Logger log)
-    : L_(luaL_newstate(), lua_close), path_(std::move(path)), log_(std::move(log)) {
+void LuaState::count_hook(lua_State* L, lua_Debug*) {
+  LuaState& s = of(L);
+  s.instructions_ += kHookEvery;
+  if (s.instructions_ <= s.limits_.max_instructions) return;
+  lua_pushfstring(L, "%sthe deck ran more than %I Lua instructions (the limit of this run)",
+                  s.where(s.current_line(0)).c_str(), static_cast<lua_Integer>(s.limits_.max_instructions));
+  lua_error(L);
+}
+
+LuaState::LuaState(std::string path, Logger log, const DeckLimits& limits)
+    : limits_(limits),
+      L_(limits.max_memory > 0 ? lua_newstate(allocate, this) : luaL_newstate(), lua_close),
+      path_(std::move(path)),
+      log_(std::move(log)) {
   if (!L_) throw DeckError(path_ + ": cannot create a Lua state (out of memory)");
+  if (limits.max_memory > 0) lua_atpanic(L(), panic);
   lua_pushlightuserdata(L(), this);
   lua_rawsetp(L(), LUA_REGISTRYINDEX, &kStateKey);
+  if (limits.max_instructions > 0) lua_sethook(L(), count_hook, LUA_MASKCOUNT, kHookEvery);
   // Learn how Lua abbreviates this chunk name: compile an empty chunk under it.
   const std::string chunk = "@" + path_;
   if (luaL_loadbuffer(L(), "", 0, chunk.c_str()) == LUA_OK) {
@@ -29,7 +70,7 @@ LuaState::LuaState(std::string path, Logger log)
   }
 }
 
-LuaState::~LuaState() = default;
+LuaState::~LuaState() { L_.reset(); }
 
 LuaState& LuaState::of(lua_State* L) {
   lua_rawgetp(L, LUA_REGISTRYINDEX, &kStateKey);

@@ -7,8 +7,10 @@
 #include <string>
 
 #include "coupling/log.hpp"
+#include "io/deck.hpp"
 
 struct lua_State;
+struct lua_Debug;
 
 namespace nmmkit::io::detail {
 
@@ -16,7 +18,9 @@ namespace nmmkit::io::detail {
 /// so the state lives as long as the last of them.
 class LuaState {
  public:
-  LuaState(std::string path, Logger log);
+  /// `limits` (io/deck.hpp): an allocator that counts the state's bytes and a count
+  /// hook that counts its instructions, each only when its limit is set.
+  LuaState(std::string path, Logger log, const DeckLimits& limits = {});
   ~LuaState();
   LuaState(const LuaState&) = delete;
   LuaState& operator=(const LuaState&) = delete;
@@ -41,6 +45,12 @@ class LuaState {
   static LuaState& of(lua_State* L);
 
  private:
+  static void* allocate(void* self, void* block, std::size_t old_size, std::size_t new_size);
+  static void count_hook(lua_State* L, struct lua_Debug* ar);
+
+  DeckLimits limits_;
+  long long bytes_ = 0, instructions_ = 0;  // held and run so far (with the limits only)
+  // Closed first (~LuaState), while the counters the allocator uses still exist.
   std::unique_ptr<lua_State, void (*)(lua_State*)> L_;
   std::string path_, short_src_;
   Logger log_;

@@ -1,12 +1,15 @@
 // Bad decks (tests/deck/bad/*.lua): each must fail with a DeckError that names the file
-// and line ("<file>:<line>:") and says what is wrong.
+// and line ("<file>:<line>:") and says what is wrong; most when read, those marked
+// `model` when their model is built (`nmmkit check`: io::run with check_only).
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <string>
 
 #include "io/deck.hpp"
+#include "io/run.hpp"
 
 namespace nmmkit::test {
 namespace {
@@ -15,6 +18,7 @@ struct BadDeck {
   const char* file;  // in tests/deck/bad/
   int line;
   const char* fragment;
+  bool model = false;  // the error comes from the model build, not from reading the deck
 };
 
 const BadDeck kBadDecks[] = {
@@ -78,6 +82,8 @@ const BadDeck kBadDecks[] = {
     {"excavation_name_clash", 8, "the excavation name 'top' is already used by an edge of geom.domain"},
     {"excavation_relax", 8, "relax must be >= 0"},
     {"initial_stress_function", 7, "syy as a function takes the position: write function(x, y) ... end (this one takes 1 argument)"},
+    // Found by fuzz/ (fuzz/README.md).
+    {"wall_through_model", 10, "wall 'platen' cuts into the model: the particle at", true},
 };
 
 class BadDeckTest : public ::testing::TestWithParam<BadDeck> {};
@@ -87,8 +93,15 @@ TEST_P(BadDeckTest, FailsNamingFileLineAndProblem) {
   const std::string path = std::string(NMMKIT_SOURCE_DIR) + "/tests/deck/bad/" + bad.file + ".lua";
   ASSERT_TRUE(std::filesystem::exists(path)) << path;
   try {
-    io::load_deck(path, {}, {});
-    FAIL() << bad.file << " loaded without error";
+    if (bad.model) {
+      io::RunOptions check;
+      check.deck_path = path;
+      check.check_only = true;
+      io::run(check, {});
+    } else {
+      io::load_deck(path, {}, {});
+    }
+    FAIL() << bad.file << (bad.model ? " built without error" : " loaded without error");
   } catch (const io::DeckError& e) {
     const std::string message = e.what();
     const std::string where = path + ":" + std::to_string(bad.line) + ":";
@@ -114,6 +127,47 @@ TEST(BadDecks, EveryFileIsListed) {
       EXPECT_EQ(listed.count(entry.path().stem().string()), 1u) << entry.path();
     }
   }
+}
+
+// io::DeckLimits (the fuzz harness's, fuzz/): a deck that never ends or grows without
+// bound stops with a DeckError; without limits nothing changes.
+std::string temp_deck(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / ("nmmkit_test_" + name + ".lua");
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+std::string load_error(const std::string& path, const io::DeckLimits& limits) {
+  try {
+    io::load_deck(path, {}, {}, limits);
+  } catch (const io::DeckError& e) {
+    return e.what();
+  }
+  return "(loaded)";
+}
+
+TEST(DeckLimits, InstructionLimitStopsAnEndlessLoopAtItsLine) {
+  const std::string path = temp_deck("endless_loop", "-- never ends\nlocal n = 0\nwhile true do n = n + 1 end\n");
+  io::DeckLimits limits;
+  limits.max_instructions = 100000;
+  EXPECT_EQ(load_error(path, limits), path + ":3: the deck ran more than 100000 Lua instructions (the limit of this run)");
+}
+
+TEST(DeckLimits, MemoryLimitStopsAGrowingDeck) {
+  const std::string path =
+      temp_deck("growing_table", "local t = {}\nwhile true do t[#t + 1] = string.rep('x', 1000) .. #t end\n");
+  io::DeckLimits limits;
+  limits.max_memory = 8u << 20;
+  EXPECT_EQ(load_error(path, limits), path + ": the deck ran out of memory (Lua: not enough memory)");
+}
+
+TEST(DeckLimits, AnExampleLoadsWithinTheHarnessLimits) {
+  io::DeckLimits limits;
+  limits.max_instructions = 20'000'000;
+  limits.max_memory = 256u << 20;
+  const std::string path = std::string(NMMKIT_SOURCE_DIR) + "/examples/tunnel_rockburst/deck.lua";
+  const coupling::Scene scene = io::load_deck(path, {}, {}, limits);
+  EXPECT_FALSE(scene.stages.empty());
 }
 
 }  // namespace
