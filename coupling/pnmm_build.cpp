@@ -222,6 +222,23 @@ void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log) {
   for (Id e : selected) refresh_pnmm_element(m, e);
 
   for (const auto& w : scene.walls) {
+    // Particles start on the side the normal points to: one behind the wall would be
+    // pushed through it from the first step, by a contact as deep as it is behind, and
+    // the step halvings of that contact make the run crawl (found by fuzz/).
+    Id behind = -1;
+    double depth = 0;
+    for (Id p = 0; p < z.particles.size(); ++p) {
+      const double d = (z.particles.centroid[p] - w.point).dot(w.normal);
+      if (d < depth) depth = d, behind = p;
+    }
+    if (behind >= 0) {
+      char buf[320];
+      std::snprintf(buf, sizeof buf,
+                    "wall '%s' cuts into the model: the particle at (%.4g, %.4g) m lies %.3g m behind it; the "
+                    "model must start on the side its normal points to (move point, or turn normal round)",
+                    w.name.c_str(), z.particles.centroid[behind].x(), z.particles.centroid[behind].y(), -depth);
+      throw InputError(buf, w.line);
+    }
     pnmm::WallLine line;
     line.point = w.point;
     line.normal = w.normal;
