@@ -14,6 +14,9 @@ set(CMAKE_CXX_FLAGS_DEVELOPER "-O2 -g" CACHE STRING "" FORCE)
 option(NMMKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(NMMKIT_BUILD_TESTS "Build the tests" ON)
 option(NMMKIT_BUILD_BENCH "Build the benchmarks" ON)
+# The libFuzzer harness over the deck reader and the model build (fuzz/README.md): a
+# separate clang build with the sanitizers, run by scripts/fuzz.sh; never part of CI.
+option(NMMKIT_FUZZ "Build the fuzz harness (clang only)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
@@ -54,7 +57,7 @@ target_link_libraries(nmmkit_geometry PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL)
 nmmkit_layer(nmm)
 target_include_directories(nmmkit_nmm SYSTEM PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(nmmkit_nmm PUBLIC nmmkit_geometry
-  PRIVATE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+  PRIVATE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} ${CMAKE_DL_LIBS})
 
 nmmkit_layer(pnmm)
 target_link_libraries(nmmkit_pnmm PUBLIC nmmkit_nmm)
@@ -78,4 +81,7 @@ if(NMMKIT_BUILD_TESTS)
 endif()
 if(NMMKIT_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(NMMKIT_FUZZ)
+  add_subdirectory(fuzz)
 endif()
