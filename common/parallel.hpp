@@ -8,6 +8,20 @@
 
 namespace nmmkit {
 
+namespace detail {
+inline long parallel_min = 2048;
+}  // namespace detail
+
+/// Loops shorter than this run on one thread (each parallel loop says
+/// `if (n >= parallel_min())`): starting and joining a parallel region costs
+/// microseconds, and tens of microseconds to milliseconds while another process holds a
+/// core, more than a short loop's work. Measured: a 256-element bar, 52k explicit steps,
+/// 0.79 s on one thread and 20.7 s on two next to a busy process, 0.76 s with this
+/// threshold. The results do not depend on it.
+inline long parallel_min() { return detail::parallel_min; }
+/// Tests set 1, so that their small models run every loop on all the threads too.
+inline void set_parallel_min(long n) { detail::parallel_min = n < 1 ? 1 : n; }
+
 /// Threads for the parallel loops from now on (n ≥ 1; default: all cores).
 inline void set_threads(int n) { omp_set_num_threads(n < 1 ? 1 : n); }
 inline int max_threads() { return omp_get_max_threads(); }

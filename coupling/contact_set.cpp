@@ -5,6 +5,7 @@
 #include <tuple>
 #include <cstdio>
 
+#include "common/parallel.hpp"
 #include "coupling/critical_step.hpp"
 #include "coupling/fracture.hpp"
 #include "coupling/pnmm_build.hpp"
@@ -212,7 +213,7 @@ double ContactSet::omega(const Model& m, size_t i) const {
 void ContactSet::make_explicit_cache(const Model& m, double damping, const Eigen::VectorXd& mass, double omega2_cap) {
   const long np = static_cast<long>(points_.size());
   cache_.resize(static_cast<size_t>(np));
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np >= parallel_min())
   for (long i = 0; i < np; ++i) cache_[i].geometry = pnmm::contact_geometry(*m.space, points_[i]);
   if (omega2_cap > 0) {  // the rows at the deck's kn, to find the dofs over the cap
     raw_rows_.setZero(mass.size());
@@ -222,7 +223,7 @@ void ContactSet::make_explicit_cache(const Model& m, double damping, const Eigen
       add_point_rows(raw_rows_, g.dofs, g.wa, g.wb, c.element_b >= 0, c.area, law_.kn, law_.ks, c.n);
     }
   }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np >= parallel_min())
   for (long i = 0; i < np; ++i) {
     const auto& c = points_[i];
     PointCache& w = cache_[i];
@@ -278,7 +279,7 @@ long ContactSet::explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen
   // Each point's force in parallel (each writes only its own work_ entry and state); the
   // forces and energies are summed after in point order, so the sums do not depend on the
   // thread count.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np >= parallel_min())
   for (long i = 0; i < np; ++i) {
     const PointCache& w = cache_[i];
     work_[i].point = pnmm::explicit_contact_force(w.geometry, points_[i], w.law, committed_[i], d, v, z.walls, t,

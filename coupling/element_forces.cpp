@@ -1,5 +1,6 @@
 #include "coupling/element_forces.hpp"
 
+#include "common/parallel.hpp"
 #include "nmm/element_integrals.hpp"
 
 namespace nmmkit::coupling {
@@ -45,7 +46,7 @@ void ElementForces::apply_increment(Model& m, const Eigen::VectorXd& dd, Eigen::
   const double* x = dd.data();
   double* slots = slot_force_.data();
   const auto ne = static_cast<Id>(pack_.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (ne >= parallel_min())
   for (Id e = 0; e < ne; ++e) {
     const Pack& p = pack_[e];
     const Id* dofs = dofs_[e].data();
@@ -73,7 +74,7 @@ void ElementForces::gather(double scale, Eigen::VectorXd& out_vec, bool add) con
   const double* slots = slot_force_.data();
   const auto n = static_cast<Id>(out_vec.size());
   double* out = out_vec.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_min())
   for (Id d = 0; d < n; ++d) {
     double sum = 0;
     for (int q = dof_start_[d]; q < dof_start_[d + 1]; ++q) sum += slots[dof_slots_[q]];
@@ -85,7 +86,7 @@ void ElementForces::subtract_pnmm_viscous_force(const Eigen::VectorXd& v, double
   const double* x = v.data();
   double* slots = slot_force_.data();
   const auto ne = static_cast<Id>(pack_.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (ne >= parallel_min())
   for (Id e = 0; e < ne; ++e) {
     const Pack& p = pack_[e];
     double* f = slots + 6 * static_cast<size_t>(e);

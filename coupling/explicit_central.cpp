@@ -217,6 +217,34 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
     const Eigen::Index old = v.size();
     if (old < m_.n_dofs()) v.conservativeResize(m_.n_dofs()), v.tail(m_.n_dofs() - old).setZero();
   };
+  // R_ at time t for the current state; the damping forces lag at v_lag (v_{n+½}). With
+  // `count` the step's dissipation, the moving walls' work and the contacts' friction and
+  // dashpot work enter the budget; without (the same instant again, after a fracture)
+  // the walls' force is only the start of the next step's work.
+  auto forces_at = [&](double t, const Eigen::VectorXd& v_lag, bool count) {
+    residual(t, R_, false);
+    explicit_interface_forces(t, R_);
+    forward_springs(t, v_lag, R_);
+    if (damped) {
+      tmp_ = R_;
+      damping_force(v_lag, R_);
+      if (count) E.damping += (tmp_ - R_).dot(v_lag) * h;  // C v½ · v½ h
+      if (sys_.has_cdash) {  // the viscous boundaries: what they radiate out
+        tmp_ = R_;
+        sparse_add(sys_.Cdash, v_lag, R_, -1);
+        if (count) E.radiated += (tmp_ - R_).dot(v_lag) * h;
+      }
+    }
+    // Moving walls work on the model through their contacts: ½ (F_n + F_{n+1}) · v_W h.
+    for (size_t w = 0; w < m_.pnmm.walls.size(); ++w) {
+      if (count) E.external += 0.5 * (wall_prev[w] + m_.pnmm.wall_force[w]).dot(m_.pnmm.walls[w].velocity) * h;
+      wall_prev[w] = m_.pnmm.wall_force[w];
+    }
+    if (count) {
+      E.friction += explicit_totals_.friction_work;
+      E.contact_dashpots += explicit_totals_.dashpot_power * h;
+    }
+  };
   const int solves0 = explicit_.stats().solves;
   report.min_explicit_substep = h;
 
@@ -272,36 +300,8 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
       contact_time_ = t1;
       report.update_s += seconds_since(tc);
       tc = Clock::now();
-      if (has_pnmm()) {
-        if (fracture_after_step(h)) {
-          explicit_masses(stage.max_added_mass);
-          setup_dynamic(stage, h, &report);
-          update_internal_force();  // the split elements' stresses (work vectors were remade)
-          grown(f_ext);             // new covers: their share of the load comes next step
-          if (pulled) grown(pull);
-        }
-        find_contacts(t1);
-      }
-      residual(t1, R_, false);
-      explicit_interface_forces(t1, R_);
-      forward_springs(t1, d_v, R_);
-      if (damped) {
-        tmp_ = R_;
-        damping_force(d_v, R_);
-        E.damping += (tmp_ - R_).dot(d_v) * h;  // C v½ · v½ h
-        if (sys_.has_cdash) {  // the viscous boundaries: what they radiate out
-          tmp_ = R_;
-          sparse_add(sys_.Cdash, d_v, R_, -1);
-          E.radiated += (tmp_ - R_).dot(d_v) * h;
-        }
-      }
-      // Moving walls work on the model through their contacts: ½ (F_n + F_{n+1}) · v_W h.
-      for (size_t w = 0; w < m_.pnmm.walls.size(); ++w) {
-        E.external += 0.5 * (wall_prev[w] + m_.pnmm.wall_force[w]).dot(m_.pnmm.walls[w].velocity) * h;
-        wall_prev[w] = m_.pnmm.wall_force[w];
-      }
-      E.friction += explicit_totals_.friction_work;
-      E.contact_dashpots += explicit_totals_.dashpot_power * h;
+      if (has_pnmm()) find_contacts(t1);
+      forces_at(t1, d_v, true);
       report.rhs_s += seconds_since(tc);
       tc = Clock::now();
       explicit_.solve(R_, d_a);
@@ -309,6 +309,30 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
       report.solve_s += seconds_since(tc);
       ++report.explicit_substeps;
       report.min_explicit_substep = std::min(report.min_explicit_substep, h);
+      // Links are checked once the step is complete, at D_{n+1} with v_{n+1}: a fracture
+      // changes the force field from this instant on, and the freed pieces' stiffer field
+      // is first kicked by the next sub-step, at the finer step it asks for. Checked
+      // before the closing kick, their new forces would get a kick of h/2 at the old,
+      // coarser step: up to (ω h / 2)² times the energy those pieces can physically take
+      // (tests/extremes: every link breaking at once made 2.4 kJ out of 1.4 kJ released).
+      if (has_pnmm()) {
+        tc = Clock::now();
+        if (fracture_after_step(h)) {
+          explicit_masses(stage.max_added_mass);
+          update_internal_force();  // the split elements' stresses (work vectors were remade)
+          grown(f_ext);             // new covers: their share of the load comes next step
+          if (pulled) grown(pull);
+          // a_{n+1} of the new topology; its damping lags at v_{n+½}, as in the step.
+          v_half_ = d_v - (h / 2) * d_a;
+          const int finer = level_for(critical());
+          if (finer > level) level = finer, h = dt / static_cast<double>(1L << level);
+          setup_dynamic(stage, h, &report);
+          find_contacts(t1);
+          forces_at(t1, v_half_, false);
+          explicit_.solve(R_, d_a);
+        }
+        report.update_s += seconds_since(tc);
+      }
       pos += len;
       check_bounded(stage, s, t1);
     }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 
+#include "common/parallel.hpp"
 #include "coupling/pnmm_build.hpp"
 #include "geometry/polygon.hpp"
 
@@ -50,7 +51,7 @@ void update_particles(Model& m, const Eigen::VectorXd& d_total, double dt) {
   PnmmState& z = m.pnmm;
   const auto& topo = z.topology;
   // Each element updates its own particles: no two iterations share an entry.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (topo.n_elements() >= parallel_min())
   for (Id e = 0; e < topo.n_elements(); ++e) {
     const auto& ids = topo.element_particles[e];
     if (ids.empty()) continue;
@@ -70,7 +71,7 @@ std::vector<Id> fail_links(Model& m, double time) {
   // Checked in parallel into one flag per link, collected in link order after.
   auto& mode = z.link_check_scratch;
   mode.assign(static_cast<size_t>(L.size()), static_cast<std::uint8_t>(pnmm::LinkState::Intact));
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (L.size() >= parallel_min())
   for (Id l = 0; l < L.size(); ++l) {
     if (!L.intact(l)) continue;
     const Id a = L.a[l], b = L.b[l];

@@ -10,6 +10,33 @@
 
 namespace nmmkit::coupling {
 
+// Newmark is unconditionally stable for β ≥ γ/2, so a long step runs, but resolves only
+// periods of about 10 Δt and up (average acceleration: period error (ω Δt)²/12, 3 % at
+// 10 steps per period), waves of 10 Δt c_p and longer. When that is longer than the
+// model, no wave that fits in it is followed: the stage is quasi-static in effect, the
+// deck may not intend it (tests/extremes: the bar's pulse of 1e-3 s at dt = 1e-3 s kept
+// 4 % of its energy), so say so.
+void Stepper::warn_if_waves_unresolved(const Stage& stage, double dt) const {
+  if (!log_ || m_.n_elements() == 0) return;
+  double cp = 0;
+  Vec2 lo = m_.element_centroid(0), hi = lo;
+  for (Id e = 0; e < m_.n_elements(); ++e) {
+    cp = std::max(cp, p_wave_speed(*m_.element_material[e], m_.scene->plane));
+    const Vec2 c = m_.element_centroid(e);
+    lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
+  }
+  const double extent = (hi - lo).maxCoeff();  // m, between the outermost element centroids
+  const double shortest = 10 * dt * cp;       // m, the shortest wave the step follows
+  if (!(shortest > extent)) return;
+  log_(LogLevel::Warn, "newmark stage (line " + std::to_string(stage.line) + "): dt = " + fmt_g(dt) +
+                           " s follows only periods above about 10 dt = " + fmt_g(10 * dt) +
+                           " s, P waves longer than " + fmt_g(shortest) + " m (c_p = " + fmt_g(cp) +
+                           " m/s), and the model is " + fmt_g(extent) +
+                           " m across: no wave that fits in it is resolved and the stage is quasi-static in effect. "
+                           "For waves use dt <= " + fmt_g(extent / (10 * cp)) +
+                           " s (or scheme = \"explicit\"); for slow loading this is what you want");
+}
+
 StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
   const auto t_stage = Clock::now();
   StageReport report;
@@ -81,6 +108,7 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
                                " < gamma/2 is stable only for dt <= " + fmt_g(limit) + " s here, and dt = " +
                                fmt_g(dt) + " s; use beta >= gamma/2 (e.g. the default 0.25, 0.5)");
   }
+  warn_if_waves_unresolved(stage, dt);
   const double a2 = 1 / (2 * b) - 1, a3 = 1 - g / b;
   const int oc_limit = interface_iteration_limit(false);
   // Time-step control (as DDA's): a step whose contact states do not settle in oc_limit

@@ -220,7 +220,7 @@ class Stepper {
   long unsettled_steps_ = 0;  // PNMM (sub-)steps accepted with contact states still changing
 
   // Work vectors of the step loops, sized once per pattern.
-  Eigen::VectorXd R_, w_, u_, dd_, tmp_, dtrial_, prev_dd_;
+  Eigen::VectorXd R_, w_, u_, dd_, tmp_, dtrial_, prev_dd_, v_half_;
   mutable Eigen::VectorXd dtot_;  // total displacement scratch
   mutable Eigen::VectorXd pull_;  // penalty pull P(t) scratch (spring_energy)
 
@@ -253,6 +253,7 @@ class Stepper {
   const Eigen::VectorXd& total() const;
 
   StageReport newmark(const Stage& stage, const StepObserver& observe);
+  void warn_if_waves_unresolved(const Stage& stage, double dt) const;  // newmark.cpp
   StageReport explicit_central(const Stage& stage, const StepObserver& observe);
 
   // --- Explicit scheme (explicit_central.cpp) --------------------------------------------

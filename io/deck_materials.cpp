@@ -11,6 +11,9 @@ namespace nmmkit::io::detail {
 
 namespace {
 
+/// The Poisson's ratio above which the locking error on stresses passes 5 % (measured).
+constexpr double kNuLockingWarning = 0.46;
+
 int material_define(lua_State* L, Builder& b) {
   check_arg_count(L, 2, 2, "material.define(\"granite\", { E = 60e9, nu = 0.25, rho = 2650 })");
   coupling::Material m;
@@ -26,9 +29,20 @@ int material_define(lua_State* L, Builder& b) {
   m.nu = t.number("nu", "Poisson's ratio, e.g. nu = 0.25");
   if (!(m.nu > -1 && m.nu < 0.5))
     fail(
-        fmt::format("nu = {} is not allowed: an isotropic solid needs -1 < nu < 0.5 (use "
-                    "e.g. nu = 0.49 for a nearly incompressible one)",
+        fmt::format("nu = {} is not allowed: an isotropic solid needs -1 < nu < 0.5 (and above "
+                    "nu = 0.46 constant covers lock: see docs/deck.md, \"Near incompressibility\")",
                     m.nu));
+  // Constant covers (and PNMM's constant-strain particles) lock volumetrically as ν → 0.5:
+  // on the Kirsch example (h = 0.04 a) the hoop stress error at r = 1.2 a is 4.5 % at
+  // ν = 0.46, 6.1 % at 0.47, 18 % at 0.49 and 79 % at 0.499 (docs/deck.md, "Near
+  // incompressibility"; tests/extremes checks the table). Above the 5 % point, warn.
+  if (m.nu > kNuLockingWarning)
+    b.warn(fmt::format("{}nu = {} is above {}: constant covers lock volumetrically near "
+                       "incompressibility and the stresses come out too low or oscillate (about 6 % "
+                       "off at nu = 0.47, 18 % at 0.49, 79 % at 0.499 on the Kirsch example). There "
+                       "is no locking-free option yet: for a nearly incompressible solid keep nu <= "
+                       "{} (see docs/deck.md, \"Near incompressibility\")",
+                       b.state->where(b.line), m.nu, kNuLockingWarning, kNuLockingWarning));
   m.rho = t.number_or("rho", 0);
   check_non_negative(m.rho, "rho", " (density, kg/m^3)");
   m.tensile = t.opt_number("tensile");

@@ -296,11 +296,15 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                        stage.line, r.explicit_substeps, r.steps, r.min_explicit_substep));
     if (r.scheme == "explicit") {
       const auto& e = r.budget;
-      const double scale = std::max({std::abs(e.start + e.external), e.kinetic + e.internal, 1e-300});
+      // The error in % of the largest energy the budget moves (the work against an
+      // initial stress can be the only source: start and external work both zero).
+      const double scale = std::max({std::abs(e.start) + std::abs(e.external), std::abs(e.kinetic),
+                                     std::abs(e.internal), std::abs(e.contact) + std::abs(e.fixity),
+                                     e.friction + e.contact_dashpots + e.damping + e.radiated, 1e-300});
       info(fmt::format("dynamic stage (line {}): energy (J): start {:.6g} + external work {:.6g} = kinetic {:.6g} + "
                        "internal {:.6g} + contact springs {:.6g} + fixity springs {:.6g} + friction {:.6g} + contact "
                        "dashpots {:.6g} + damping {:.6g} + radiated through viscous boundaries {:.6g} + closing "
-                       "error {:.3g} ({:.2g} %)",
+                       "error {:.3g} ({:.2g} % of the largest term)",
                        stage.line, e.start, e.external, e.kinetic, e.internal, e.contact, e.fixity, e.friction,
                        e.contact_dashpots, e.damping, e.radiated, e.closing, 100 * e.closing / scale));
     }

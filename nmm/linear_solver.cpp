@@ -1,6 +1,7 @@
 #include "nmm/linear_solver.hpp"
 
 #include <cholmod.h>
+#include <dlfcn.h>
 
 #include <algorithm>
 #include <chrono>
@@ -31,10 +32,26 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
+/// The BLAS under CHOLMOD runs on one thread. OpenBLAS's threaded kernels split their
+/// sums by thread count, so with its default (one thread per core) the factor, and a
+/// fracture run's broken links with it, changed with the machine (the tunnel example:
+/// 1326 against 1323 broken links with OPENBLAS_NUM_THREADS=1). The step loops use the
+/// cores through OpenMP instead (common/parallel.hpp), in a fixed order. Looked up at run
+/// time, so the reference BLAS (no such function) needs nothing.
+void pin_blas_to_one_thread() {
+  static const bool pinned = [] {
+    using SetThreads = void (*)(int);
+    if (auto* set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set(1);
+    return true;
+  }();
+  (void)pinned;
+}
+
 /// cholmod_common with its lifetime: started on construction, finished on destruction.
 struct CholmodCommon {
   cholmod_common c;
   CholmodCommon() {
+    pin_blas_to_one_thread();
     cholmod_start(&c);
     c.print = 0;  // library code does not print; errors come back as exceptions
     c.supernodal = CHOLMOD_SUPERNODAL;

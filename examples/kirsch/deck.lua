@@ -2,7 +2,8 @@
 -- Quarter model by symmetry; the far-field stress is the initial stress, and the outer
 -- boundary carries it as a balancing stress, so only the hole is out of balance.
 -- Parameters: -D h=<cover size at the wall> (m), -D R=<model size> (m),
--- -D size=<cover size elsewhere> (m).
+-- -D size=<cover size elsewhere> (m), -D nu=<Poisson's ratio> (docs/deck.md tabulates the
+-- error against nu: constant covers lock as nu approaches 0.5).
 local a  = 1.0                      -- hole radius, m
 local R  = param.R or 20.0          -- model extent, m
 local h  = param.h or 0.04          -- cover size near the wall, m
@@ -16,7 +17,7 @@ geom.hole{ circle = {center = {0, 0}, radius = a}, segments = 720, name = "tunne
 cover.mesh{ size = param.size or R / 10,
             refine = { {range = range.circle{center = {0, 0}, radius = 1.6 * a}, size = h} } }
 
-material.define("rock", { E = 10e9, nu = 0.25, rho = 2500 })
+material.define("rock", { E = 10e9, nu = param.nu or 0.25, rho = 2500 })
 material.assign(range.all(), "rock")
 
 stress.initial(range.all(), { sxx = sxx, syy = syy, sxy = 0 })

@@ -278,6 +278,8 @@ TEST(PnmmBarTension, FragmentingRunIsBitIdenticalWithOneAndTwoThreads) {
   std::vector<std::vector<double>> rows[2];
   long broken[2] = {0, 0};
   Eigen::VectorXd d[2];
+  const long parallel_min_before = parallel_min();
+  set_parallel_min(1);  // every loop parallel, though the bar is small
   for (int k = 0; k < 2; ++k) {
     set_threads(k + 1);
     BarRun r;
@@ -295,6 +297,7 @@ TEST(PnmmBarTension, FragmentingRunIsBitIdenticalWithOneAndTwoThreads) {
     d[k] = r.model->displacement;
   }
   set_threads(max_threads());
+  set_parallel_min(parallel_min_before);
   std::printf("broken links %ld and %ld\n", broken[0], broken[1]);
   EXPECT_GT(broken[0], 100);  // it does fragment
   EXPECT_EQ(broken[0], broken[1]);

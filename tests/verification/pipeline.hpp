@@ -4,6 +4,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "coupling/excavation.hpp"
 #include "coupling/model.hpp"
@@ -17,6 +18,7 @@ struct Solved {
   coupling::Simulation sim;                // the model, its stepper, the excavated scenes
   coupling::Model* model = nullptr;        // sim's, after the last excavation
   coupling::Stepper* stepper = nullptr;
+  std::vector<coupling::StageReport> reports;  // of the static and dynamic stages run, in order
 
   double probe(const std::string& name) const {
     for (const auto& p : model->probes)
@@ -43,12 +45,12 @@ struct Solved {
 
 /// Reads and builds the deck and runs its stages: static ones, resets and excavations
 /// always, dynamic ones when `dynamic` is true, calling `on_step` after every step (and
-/// after every static stage).
+/// after every static stage). `log` gets the deck's and the library's log lines.
 inline Solved run_deck_stages(const std::string& path, const std::map<std::string, std::string>& params, bool dynamic,
-                              const std::function<void(const Solved&)>& on_step = {}) {
+                              const std::function<void(const Solved&)>& on_step = {}, const Logger& log = {}) {
   Solved s;
-  s.scene = std::make_unique<coupling::Scene>(io::load_deck(path, params, {}));
-  s.sim = coupling::start_simulation(*s.scene, {});
+  s.scene = std::make_unique<coupling::Scene>(io::load_deck(path, params, log));
+  s.sim = coupling::start_simulation(*s.scene, log);
   s.model = s.sim.model.get();
   s.stepper = s.sim.stepper.get();
   for (size_t i = 0; i < s.scene->stages.size(); ++i) {
@@ -56,7 +58,7 @@ inline Solved run_deck_stages(const std::string& path, const std::map<std::strin
     s.stepper->enter_stage(static_cast<int>(i));
     switch (stage.kind) {
       case coupling::Stage::Kind::Static:
-        s.stepper->static_stage();
+        s.reports.push_back(s.stepper->static_stage());
         if (on_step) on_step(s);
         break;
       case coupling::Stage::Kind::ResetDisplacement:
@@ -68,7 +70,9 @@ inline Solved run_deck_stages(const std::string& path, const std::map<std::strin
         s.stepper = s.sim.stepper.get();
         break;
       case coupling::Stage::Kind::Dynamic:
-        if (dynamic) s.stepper->dynamic_stage(stage, [&](const coupling::StepInfo&) { if (on_step) on_step(s); });
+        if (dynamic)
+          s.reports.push_back(
+              s.stepper->dynamic_stage(stage, [&](const coupling::StepInfo&) { if (on_step) on_step(s); }));
         break;
     }
   }
