@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <csignal>
 #include <exception>
 #include <iostream>
 #include <map>
@@ -46,6 +47,19 @@ nmmkit::Logger make_logger(std::shared_ptr<spdlog::logger> logger) {
 
 }  // namespace
 
+/// SIGINT / SIGTERM: the first asks the run to stop at the end of its step and write its
+/// outputs (io::request_stop); a second one ends the program at once.
+static volatile std::sig_atomic_t stop_signal = 0;
+extern "C" void on_stop_signal(int sig) {
+  if (stop_signal != 0) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+    return;
+  }
+  stop_signal = sig;
+  nmmkit::io::request_stop();
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"nmmkit: coupled NMM / particle NMM for dynamic rock fracturing"};
   app.set_version_flag("--version", std::string("nmmkit ") + nmmkit::io::version());
@@ -76,10 +90,13 @@ int main(int argc, char** argv) {
   try {
     options.params = parse_params(defines);
     options.check_only = check->parsed();
+    std::signal(SIGINT, on_stop_signal);
+    std::signal(SIGTERM, on_stop_signal);
     const auto summary = nmmkit::io::run(options, make_logger(logger));
     if (options.check_only)
       std::cout << "ok: " << summary.n_covers << " covers, " << summary.n_elements << " elements, "
                 << summary.n_dofs << " dofs\n";
+    if (summary.stopped) return 128 + static_cast<int>(stop_signal);  // as the shell reports a signal
     return 0;
   } catch (const nmmkit::io::DeckError& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <stdexcept>
 
@@ -86,6 +87,19 @@ Json counts_json(const coupling::Model& m) {
 
 const char* version() { return NMMKIT_VERSION; }
 
+namespace {
+std::atomic<bool> stop_requested{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "request_stop is called from a signal handler");
+
+/// Thrown by the step observer once a stop is requested. Not a std::exception, so that
+/// no error handler on its way out of the stepper takes it for a failure.
+struct StopAtStep {
+  double time;
+};
+}  // namespace
+
+void request_stop() { stop_requested.store(true, std::memory_order_relaxed); }
+
 RunSummary run(const RunOptions& options, const Logger& log) {
   const auto t_start = Clock::now();
   auto info = [&](const std::string& s) {
@@ -159,6 +173,12 @@ RunSummary run(const RunOptions& options, const Logger& log) {
   };
   check_span(0);
 
+  if (stop_requested.load()) {
+    if (log) log(LogLevel::Warn, "stopped on request before the first stage: nothing written");
+    summary.stopped = true;
+    summary.total_s = seconds_since(t_start);
+    return summary;
+  }
   std::filesystem::create_directories(summary.out_dir / "vtk");
   std::vector<std::string> names;
   for (const auto& p : sim.model->probes) names.push_back(p.name);
@@ -215,8 +235,21 @@ RunSummary run(const RunOptions& options, const Logger& log) {
     factor0 = f;
     solves0 = n;
   };
+  Json stopped;  // where a requested stop ended the run (null: it ran to the end)
+  auto stop_here = [&](const coupling::Stage& stage, const char* where) {
+    stopped = Json::object().set("time", sim.model->time).set("stage", index).set("line", stage.line).set("where", where);
+    summary.stopped = true;
+    if (log)
+      log(LogLevel::Warn, fmt::format("stopped on request at t = {:.6g} s, {} stage {} (line {}): the outputs hold the "
+                                      "state reached there (summary.json \"stopped\")",
+                                      sim.model->time, where, index, stage.line));
+  };
   for (const auto& stage : scene.stages) {
     ++index;
+    if (stop_requested.load()) {
+      stop_here(stage, "before");
+      break;
+    }
     sim.stepper->enter_stage(index - 1);  // staged conditions (bc.* after a model.solve, :remove())
     if (stage.kind == coupling::Stage::Kind::ResetDisplacement) {
       sim.stepper->reset_displacement();
@@ -273,10 +306,21 @@ RunSummary run(const RunOptions& options, const Logger& log) {
       vtk_written = true;
     }
     VtkSchedule schedule(scene.vtk, stage, sim.model->time);
-    const coupling::StageReport r = sim.stepper->dynamic_stage(stage, [&](const coupling::StepInfo& step) {
-      record_history();
-      if (schedule.due(step)) record_vtk();
-    });
+    coupling::StageReport r;
+    bool frame_now = false;  // the step just recorded wrote a VTK frame
+    try {
+      r = sim.stepper->dynamic_stage(stage, [&](const coupling::StepInfo& step) {
+        record_history();
+        frame_now = schedule.due(step);
+        if (frame_now) record_vtk();
+        if (stop_requested.load(std::memory_order_relaxed) && !step.last) throw StopAtStep{step.time};
+      });
+    } catch (const StopAtStep&) {
+      if (scene.vtk.enabled && !frame_now) record_vtk();  // the state it stopped in
+      stop_here(stage, "in");
+      stages.push(Json::object().set("kind", "dynamic").set("line", stage.line).set("stopped_at", sim.model->time));
+      break;
+    }
     vtk_written = true;
     step_rhs_s += r.rhs_s;
     step_solve_s += r.solve_s;
@@ -454,6 +498,7 @@ RunSummary run(const RunOptions& options, const Logger& log) {
       .set("penalty_factor", scene.penalty_factor)
       .set("fragments", fragments_json)
       .set("stages", stages)
+      .set("stopped", stopped)
       .set("deck_text", scene.deck_text);
   write_file_atomic(summary.out_dir / "summary.json", summary_json.dump());
   info(fmt::format("wrote {} (history.csv, vtk/{}.pvd, {}summary.json) in {:.3f} s total", summary.out_dir.string(),

@@ -22,9 +22,18 @@ struct RunSummary {
   std::filesystem::path out_dir;
   long n_covers = 0, n_elements = 0, n_dofs = 0;
   double total_s = 0;
+  bool stopped = false;  // request_stop() ended the run early (summary.json "stopped" says where)
 };
 
 RunSummary run(const RunOptions& options, const Logger& log);
+
+/// Asks the run in progress to stop at the end of its current step (or stage). Async-
+/// signal-safe: the app's SIGINT / SIGTERM handler calls it. The run then writes every
+/// output for the state it reached, as a complete run would (history.csv up to that
+/// step, the .pvd listing complete frames, a last frame of that state, fragments.csv),
+/// summary.json saying where it stopped, and returns with `stopped` set. A stop asked
+/// for before the first stage writes nothing.
+void request_stop();
 
 const char* version();
 

@@ -40,3 +40,12 @@ add_test(NAME cli_bad_param
           examples/kirsch/deck.lua 1 - "error: -D: expected key=value, got 'novalue'" -D novalue
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_bad_param PROPERTIES LABELS cli)
+
+# Ctrl-C (SIGINT) and SIGTERM stop a run at the end of its step with every output
+# consistent and summary.json saying where (tests/cli/interrupt.sh).
+foreach(sig INT TERM)
+  add_test(NAME cli_stop_on_sig${sig}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.sh $<TARGET_FILE:nmmkit> ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/stop_${sig} ${sig})
+  set_tests_properties(cli_stop_on_sig${sig} PROPERTIES LABELS cli TIMEOUT 120)
+endforeach()
