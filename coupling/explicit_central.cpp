@@ -147,6 +147,20 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   dt = stage.time / static_cast<double>(n);
   report.steps = n;
   report.dt = dt;
+  // A step far below the mesh's own, with mass scaling at its bound: stiff interface
+  // springs (a bonded joint, a crack, a contact) on small pieces set it. Runs, but slowly:
+  // say what sets it and the cures (tests/extremes: a bonded joint cutting a 1 cm corner
+  // off a 0.1 m element took the step to 0.05 of the mesh's).
+  const double mesh_step = critical_step(m_, FrequencyBound{0, -1}, 0).h_over_cp_1;
+  if (log_ && crit0 < 0.25 * mesh_step && stage.max_added_mass > 0 &&
+      scaling_.added >= stage.max_added_mass * (1 - 1e-6))
+    log_(LogLevel::Warn,
+         "explicit stage (line " + std::to_string(stage.line) + "): the critical step " + fmt_g(crit0) + " s is " +
+             fmt_g(crit0 / mesh_step) + " of the mesh's own (h / c_p = " + fmt_g(mesh_step) +
+             " s): joint, crack or contact springs on small pieces set it, and mass scaling stopped at "
+             "max_added_mass = " + fmt_g(stage.max_added_mass) +
+             ". The run is right but slow: raise max_added_mass (model.solve), or soften the springs there "
+             "(joint.define kn, ks; contact.params kn)");
   if (log_) {
     std::string scaled;
     if (scaling_.scaled_dofs > 0)

@@ -85,9 +85,30 @@ std::pair<Value, Value> to_vector_value(lua_State* L, int index, Builder& b,
     auto f = keep_function(index, b, what, position, by_position);
     return {function_value(f, 1, by_position), function_value(f, 2, by_position)};
   }
+  // {x = ..., y = ...} as bc.displacement takes it (both keys, nothing else).
+  if (lua_type(L, index) == LUA_TTABLE && lua_rawlen(L, index) == 0) {
+    int keys = 0;
+    bool named = true;
+    lua_pushnil(L);
+    while (lua_next(L, index) != 0) {
+      ++keys;
+      named = named && lua_type(L, -2) == LUA_TSTRING &&
+              (std::string(lua_tostring(L, -2)) == "x" || std::string(lua_tostring(L, -2)) == "y");
+      lua_pop(L, 1);
+    }
+    if (keys == 2 && named) {
+      std::pair<Value, Value> v;
+      lua_getfield(L, index, "x");
+      v.first = to_value(L, -1, b, what + ".x", position);
+      lua_getfield(L, index, "y");
+      v.second = to_value(L, -1, b, what + ".y", position);
+      lua_pop(L, 2);
+      return v;
+    }
+  }
   if (lua_type(L, index) != LUA_TTABLE || lua_rawlen(L, index) != 2)
     fail(
-        fmt::format("{} must be {{x, y}} (each a number, function or table) or one "
+        fmt::format("{} must be {{x, y}} or {{x = ..., y = ...}} (each a number, function or table) or one "
                     "function(t) returning two values, got {}",
                     what,
                     lua_type(L, index) == LUA_TTABLE

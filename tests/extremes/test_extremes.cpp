@@ -12,6 +12,7 @@
 #include <string>
 
 #include "../verification/pipeline.hpp"
+#include "coupling/critical_step.hpp"
 
 namespace nmmkit::testing {
 namespace {
@@ -298,6 +299,44 @@ TEST(Extremes, StiffnessContrastOfTwelveDecadesMatchesTheInclusionSolution) {
                 s.probe("ux_a_t0") * 1e3, u_a * 1e3);
     verdict("stiffness contrast", std::string(buf) + " (worst of inside, hoop, u(a))", worst, worst <= 0.03, false);
     EXPECT_LE(worst, 0.03) << "contrast " << contrast;
+  }
+}
+
+// ---- Cut covers down to a sliver (tests/extremes/decks/sliver.lua): a bonded joint cuts a
+// corner piece of size δ off a 1 m square's corner element (h = 0.1 m), about (δ / h)² of
+// its area, down to 1e-11. Static: the patch test under a uniform 1 MPa traction must
+// stay exact to 1e-6 in stress (the joint's springs, 1e3 E / h, add their compliance:
+// 6e-6 of the displacement, so 1e-4 there). Atoms below 1e-10 of their triangle are
+// dropped and counted (summary.json dropped_slivers). Explicit: the sliver must not set
+// the step below a quarter of the mesh's own h / c_p, or the stage must warn (a 1 cm
+// corner on the stiff joint: its springs on the piece's mass do set it).
+TEST(Extremes, CoversCutToSliversStayExactAndDoNotSetTheStepUnwarned) {
+  const std::string deck = source_path("tests/extremes/decks/sliver.lua");
+  for (const char* delta : {"1e-2", "1e-4", "1e-6", "3e-7"}) {
+    const Solved s = solve_deck(deck, {{"delta", delta}});
+    const double e_s = std::abs(s.probe("sxx") - 1e6) / 1e6, e_u = std::abs(s.probe("ux") - 1e-4) / 1e-4;
+    const bool accurate = e_s <= 1e-6 && e_u <= 1e-4;
+    verdict("sliver, static", std::string("delta ") + delta + " m (stress; u " + std::to_string(100 * e_u).substr(0, 7) +
+                                  " %; dropped " + std::to_string(s.model->cut.n_dropped_slivers) + ")",
+            e_s, accurate, false);
+    EXPECT_TRUE(accurate) << "delta " << delta;
+    if (std::string(delta) == "3e-7") {
+      EXPECT_EQ(s.model->cut.n_dropped_slivers, 1) << "the 1e-11 sliver is dropped";
+    }
+  }
+  for (const char* delta : {"1e-2", "1e-4", "1e-6"}) {
+    LogLines log;
+    const Solved s = run_deck_stages(deck, {{"delta", delta}, {"scheme", "explicit"}}, true, {}, log.logger());
+    const coupling::StageReport& r = s.reports.at(0);
+    const double mesh_step = coupling::critical_step(*s.model, {}, 0).h_over_cp_1;
+    const bool fine = r.critical_dt >= 0.25 * mesh_step;
+    const bool warned = log.warned("springs on small pieces set it");
+    const double closing = relative_closing(r.budget);
+    verdict("sliver, explicit step", std::string("delta ") + delta + " m: " + std::to_string(r.critical_dt / mesh_step).substr(0, 5) +
+                                         " of h/c_p (energy closing)",
+            closing, fine && closing <= 0.01, warned);
+    EXPECT_TRUE(fine || warned) << "delta " << delta;
+    EXPECT_LE(closing, 0.01) << "delta " << delta;
   }
 }
 
