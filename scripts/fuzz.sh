@@ -66,38 +66,59 @@ echo "fuzz: $seeded seed decks in $corpus ($(find "$corpus" -type f | wc -l) fil
 if [ "$seconds" -eq 0 ]; then exit 0; fi  # libFuzzer's -max_total_time=0 would run for ever
 
 # --- run --------------------------------------------------------------------------------
-log="$build/fuzz-$(date +%Y%m%d-%H%M%S).log"
-echo "fuzz: running $fuzzer for $seconds s; log $log"
-before=$(find "$artifacts" -type f | wc -l)
-stamp="$build/.run-start"
-touch "$stamp"
-set +e
-# One worker (-fork=1: one child process at a time, restarted after a finding, so the
-# whole time is fuzzed and every finding kept); -timeout: one input may take 20 s (a model
-# of ~20k elements under the sanitizers); -rss_limit_mb: a child may grow to 4 GiB.
+# One worker: one libFuzzer process at a time. libFuzzer stops at its first finding (its
+# file goes to the artifacts), so the script starts it again on the grown corpus for the
+# time left, until the time is spent. -timeout: one input may take 20 s (a model of ~20k
+# elements under the sanitizers); -rss_limit_mb: the process may grow to 4 GiB.
 # fuzz/ubsan.supp: CGAL's vptr downcasts at geometry/'s call sites (ubsan_ignore.txt covers
 # its headers).
-ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}" \
-UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:suppressions=$root/fuzz/ubsan.supp}" \
-  "$fuzzer" "$corpus" -dict="$root/fuzz/deck.dict" -max_total_time="$seconds" -timeout=20 \
-  -rss_limit_mb=4096 -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 \
-  -artifact_prefix="$artifacts/" ${FUZZ_ARGS:-} >"$log" 2>&1
-status=$?
-set -e
+log="$build/fuzz-$(date +%Y%m%d-%H%M%S).log"
+echo "fuzz: running $fuzzer for $seconds s; log $log"
+stamp="$build/.run-start"
+touch "$stamp"
+start=$(date +%s)
+deadline=$((start + seconds))
+round=0
+status=0
+while :; do
+  left=$((deadline - $(date +%s)))
+  if [ "$left" -le 0 ]; then break; fi
+  round=$((round + 1))
+  before=$(find "$artifacts" -type f | wc -l)
+  echo "fuzz: round $round, $left s left" | tee -a "$log"
+  set +e
+  ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}" \
+  UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:suppressions=$root/fuzz/ubsan.supp}" \
+    "$fuzzer" "$corpus" -dict="$root/fuzz/deck.dict" -max_total_time="$left" -timeout=20 \
+    -rss_limit_mb=4096 -artifact_prefix="$artifacts/" -print_final_stats=1 ${FUZZ_ARGS:-} >>"$log" 2>&1
+  status=$?
+  set -e
+  if [ "$status" -eq 0 ]; then break; fi  # the time ran out
+  if [ "$(find "$artifacts" -type f | wc -l)" -eq "$before" ]; then
+    echo "fuzz: round $round failed (status $status) without a new finding: see $log"
+    break
+  fi
+  echo "fuzz: round $round stopped at a finding (status $status); going on"
+done
+elapsed=$(($(date +%s) - start))
 
 # --- summary ----------------------------------------------------------------------------
-# The fork driver's status lines: "#<execs>: cov: .. ft: .. corp: .. exec/s: ..
-# oom/timeout/crash: o/t/c time: <s>s job: .."
-last=$(grep -E '^#[0-9]+: cov:' "$log" | tail -n 1 || true)
-echo "fuzz: exit status $status"
+execs=$(awk '/^stat::number_of_executed_units:/ {n += $2} END {print n + 0}' "$log")
+last=$(grep -E '^#[0-9]+' "$log" | tail -n 1 || true)
+echo "fuzz: $elapsed s in $round round(s), $execs executions ($((execs / (elapsed > 0 ? elapsed : 1))) exec/s)"
 echo "fuzz: last status line: $last"
-new=$(( $(find "$artifacts" -type f | wc -l) - before ))
-for kind in crash timeout oom leak slow-unit; do
-  n=$(find "$artifacts" -type f -name "$kind-*" -newer "$stamp" 2>/dev/null | wc -l || true)
-  echo "fuzz: $kind files this run: $n"
+for kind in crash timeout oom leak; do
+  echo "fuzz: $kind files this run: $(find "$artifacts" -type f -name "$kind-*" -newer "$stamp" | wc -l)"
 done
+# Inputs over libFuzzer's -report_slow_units (10 s) but under -timeout: not findings.
+echo "fuzz: slow units (over 10 s, under the timeout; not findings): $(find "$artifacts" -type f \
+  -name "slow-unit-*" -newer "$stamp" | wc -l)"
 echo "fuzz: corpus now $(find "$corpus" -type f | wc -l) files"
-echo "fuzz: new artifacts this run: $new (in $artifacts)"
 grep -E 'ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error:|SUMMARY:|fuzz_deck: .* threw' "$log" \
   | sort | uniq -c | head -n 20 || true
+found=$(find "$artifacts" -type f -newer "$stamp" ! -name "slow-unit-*" | wc -l)
+if [ "$found" -gt 0 ]; then
+  echo "fuzz: $found finding(s) in $artifacts"
+  exit 1
+fi
 exit "$status"
