@@ -9,6 +9,7 @@
 #include "common/clock.hpp"
 #include "common/format.hpp"
 #include "coupling/groups.hpp"
+#include "coupling/model_size.hpp"
 #include "coupling/initial_stress.hpp"
 #include "coupling/pnmm_build.hpp"
 #include "common/input_error.hpp"
@@ -104,6 +105,7 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log, const 
   if (scene.thickness <= 0) throw InputError("thickness must be > 0", scene.model_line);
   m.domain = geometry::validate_domain(scene.domain);
   for (const auto& [name, mat] : scene.materials) check_material(mat);
+  check_model_fits_memory(scene);
   m.times.validate = seconds_since(t0);
 
   t0 = Clock::now();

@@ -15,7 +15,8 @@ set(cases
   "explicit_dt_too_large|1|7|is above the critical time step"
   "pnmm_no_strength|1|4|links need a strength: add cohesion"
   "dt_not_a_number|1|8|dt must be a number (s) or \"auto\""
-  "no_support|2|7|rigid-body mode")
+  "no_support|2|7|rigid-body mode"
+  "model_too_large|1|5|it cannot be built")
 foreach(c ${cases})
   string(REPLACE "|" ";" f "${c}")
   list(GET f 0 deck)

@@ -13,6 +13,7 @@
 
 #include "../verification/pipeline.hpp"
 #include "coupling/critical_step.hpp"
+#include "coupling/model_size.hpp"
 
 namespace nmmkit::testing {
 namespace {
@@ -337,6 +338,34 @@ TEST(Extremes, CoversCutToSliversStayExactAndDoNotSetTheStepUnwarned) {
             closing, fine && closing <= 0.01, warned);
     EXPECT_TRUE(fine || warned) << "delta " << delta;
     EXPECT_LE(closing, 0.01) << "delta " << delta;
+  }
+}
+
+// ---- A model far too large for the machine is refused before meshing
+// (coupling/model_size.hpp; ctest cli_bad_model_too_large). The refusal rests on the
+// size estimate, so the estimate must be within 2 times of the model built, on NMM and
+// PNMM decks, graded and uniform.
+TEST(Extremes, ModelSizeEstimateIsWithinTwiceTheBuiltModel) {
+  const std::pair<const char*, std::map<std::string, std::string>> decks[] = {
+      {"examples/kirsch/deck.lua", {}},
+      {"examples/cavern_wave/deck.lua", {}},
+      {"tests/pnmm_fracture/decks/bar.lua", {}},
+      {"examples/tunnel_rockburst/deck.lua", {{"size", "small"}, {"stages", "static"}}},
+  };
+  for (const auto& [deck, params] : decks) {
+    const auto scene = io::load_deck(source_path(deck), params, {});
+    const coupling::ModelSizeEstimate e = coupling::estimate_model_size(scene);
+    const auto model = coupling::build_model(scene, {});
+    const double triangles = static_cast<double>(model->cut.elements.size());
+    const double particles = static_cast<double>(model->pnmm.particles.size());
+    std::printf("%s: estimated %.0f triangles, %.0f particles; built %.0f elements, %.0f particles\n", deck,
+                e.triangles, e.particles, triangles, particles);
+    EXPECT_GT(e.triangles, triangles / 2) << deck;
+    EXPECT_LT(e.triangles, triangles * 2) << deck;
+    if (particles > 0) {
+      EXPECT_GT(e.particles, particles / 2) << deck;
+      EXPECT_LT(e.particles, particles * 2) << deck;
+    }
   }
 }
 
