@@ -17,6 +17,7 @@
 // an input running past libFuzzer's -timeout.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -30,8 +31,8 @@
 #include "common/input_error.hpp"
 #include "common/parallel.hpp"
 #include "coupling/excavation.hpp"
-#include "coupling/groups.hpp"
 #include "coupling/model.hpp"
+#include "coupling/model_size.hpp"
 #include "coupling/stepper.hpp"
 #include "io/deck.hpp"
 
@@ -56,91 +57,14 @@ void note(const std::string& what) {
 
 struct StopStage {};  // thrown by the step observer after kDynamicSteps
 
-bool inside(const Polygon& ring, const Vec2& p) {
-  bool in = false;
-  for (size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
-    const Vec2& a = ring[i];
-    const Vec2& b = ring[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-      in = !in;
-  }
-  return in;
-}
-
-// The number of triangles of edge h(x) a mesh of the outer polygon has, estimated on a
-// quadtree: a cell is split while h at its centre is below its diagonal (h grows by at most
-// 0.3 m per m, so a leaf's h is within 15 % of its centre's), and counts its area over
-// that of a triangle when its centre lies inside and `counts` there. The mesher's
-// triangles (longest edge at most h) average about a third of an equilateral one of edge
-// h (per_cell 3; the repository's decks: 0.7 to 1.4 times the real count); the particles,
-// which also follow the element edges, about a sixth (per_cell 6; 0.5 to 2 times).
-// Stops early once past `limit`. Returns +inf for a size field that is not positive.
-// `per_cell`: pieces per equilateral triangle of edge h.
-template <class Size, class Counts>
-double estimate_count(const Polygon& outer, const Size& h, const Counts& counts, double per_cell, double limit) {
-  if (outer.size() < 3) return 0;
-  Vec2 lo = outer[0], hi = outer[0];
-  for (const auto& p : outer) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  const double side = std::max(hi.x() - lo.x(), hi.y() - lo.y());
-  if (!std::isfinite(side) || side <= 0) return 0;
-  double total = 0;
-  auto cell = [&](auto&& self, Vec2 corner, double w, int depth) -> void {
-    if (total > limit) return;
-    const Vec2 c = corner + Vec2(w / 2, w / 2);
-    const double hc = h(c);
-    if (!(hc > 0) || !std::isfinite(hc)) {
-      total = INFINITY;
-      return;
-    }
-    if (hc < w * std::sqrt(2.0) && depth < 40) {
-      for (int k = 0; k < 4; ++k) self(self, corner + Vec2((k % 2) * w / 2, (k / 2) * w / 2), w / 2, depth + 1);
-      return;
-    }
-    if (inside(outer, c) && counts(c)) total += per_cell * w * w / (std::sqrt(3.0) / 4 * hc * hc);
-  };
-  cell(cell, lo, side, 0);
-  return total;
-}
-
 // Whether the model is small enough to build here. Throws what the build would throw for
 // a size field it cannot make (InputError).
 bool small_enough(const coupling::Scene& scene) {
   if (!(scene.cover.size > 0)) return true;  // the build refuses it
-  const geometry::SizeField cover = coupling::cover_size_field(scene);
-  const auto everywhere = [](const Vec2&) { return true; };
-  const double elements = estimate_count(scene.domain.outer, cover, everywhere, 3, kMaxElements);
-  note("estimated elements: " + std::to_string(elements));
-  if (elements > kMaxElements) return false;
-
-  // PNMM particles: as coupling/pnmm_build.cpp's size field (the last zone holding the
-  // point; its particle size, refined).
-  bool any_pnmm = false;
-  for (const auto& z : scene.zone_methods) any_pnmm = any_pnmm || z.method == "pnmm";
-  if (!any_pnmm) return true;
-  const coupling::GroupResolver groups(scene);
-  auto zone_at = [&](const Vec2& x) -> const coupling::ZoneMethod* {
-    const coupling::ZoneMethod* zone = nullptr;
-    const auto in_group = groups.at(x);
-    for (const auto& zm : scene.zone_methods)
-      if (zm.range.kind() == coupling::Range::Kind::Area && zm.range.contains(x, in_group)) zone = &zm;
-    return zone;
-  };
-  auto particle = [&](const Vec2& x) {
-    double h = scene.cover.size;
-    if (const auto* zone = zone_at(x); zone && zone->method == "pnmm") {
-      h = zone->particle_size;
-      for (const auto& r : zone->refine) h = std::min(h, r.size + 0.3 * r.range.distance(x));
-    }
-    return h;
-  };
-  auto in_pnmm = [&](const Vec2& x) {
-    const auto* zone = zone_at(x);
-    return zone && zone->method == "pnmm";
-  };
-  const double particles = estimate_count(scene.domain.outer, particle, in_pnmm, 6, kMaxParticles);
-  note("estimated particles: " + std::to_string(particles));
-  return particles <= kMaxParticles;
+  const coupling::ModelSizeEstimate e =
+      coupling::estimate_model_size(scene, std::max(kMaxElements, kMaxParticles));
+  note("estimated elements: " + std::to_string(e.triangles) + ", particles: " + std::to_string(e.particles));
+  return e.triangles <= kMaxElements && e.particles <= kMaxParticles;
 }
 
 [[noreturn]] void finding(const char* phase, const std::exception* e) {
