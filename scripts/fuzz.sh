@@ -16,22 +16,8 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$root/build/fuzz"
 jobs="${FUZZ_JOBS:-2}"
 
-# --- packages (as scripts/install-deps.sh: nothing is touched when all are present) ----
-packages=(clang libclang-rt-14-dev libomp-14-dev)
-missing=()
-for p in "${packages[@]}"; do
-  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
-    missing+=("$p")
-  fi
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "fuzz: installing ${missing[*]}"
-  SUDO=""
-  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-  export DEBIAN_FRONTEND=noninteractive
-  $SUDO apt-get update -q
-  $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
-fi
+# --- packages (nothing is touched when all are present) -------------------------------
+"$root/scripts/install-deps.sh" clang libclang-rt-14-dev libomp-14-dev
 
 # --- build ------------------------------------------------------------------------------
 # -O1 -g without NDEBUG: assertions (Eigen's bounds checks among them) stay on. UBSan

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian packages nmmkit builds and tests with.
-# Idempotent: packages already installed are skipped, and apt is not touched at all
+# Installs the Debian packages nmmkit builds and tests with, and any package named as an
+# argument (scripts/fuzz.sh adds clang and its runtimes). Idempotent: packages already installed are skipped, and apt is not touched at all
 # when nothing is missing.
 set -euo pipefail
 
@@ -16,6 +16,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib python3-numpy python3-vtk9  # the examples' figures (plot.py)
 )
+packages+=("$@")
 
 missing=()
 for p in "${packages[@]}"; do
