@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <string>
 
+#include "../deck/deck_test_util.hpp"
 #include "../verification/pipeline.hpp"
 #include "coupling/critical_step.hpp"
 #include "coupling/model_size.hpp"
@@ -18,11 +19,8 @@
 namespace nmmkit::testing {
 namespace {
 
-struct LogLines {
-  std::vector<std::pair<LogLevel, std::string>> lines;
-  Logger logger() {
-    return [this](LogLevel level, const std::string& s) { lines.emplace_back(level, s); };
-  }
+/// What a run logged (tests/deck's LogRecord), and whether it warned with `part`.
+struct LogLines : test::LogRecord {
   bool warned(const std::string& part) const {
     return std::any_of(lines.begin(), lines.end(), [&](const auto& l) {
       return l.first == LogLevel::Warn && l.second.find(part) != std::string::npos;
