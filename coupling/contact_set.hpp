@@ -53,6 +53,9 @@ class ContactSet {
 
   /// Links broke: the free edges (wall contact candidates) are found again.
   void links_changed() { free_valid_ = false, cache_valid_ = false; }
+  /// Particles were added (an adaptive zone converted elements): the candidate pairs are
+  /// searched again.
+  void particles_added() { links_changed(), pairs_searched_ = false; }
   /// The explicit masses (or the cap) changed: the capped laws are found again.
   void masses_changed() { cache_valid_ = false; }
 

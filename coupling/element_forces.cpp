@@ -17,7 +17,10 @@ void ElementForces::setup(const Model& m) {
     for (int k = 0; k < 3; ++k) p.g[2 * k] = g(k, 0), p.g[2 * k + 1] = g(k, 1);
     p.tA = m.scene->thickness * m.space->area(e);
     p.d = -1;
-    p.pnmm = m.element_method[e] == 1;
+    // Damped as PNMM: the PNMM elements and those waiting in an adaptive zone, so that a
+    // conversion does not change the damping (coupling/adaptive.hpp: it changes nothing).
+    const auto& waiting = m.pnmm.adaptive.zone;
+    p.pnmm = m.element_method[e] == 1 || (e < static_cast<Id>(waiting.size()) && waiting[e] >= 0);
     // NMM elements share the few distinct material matrices; a PNMM element has its
     // own particle mean D̄ (Weibull makes each different), so no search for those.
     if (m.element_method[e] == 0)

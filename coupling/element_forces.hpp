@@ -25,8 +25,9 @@ class ElementForces {
   /// d += dd, σ_e += D_e B_e dd_e for every element, and f = ∫ Bᵀ σ dA·t of the new
   /// stress (N), in one pass; no allocation.
   void apply_increment(Model& m, const Eigen::VectorXd& dd, Eigen::VectorXd& f) const;
-  /// R −= β ∫ Bᵀ D B v dA·t over the PNMM elements (N): Kelvin–Voigt damping of the
-  /// fracture zone (the stress β D ε̇ damps, it does not load the links); no allocation.
+  /// R −= β ∫ Bᵀ D B v dA·t over the PNMM elements and those waiting in zone.adaptive
+  /// ranges (N): Kelvin–Voigt damping of the fracture zone (the stress β D ε̇ damps, it
+  /// does not load the links); no allocation.
   void subtract_pnmm_viscous_force(const Eigen::VectorXd& v, double beta, Eigen::VectorXd& R) const;
   /// f = ∫ Bᵀ σ dA·t (N) of the model's current stress; no allocation.
   void internal_force(const Model& m, Eigen::VectorXd& f) const;
@@ -38,7 +39,7 @@ class ElementForces {
     double g[6];  // (∂w_k/∂x, ∂w_k/∂y) for k = 0..2, 1/m
     double tA;    // thickness × area, m³
     int d;        // index into D_
-    bool pnmm;    // a PNMM element
+    bool pnmm;    // a PNMM element, or one waiting to become one: damped by fracture_damping
   };
   /// out[d] = Σ of dof d's slots, in element order (the same bits for any thread count).
   void gather(double scale, Eigen::VectorXd& out, bool add) const;

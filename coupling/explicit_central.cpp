@@ -352,7 +352,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
     }
     const auto tc = Clock::now();
     if (observe) observe({s, n, m_.time, dt, 0, s == n});
-    if (meter.due()) meter.report(s, m_.time, h, 0, total_energy());
+    if (meter.due()) meter.report(s, m_.time, h, 0, total_energy(), converted_for_progress());
     report.observe_s += seconds_since(tc);
   }
   report.capped_contacts = max_capped_contacts_;

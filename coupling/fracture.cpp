@@ -4,6 +4,7 @@
 #include <map>
 
 #include "common/parallel.hpp"
+#include "coupling/adaptive.hpp"
 #include "coupling/pnmm_build.hpp"
 #include "geometry/polygon.hpp"
 
@@ -88,18 +89,20 @@ std::vector<Id> fail_links(Model& m, double time) {
     L.failure_time[l] = time;
     broken.push_back(l);
   }
-  if (!z.crack_reached_zone_boundary)
-    for (Id l : broken)
-      for (Id p : {L.a[l], L.b[l]})
-        for (Id c : z.topology.element_covers[z.particles.element[p]])
-          for (Id e : z.topology.cover_elements[c])
-            if (z.topology.element_particles[e].empty()) z.crack_reached_zone_boundary = true;
   return broken;
 }
 
 void refresh_blocks(Model& m) {
   if (!m.pnmm.blocks_dirty) return;
-  m.pnmm.n_blocks = pnmm::relabel_blocks(m.pnmm.particles, m.pnmm.links);
+  if (m.pnmm.adaptive.any_waiting()) {
+    // Particles that waiting elements join are one block (adaptive.hpp body_labels): two
+    // converted islands that touch only at a corner must not contact each other.
+    std::vector<Id> label, node_of_element;
+    m.pnmm.n_blocks = body_labels(m, label, node_of_element);
+    std::copy(label.begin(), label.begin() + m.pnmm.particles.size(), m.pnmm.particles.block.begin());
+  } else {
+    m.pnmm.n_blocks = pnmm::relabel_blocks(m.pnmm.particles, m.pnmm.links);
+  }
   m.pnmm.blocks_dirty = false;
 }
 

@@ -22,8 +22,8 @@ namespace nmmkit::coupling {
 void update_particles(Model& m, const Eigen::VectorXd& d_total, double dt);
 
 /// Step 2. Returns the links that failed now (ids, ascending); their state and time are
-/// set. Also notes (once, in PnmmState) when a failing link touches a cover shared with
-/// an NMM element: the crack has reached the PNMM zone's boundary.
+/// set. (Where they touch a cover shared with an NMM element, the crack has reached the
+/// PNMM zone's edge: coupling/adaptive.hpp crack_front.)
 std::vector<Id> fail_links(Model& m, double time);
 
 struct FractureChange {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "coupling/adaptive.hpp"
 #include "coupling/contact_set.hpp"
 
 namespace nmmkit::coupling {
@@ -10,37 +11,57 @@ namespace nmmkit::coupling {
 std::vector<Fragment> fragments(const Model& m) {
   std::vector<Fragment> out;
   const auto& z = m.pnmm;
-  if (z.empty() || z.n_blocks < 2) return out;
+  if (z.empty() || z.n_blocks < 1) return out;
   const auto& P = z.particles;
-  // Blocks tied to the far field: a particle whose element shares a cover with an NMM
-  // element (an element without particles).
-  std::vector<char> tied(static_cast<size_t>(z.n_blocks), 0);
-  for (Id p = 0; p < P.size(); ++p) {
-    if (tied[P.block[p]]) continue;
-    for (Id c : z.topology.element_covers[P.element[p]])
-      for (Id e : z.topology.cover_elements[c])
-        if (z.topology.element_particles[e].empty()) tied[P.block[p]] = 1;
-  }
-  std::vector<Fragment> blocks(static_cast<size_t>(z.n_blocks));
-  for (Id p = 0; p < P.size(); ++p) {
-    Fragment& f = blocks[P.block[p]];
-    const double mass = particle_mass(m, p);
-    const Vec2 x = P.centroid[p] + m.space->displacement(P.element[p], P.centroid[p], m.displacement);
-    const Vec2 v = m.space->displacement(P.element[p], P.centroid[p], m.velocity);
-    f.block = P.block[p];
-    ++f.particles;
+  const auto& topo = z.topology;
+  // Bodies: the particle blocks, with the elements waiting in a zone.adaptive range
+  // joined to the blocks they share covers with (adaptive.hpp body_labels): a fragment
+  // may carry waiting elements that never converted. Without waiting elements they are
+  // the blocks.
+  std::vector<Id> label, node_of;
+  body_labels(m, label, node_of);
+  Id n_bodies = 0;
+  for (Id l : label) n_bodies = std::max(n_bodies, l + 1);
+  // Bodies tied to the far field: a particle, or a waiting element, whose element shares
+  // a cover with an NMM element that waits for nothing.
+  auto touches_far_field = [&](Id e) {
+    for (Id c : topo.element_covers[e])
+      for (Id n : topo.cover_elements[c])
+        if (topo.element_particles[n].empty() && node_of[n] < 0) return true;
+    return false;
+  };
+  std::vector<char> tied(static_cast<size_t>(n_bodies), 0);
+  std::vector<Fragment> bodies(static_cast<size_t>(n_bodies));
+  auto add = [&](Id body, long particles, double mass, const Vec2& x, const Vec2& v) {
+    Fragment& f = bodies[body];
+    f.particles += particles;
     f.mass += mass;
     f.centroid += mass * x;
     f.velocity += mass * v;
     f.kinetic_energy += 0.5 * mass * v.squaredNorm();
+  };
+  for (Id p = 0; p < P.size(); ++p) {
+    const Id e = P.element[p];
+    if (!tied[label[p]] && touches_far_field(e)) tied[label[p]] = 1;
+    add(label[p], 1, particle_mass(m, p), P.centroid[p] + m.space->displacement(e, P.centroid[p], m.displacement),
+        m.space->displacement(e, P.centroid[p], m.velocity));
+  }
+  for (Id e = 0; e < m.n_elements(); ++e) {
+    const Id node = node_of[e];
+    if (node < 0) continue;
+    if (!tied[label[node]] && touches_far_field(e)) tied[label[node]] = 1;
+    const Vec2 c = m.element_centroid(e);
+    add(label[node], 0, element_mass(m, e), c + m.space->displacement(e, c, m.displacement),
+        m.space->displacement(e, c, m.velocity));
   }
   const bool any_tied = std::find(tied.begin(), tied.end(), 1) != tied.end();
-  Id heaviest = 0;
-  for (Id b = 1; b < z.n_blocks; ++b)
-    if (blocks[b].mass > blocks[heaviest].mass) heaviest = b;
-  for (Id b = 0; b < z.n_blocks; ++b) {
-    Fragment& f = blocks[b];
+  Id heaviest = 0;  // waiting-only bodies too: the rock mass may be one
+  for (Id b = 1; b < n_bodies; ++b)
+    if (bodies[b].mass > bodies[heaviest].mass) heaviest = b;
+  for (Id b = 0; b < n_bodies; ++b) {
+    Fragment& f = bodies[b];
     if (f.particles == 0 || tied[b] || (!any_tied && b == heaviest)) continue;
+    f.block = b;
     f.centroid /= f.mass;
     f.velocity /= f.mass;
     out.push_back(f);

@@ -5,7 +5,9 @@
 // field) and, in an all-PNMM model, the heaviest block; every other block is a
 // fragment. Sums over the block's particles: m = Σ ρ A t, x̄ = Σ m x / m (current
 // positions), v̄ = Σ m v / m, E_k = Σ ½ m |v|² (each particle at its centroid's
-// velocity, the particle-lumped mass).
+// velocity, the particle-lumped mass). Elements still waiting in a zone.adaptive range
+// count as part of the blocks they share covers with (each at its centroid's velocity,
+// ρ A t), and as NMM elements only those outside every adaptive range tie a block.
 #include <optional>
 #include <vector>
 
@@ -14,7 +16,7 @@
 namespace nmmkit::coupling {
 
 struct Fragment {
-  Id block = -1;          // Particles::block label
+  Id block = -1;          // Particles::block label (the lowest of those it joins)
   long particles = 0;
   double mass = 0;        // kg (per the model's thickness)
   Vec2 centroid{0, 0};    // m, current

@@ -52,10 +52,10 @@ ModelSizeEstimate estimate_model_size(const Scene& scene, double limit) {
   const geometry::SizeField cover = cover_size_field(scene);
   out.triangles = estimate_count(scene.domain.outer, cover, [](const Vec2&) { return true; }, 3, limit);
   bool any_pnmm = false;
-  for (const auto& z : scene.zone_methods) any_pnmm = any_pnmm || z.method == "pnmm";
+  for (const auto& z : scene.zone_methods) any_pnmm = any_pnmm || z.has_particles();
   if (!any_pnmm || out.triangles > limit) return out;
   // As coupling/pnmm_build.cpp's size field: the last zone holding the point, its particle
-  // size, refined.
+  // size, refined. An adaptive zone's particles are meshed at the build too.
   const GroupResolver groups(scene);
   auto zone_at = [&](const Vec2& x) -> const ZoneMethod* {
     const ZoneMethod* zone = nullptr;
@@ -66,7 +66,7 @@ ModelSizeEstimate estimate_model_size(const Scene& scene, double limit) {
   };
   auto particle = [&](const Vec2& x) {
     double h = scene.cover.size;
-    if (const auto* zone = zone_at(x); zone && zone->method == "pnmm") {
+    if (const auto* zone = zone_at(x); zone && zone->has_particles()) {
       h = zone->particle_size;
       for (const auto& r : zone->refine) h = std::min(h, r.size + 0.3 * r.range.distance(x));
     }
@@ -74,7 +74,7 @@ ModelSizeEstimate estimate_model_size(const Scene& scene, double limit) {
   };
   auto in_pnmm = [&](const Vec2& x) {
     const auto* zone = zone_at(x);
-    return zone && zone->method == "pnmm";
+    return zone && zone->has_particles();
   };
   out.particles = estimate_count(scene.domain.outer, particle, in_pnmm, 6, limit);
   return out;
@@ -91,7 +91,7 @@ void check_model_fits_memory(const Scene& scene) {
   int line = scene.cover.line;
   if (e.particles > e.triangles)
     for (const auto& z : scene.zone_methods)
-      if (z.method == "pnmm") line = z.line;
+      if (z.has_particles()) line = z.line;
   // The count stops once past the limit: "more than" what it reached.
   const std::string what = e.particles > e.triangles ? "the zone's particle_size" : "the cover.mesh size";
   throw InputError("this model would have more than " + fmt_g(e.triangles + e.particles) +

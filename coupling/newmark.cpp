@@ -272,7 +272,7 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
     }
     const auto tc = Clock::now();
     if (observe) observe({s, n, m_.time, dt, open_close, s == n});
-    if (meter.due()) meter.report(s, m_.time, h, open_close, total_energy());
+    if (meter.due()) meter.report(s, m_.time, h, open_close, total_energy(), converted_for_progress());
     report.observe_s += seconds_since(tc);
   }
   report.solves = solver_.stats().solves - solves0;

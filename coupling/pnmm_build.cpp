@@ -55,44 +55,47 @@ double particle_contact_kn(const Model& m) {
   if (m.scene->contact.kn) return *m.scene->contact.kn;
   double E = 0;
   for (double e : m.pnmm.E) E = std::max(E, e);
+  for (double e : m.pnmm.adaptive.E) E = std::max(E, e);
   return m.pnmm.particle_size > 0 ? 10 * E / m.pnmm.particle_size : 1.0;
 }
 
 void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log) {
   const Scene& scene = *m.scene;
   const Id ne = m.n_elements();
-  std::vector<Id> selected;
+  std::vector<Id> selected, waiting, meshed;  // PNMM now, PNMM later (zone.adaptive), both
+  std::vector<int> waiting_zone;
   double size = 0;
   for (const auto& z : scene.zone_methods)
     if (z.range.kind() != Range::Kind::Area)
-      throw InputError("zone.method needs an area range (range.box, range.group, ...)", z.line);
+      throw InputError(std::string(z.method == "adaptive" ? "zone.adaptive" : "zone.method") +
+                           " needs an area range (range.box, range.group, ...)",
+                       z.line);
   std::vector<int> used(scene.zone_methods.size(), 0);
+  m.pnmm.element_zone_line.assign(ne, 0);
   for (Id e = 0; e < ne; ++e) {
     const Vec2 c = m.element_centroid(e);
     const auto in_group = groups.at(c);
-    int method = 0;
-    double h = 0;
-    for (size_t i = 0; i < scene.zone_methods.size(); ++i) {
-      const auto& z = scene.zone_methods[i];
-      if (!z.range.contains(c, in_group)) continue;
-      method = z.method == "pnmm" ? 1 : 0;
-      h = z.particle_size;
-      used[i] = 1;
-    }
-    m.element_method[e] = method;
-    if (method == 1) {
-      selected.push_back(e);
-      size = size > 0 ? std::min(size, h) : h;
-    }
+    int zone = -1;
+    for (size_t i = 0; i < scene.zone_methods.size(); ++i)
+      if (scene.zone_methods[i].range.contains(c, in_group)) zone = static_cast<int>(i), used[i] = 1;
+    const ZoneMethod* z = zone >= 0 ? &scene.zone_methods[zone] : nullptr;
+    m.element_method[e] = z && z->method == "pnmm" ? 1 : 0;
+    if (z) m.pnmm.element_zone_line[e] = z->line;
+    if (!z || !z->has_particles()) continue;
+    (z->method == "pnmm" ? selected : waiting).push_back(e);
+    if (z->method == "adaptive") waiting_zone.push_back(zone);
+    meshed.push_back(e);
+    size = size > 0 ? std::min(size, z->particle_size) : z->particle_size;
   }
   // The smallest particle size (refinements included): the scale of contact defaults.
   for (const auto& zm : scene.zone_methods)
     for (const auto& r : zm.refine)
-      if (!selected.empty() && zm.method == "pnmm") size = std::min(size, r.size);
+      if (!meshed.empty() && zm.has_particles()) size = std::min(size, r.size);
   for (size_t i = 0; i < used.size(); ++i)
     if (!used[i] && log)
-      log(LogLevel::Warn, "zone.method at line " + std::to_string(scene.zone_methods[i].line) + " selects no element");
-  if (selected.empty()) return;
+      log(LogLevel::Warn, std::string(scene.zone_methods[i].method == "adaptive" ? "zone.adaptive" : "zone.method") +
+                              " at line " + std::to_string(scene.zone_methods[i].line) + " selects no element");
+  if (meshed.empty()) return;
 
   PnmmState& z = m.pnmm;
   z.particle_size = size;
@@ -115,16 +118,17 @@ void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log) {
     return index.at(found);
   };
   // One particle size for all zones: CGAL's own size criteria. Zones of different sizes,
-  // or refined ones: a size field, the particle size of the last PNMM zone holding the
-  // point (the smallest where none does: a face of an element whose centroid is in a
+  // or refined ones: a size field, the particle size of the last particle zone holding
+  // the point (the smallest where none does: a face of an element whose centroid is in a
   // zone but not this point), each refine rule's size + 0.3 · distance below it. One
-  // mesh for all elements, so it conforms where the size changes.
+  // mesh for all elements, the adaptive zones' included, so it conforms where the size
+  // changes and where an adaptive element converts next to a PNMM one.
   bool uniform = true;
   for (const auto& zm : scene.zone_methods)
-    if (zm.method == "pnmm") uniform = uniform && zm.particle_size == size && zm.refine.empty();
+    if (zm.has_particles()) uniform = uniform && zm.particle_size == size && zm.refine.empty();
   geometry::ParticleMesh mesh;
   if (uniform) {
-    mesh = geometry::mesh_elements(m.cut, selected, size);
+    mesh = geometry::mesh_elements(m.cut, meshed, size);
   } else {
     constexpr double grading = 0.3;  // m of size per m of distance, as cover.mesh
     const geometry::SizeField field = [&scene, &groups, size](const Vec2& x) {
@@ -133,20 +137,24 @@ void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log) {
       const auto in_group = groups.at(x);
       for (const auto& zm : scene.zone_methods)
         if (zm.range.contains(x, in_group)) zone = &zm;
-      if (zone && zone->method == "pnmm") h = zone->particle_size;
+      if (zone && zone->has_particles()) h = zone->particle_size;
       if (!(h > 0)) h = size;
       if (zone)
         for (const auto& r : zone->refine) h = std::min(h, r.size + grading * r.range.distance(x));
       return h;
     };
-    mesh = geometry::mesh_elements(m.cut, selected, field);
+    mesh = geometry::mesh_elements(m.cut, meshed, field);
   }
   z.particles = pnmm::make_particles(mesh, m.cut, material_at);
   const Id np = z.particles.size();
   if (log) {
     char buf[320];
-    std::snprintf(buf, sizeof buf, "PNMM zone: %zu elements, %d particles (size %.3g m)", selected.size(),
+    std::snprintf(buf, sizeof buf, "PNMM zone: %zu elements, %d particles (size %.3g m)", meshed.size(),
                   static_cast<int>(np), size);
+    if (!waiting.empty())
+      std::snprintf(buf, sizeof buf,
+                    "PNMM zone: %zu elements and %zu waiting in zone.adaptive ranges, %d particles (size %.3g m)",
+                    selected.size(), waiting.size(), static_cast<int>(np), size);
     log(LogLevel::Info, buf);
     // Slivers: the mesh must follow element edges, and where they meet a boundary at a
     // sharp angle it makes particles far below the regular √3/4 h². Their tiny masses
@@ -168,7 +176,9 @@ void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log) {
     }
   }
 
-  // Per-particle material, Weibull-scaled modulus and strength.
+  // Per-particle material, Weibull-scaled modulus and strength (a particle's draw is its
+  // index in the one mesh of all particle zones, so it does not depend on when an
+  // adaptive element converts).
   z.material.resize(np);
   z.D.resize(np);
   z.E.resize(np);
@@ -202,6 +212,7 @@ void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log) {
     for (const auto& si : scene.initial_stresses)
       if (si.range.contains(x, groups.at(x))) z.stress[p] = initial_stress_at(si, x, z.rho[p], scene.gravity);
   }
+  if (!waiting.empty()) set_aside_waiting(m, waiting, waiting_zone);
 
   z.links = pnmm::make_links(z.particles, m.cut);
   refresh_link_strengths(m);
@@ -220,6 +231,10 @@ void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log) {
 
   // The PNMM elements' D̄ and σ̄ (header of pnmm_state.hpp), and ρ̄ for gravity.
   for (Id e : selected) refresh_pnmm_element(m, e);
+  if (log && !waiting.empty())
+    log(LogLevel::Info, "zone.adaptive: " + std::to_string(waiting.size()) + " NMM elements wait with " +
+                            std::to_string(z.adaptive.reserve.size()) + " particles; " +
+                            std::to_string(z.particles.size()) + " particles are PNMM from the start");
 
   for (const auto& w : scene.walls) {
     // Particles start on the side the normal points to: one behind the wall would be

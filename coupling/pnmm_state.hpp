@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "coupling/adaptive.hpp"
 #include "coupling/scene.hpp"
 #include "pnmm/contact.hpp"
 #include "pnmm/links.hpp"
@@ -51,11 +52,18 @@ struct PnmmState {
   long splits_elements = 0, splits_covers = 0;
   bool crack_reached_zone_boundary = false;
 
+  // zone.adaptive: the particles that wait for their element to convert, and what
+  // converted (coupling/adaptive.hpp). Per element of the build, the deck line of the
+  // zone.method or zone.adaptive that set its method (0: none), for messages.
+  AdaptiveZones adaptive;
+  std::vector<int> element_zone_line;
+
   // Walls and their reaction forces (N, the force each wall applies to the model).
   std::vector<pnmm::WallLine> walls;
   std::vector<Vec2> wall_force;
 
-  bool empty() const { return particles.size() == 0; }
+  /// No PNMM part: no particles, and none waiting in an adaptive zone.
+  bool empty() const { return particles.size() == 0 && !adaptive.any_waiting(); }
   Id n_broken(pnmm::LinkState s) const { return links.count(s); }
 };
 

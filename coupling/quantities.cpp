@@ -1,6 +1,7 @@
 // Energies and the point and whole-model quantities of history.add.
 #include <stdexcept>
 
+#include "coupling/adaptive.hpp"
 #include "coupling/external_force.hpp"
 #include "coupling/fracture.hpp"
 #include "coupling/stepper.hpp"
@@ -81,6 +82,9 @@ double Stepper::probe(const HistoryProbe& p) const {
   if (q == "broken_links_shear") return m_.pnmm.empty() ? 0.0 : static_cast<double>(m_.pnmm.links.count(pnmm::LinkState::Shear));
   if (q == "broken_links")
     return m_.pnmm.empty() ? 0.0 : static_cast<double>(m_.pnmm.links.size() - m_.pnmm.links.count(pnmm::LinkState::Intact));
+  // zone.adaptive: the near field's extent.
+  if (q == "pnmm_area") return pnmm_area(m_);
+  if (q == "converted_elements") return static_cast<double>(m_.pnmm.adaptive.converted);
   throw std::invalid_argument("history quantity '" + q + "' is not available in this version");
 }
 

@@ -41,13 +41,20 @@ struct MaterialAssign { Range range; std::string material; int line = 0; };
 struct Group { std::string name; Range range; int line = 0; };
 struct Refine { Range range; double size = 0; int line = 0; };
 // zone.method: "pnmm" zones carry their particle size (m) and may refine it (graded by
-// 0.3 m per m away from each refine range, as cover.mesh).
+// 0.3 m per m away from each refine range, as cover.mesh). zone.adaptive gives method
+// "adaptive": NMM elements that become PNMM during a run (coupling/adaptive.hpp) when
+// their failure indicator reaches `trigger` (a fraction of the strength) or a crack
+// reaches their covers, with `buffer` rings of neighbours converting with them.
 struct ZoneMethod {
   std::string method;
   Range range;
   double particle_size = 0;
   int line = 0;
   std::vector<Refine> refine;
+  double trigger = 0.8;
+  int buffer = 1;
+  /// Whether the zone's elements carry particles (now, or once converted).
+  bool has_particles() const { return method == "pnmm" || method == "adaptive"; }
 };
 struct CoverSpec {
   double size = 0;  // m; 0 = not given

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "common/clock.hpp"
+#include "coupling/adaptive.hpp"
 #include "coupling/fracture.hpp"
 #include "nmm/boundary_integrals.hpp"
 #include "nmm/element_integrals.hpp"
@@ -308,13 +309,41 @@ bool Stepper::find_contacts(double t) {
 
 bool Stepper::fracture_after_step(double dt) {
   if (!has_pnmm()) return false;
-  update_particles(m_, total(), dt);
+  const Eigen::VectorXd& d_total = total();
+  update_particles(m_, d_total, dt);
+  // zone.adaptive: elements near failure become PNMM before their links are checked, so
+  // a link is never checked on a stress the element's particles did not carry.
+  auto& adaptive = m_.pnmm.adaptive;
+  const Eigen::VectorXd* velocity = dt > 0 && m_.velocity.size() == m_.n_dofs() ? &m_.velocity : nullptr;
+  Id converted = 0;
+  if (adaptive.any_waiting()) converted += convert_elements(m_, triggered_elements(m_, velocity), d_total, velocity);
   const std::vector<Id> broken = fail_links(m_, m_.time);
-  if (broken.empty()) return false;
-  ++fracture_events_;
-  contacts_.links_changed();
-  const FractureChange change = apply_fracture(m_, broken);
-  if (!change.pattern_changed()) return false;
+  if (!broken.empty()) {
+    // A crack that reaches an NMM element converts it (inside an adaptive range) before
+    // the covers are split, or stops there (outside one), said once per element.
+    const CrackFront front = crack_front(m_, broken);
+    if (!front.convert.empty()) converted += convert_elements(m_, front.convert, d_total, velocity);
+    if (log_ && !front.stopped.empty() && adaptive.crack_stops == static_cast<long>(front.stopped.size()))
+      log_(LogLevel::Warn, crack_stop_message(m_, front.stopped.front()) +
+                               " (further stops are counted in summary.json crack_stops)");
+  }
+  if (broken.empty() && converted == 0) return false;
+  if (converted > 0) {
+    contacts_.particles_added();
+    if (log_) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "t = %.6g s: %d elements became PNMM (%ld in all, %zu still waiting)",
+                    m_.time, static_cast<int>(converted), adaptive.converted, adaptive.waiting.size());
+      log_(LogLevel::Debug, buf);
+    }
+  }
+  FractureChange change;
+  if (!broken.empty()) {
+    ++fracture_events_;
+    contacts_.links_changed();
+    change = apply_fracture(m_, broken);
+  }
+  if (!change.pattern_changed() && converted == 0) return false;
   const Id n = m_.n_dofs();
   const Eigen::Index old = reset_offset_.size();
   reset_offset_.conservativeResize(n);

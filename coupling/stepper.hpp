@@ -225,6 +225,11 @@ class Stepper {
   mutable Eigen::VectorXd pull_;  // penalty pull P(t) scratch (spring_energy)
 
   bool has_pnmm() const { return !m_.pnmm.empty(); }
+  /// For the progress line: the elements a zone.adaptive converted (-1 without one).
+  long converted_for_progress() const {
+    const auto& a = m_.pnmm.adaptive;
+    return a.converted > 0 || a.any_waiting() ? a.converted : -1;
+  }
   bool has_interfaces() const { return !m_.interfaces.empty() || !contacts_.empty(); }
 
   /// Pattern, packed element data and work vectors for the current elements, covers,

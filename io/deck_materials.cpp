@@ -1,5 +1,7 @@
-// material.define/assign, joint.define, zone.group, zone.method.
+// material.define/assign, joint.define, zone.group, zone.method, zone.adaptive.
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include <lua.hpp>
 
@@ -144,6 +146,26 @@ int zone_method(lua_State* L, Builder& b) {
   return 0;
 }
 
+int zone_adaptive(lua_State* L, Builder& b) {
+  check_arg_count(L, 2, 2, "zone.adaptive(range.circle{...}, { particle_size = 0.05, trigger = 0.8 })");
+  coupling::ZoneMethod z{"adaptive", to_area(L, 1, b, "argument 1"), 0, b.line};
+  TableArg t(L, 2, "argument 2", {"particle_size", "refine", "trigger", "buffer"});
+  z.particle_size = t.number("particle_size", "the particle edge length in m, e.g. particle_size = 0.05");
+  check_positive(z.particle_size, "particle_size", " (m)");
+  z.refine = read_refine(L, b, t);
+  z.trigger = t.number_or("trigger", z.trigger);
+  if (!(z.trigger > 0 && z.trigger <= 1))
+    fail(fmt::format("trigger must be in (0, 1] (the fraction of the strength at which an element becomes PNMM; "
+                     "default 0.8), got {}",
+                     z.trigger));
+  const double buffer = t.number_or("buffer", z.buffer);
+  if (!(buffer >= 0 && buffer <= 8 && buffer == std::floor(buffer)))
+    fail(fmt::format("buffer must be a whole number of element rings in [0, 8] (default 1), got {}", buffer));
+  z.buffer = static_cast<int>(buffer);
+  b.scene.zone_methods.push_back(std::move(z));
+  return 0;
+}
+
 }  // namespace
 
 const std::vector<DeckFunction>& material_functions() {
@@ -151,7 +173,8 @@ const std::vector<DeckFunction>& material_functions() {
                                                {"material", "assign", material_assign},
                                                {"joint", "define", joint_define},
                                                {"zone", "group", zone_group},
-                                               {"zone", "method", zone_method}};
+                                               {"zone", "method", zone_method},
+                                               {"zone", "adaptive", zone_adaptive}};
   return fs;
 }
 

@@ -17,7 +17,7 @@ const std::vector<std::string> kPointQuantities = {
 const std::vector<std::string> kModelQuantities = {
     "kinetic_energy", "strain_energy", "broken_links", "broken_links_tension", "broken_links_shear",
     "external_work",  "internal_work", "contact_energy", "friction_work",      "dashpot_work",
-    "damping_work",   "radiated_work", "energy_error"};
+    "damping_work",   "radiated_work", "energy_error", "pnmm_area",          "converted_elements"};
 const std::vector<std::string> kWallQuantities = {"wall_force_x", "wall_force_y"};
 
 bool in(const std::vector<std::string>& list, const std::string& s) {

@@ -80,7 +80,20 @@ Json counts_json(const coupling::Model& m) {
       .set("pnmm_elements_split", m.pnmm.splits_elements)
       .set("pnmm_covers_split", m.pnmm.splits_covers)
       .set("pnmm_blocks", static_cast<long>(m.pnmm.n_blocks))
-      .set("crack_reached_zone_boundary", m.pnmm.crack_reached_zone_boundary);
+      .set("crack_reached_zone_boundary", m.pnmm.crack_reached_zone_boundary)
+      .set("crack_stops", m.pnmm.adaptive.crack_stops);
+}
+
+/// zone.adaptive: what converted (coupling/adaptive.hpp).
+Json adaptive_json(const coupling::AdaptiveZones& a) {
+  return Json::object()
+      .set("converted_elements", a.converted)
+      .set("conversion_events", a.events)
+      .set("waiting_elements", static_cast<long>(a.waiting.size()))
+      .set("particles_added", a.particles_added)
+      .set("links_added", a.links_added)
+      .set("first_conversion_time", a.first_time)
+      .set("stiffness_energy_change_J", a.stiffness_energy_change);
 }
 
 }  // namespace
@@ -429,6 +442,11 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                      z.particles.size(), z.links.size(), z.n_broken(pnmm::LinkState::Tension),
                      z.n_broken(pnmm::LinkState::Shear), z.splits_elements, z.splits_covers, z.n_blocks,
                      z.crack_reached_zone_boundary ? "; a crack reached the PNMM zone boundary (it stops there)" : ""));
+    if (z.adaptive.converted > 0 || z.adaptive.any_waiting())
+      info(fmt::format("zone.adaptive: {} elements became PNMM in {} events (first at t = {:.4g} s), {} particles and {} "
+                       "links added; {} elements still wait",
+                       z.adaptive.converted, z.adaptive.events, z.adaptive.first_time, z.adaptive.particles_added,
+                       z.adaptive.links_added, z.adaptive.waiting.size()));
     const coupling::FragmentSummary fs = coupling::summarize(coupling::fragments(*sim.model), scene.fragments.ejection_speed,
                                                             coupling::surface_centre(*sim.model));
     info(fmt::format("fragments: {} separated from the rock mass, {:.4g} kg, kinetic energy {:.4g} J; ejected (faster "
@@ -497,6 +515,7 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                                                      .set("solves", sim.stepper->boundary_solver_stats().solves)))
       .set("penalty_factor", scene.penalty_factor)
       .set("fragments", fragments_json)
+      .set("adaptive", adaptive_json(sim.model->pnmm.adaptive))
       .set("stages", stages)
       .set("stopped", stopped)
       .set("deck_text", scene.deck_text);

@@ -33,15 +33,18 @@ struct HalfEdge {
   int k;          // local edge: nodes[k] -> nodes[k + 1]
 };
 
-}  // namespace
-
-Links make_links(const Particles& particles, const geometry::CutResult& cut) {
-  const Id n = particles.size();
+/// Candidate links among the particles `ids` as (a, b, local edge of a), sorted: every
+/// edge two of them share, with the same block(particle) and no joint face of either
+/// particle's element on it. Pairs whose larger particle id is below `min_new` are left
+/// out (links that exist already).
+template <class BlockOf>
+std::vector<std::array<Id, 3>> find_pairs(const Particles& particles, const geometry::CutResult& cut,
+                                          const std::vector<Id>& ids, Id min_new, const BlockOf& block) {
   // Every particle edge once per particle; sorting by the vertex pair puts the (at most
   // two) uses of a mesh edge next to each other: O(n log n) with no hash map.
   std::vector<HalfEdge> edges;
-  edges.reserve(3 * static_cast<std::size_t>(n));
-  for (Id i = 0; i < n; ++i)
+  edges.reserve(3 * ids.size());
+  for (Id i : ids)
     for (int k = 0; k < 3; ++k) {
       const Id u = particles.nodes[i][k], v = particles.nodes[i][(k + 1) % 3];
       edges.push_back({std::min(u, v), std::max(u, v), i, k});
@@ -49,8 +52,6 @@ Links make_links(const Particles& particles, const geometry::CutResult& cut) {
   std::sort(edges.begin(), edges.end(), [](const HalfEdge& x, const HalfEdge& y) {
     return std::tie(x.lo, x.hi, x.particle) < std::tie(y.lo, y.hi, y.particle);
   });
-
-  // Candidate links as (a, b, local edge of a), then sorted by (a, b) for the stated order.
   std::vector<std::array<Id, 3>> found;
   for (std::size_t s = 0; s < edges.size();) {
     std::size_t t = s + 1;
@@ -58,61 +59,83 @@ Links make_links(const Particles& particles, const geometry::CutResult& cut) {
     if (t - s == 2) {
       const HalfEdge &ea = edges[s], &eb = edges[s + 1];  // ea.particle < eb.particle
       const Id ia = ea.particle, ib = eb.particle;
-      if (particles.block[ia] == particles.block[ib]) {
+      const Id el_a = particles.element[ia], el_b = particles.element[ib];
+      if (ib >= min_new && block(ia) == block(ib)) {
         const Vec2& p = particles.vertices[ea.lo];
         const Vec2& q = particles.vertices[ea.hi];
         // Tolerance relative to the edge so it scales with the model units.
         const double tol = 1e-9 * (q - p).norm();
-        const auto& faces_a = cut.elements[particles.element[ia]].joint_faces;
-        const auto& faces_b = cut.elements[particles.element[ib]].joint_faces;
-        if (!on_joint_face(p, q, faces_a, tol) && !on_joint_face(p, q, faces_b, tol))
+        if (!on_joint_face(p, q, cut.elements[el_a].joint_faces, tol) &&
+            !on_joint_face(p, q, cut.elements[el_b].joint_faces, tol))
           found.push_back({ia, ib, ea.k});
       }
     }
     s = t;
   }
   std::sort(found.begin(), found.end());
+  return found;
+}
 
-  Links links;
-  const std::size_t m = found.size();
-  links.a.resize(m);
-  links.b.resize(m);
-  links.p.resize(m);
-  links.q.resize(m);
-  links.normal.resize(m);
-  links.length.resize(m);
-  links.state.assign(m, LinkState::Intact);
-  links.failure_time.assign(m, 0.0);
-  for (std::size_t l = 0; l < m; ++l) {
-    const auto [ia, ib, k] = found[l];
-    links.a[l] = ia;
-    links.b[l] = ib;
+/// Appends the links `found` (from find_pairs) with their facets, intact.
+void add_links(Links& links, const Particles& particles, const std::vector<std::array<Id, 3>>& found) {
+  for (const auto& [ia, ib, k] : found) {
+    links.a.push_back(ia);
+    links.b.push_back(ib);
     // Particle a is counter-clockwise, so along its edge nodes[k] -> nodes[k + 1] its
     // interior is on the left and (dy, -dx) points out of a, into b.
     const Vec2& p = particles.vertices[particles.nodes[ia][k]];
     const Vec2& q = particles.vertices[particles.nodes[ia][(k + 1) % 3]];
     const Vec2 d = q - p;
     const double len = d.norm();
-    links.p[l] = p;
-    links.q[l] = q;
-    links.length[l] = len;
-    links.normal[l] = Vec2(d.y(), -d.x()) / len;
+    links.p.push_back(p);
+    links.q.push_back(q);
+    links.length.push_back(len);
+    links.normal.push_back(Vec2(d.y(), -d.x()) / len);
+    links.state.push_back(LinkState::Intact);
+    links.failure_time.push_back(0.0);
   }
+}
 
-  // CSR particle -> links; links are visited in ascending order, so each list is too.
+/// The CSR particle -> links for n particles; links are visited in ascending order, so
+/// each list is too.
+void index_links(Links& links, Id n) {
+  const Id m = links.size();
   links.link_start.assign(static_cast<std::size_t>(n) + 1, 0);
-  for (std::size_t l = 0; l < m; ++l) {
+  for (Id l = 0; l < m; ++l) {
     ++links.link_start[links.a[l] + 1];
     ++links.link_start[links.b[l] + 1];
   }
   std::partial_sum(links.link_start.begin(), links.link_start.end(), links.link_start.begin());
-  links.link_ids.resize(2 * m);
+  links.link_ids.resize(2 * static_cast<std::size_t>(m));
   std::vector<Id> next(links.link_start.begin(), links.link_start.end() - 1);
-  for (Id l = 0; l < static_cast<Id>(m); ++l) {
+  for (Id l = 0; l < m; ++l) {
     links.link_ids[next[links.a[l]]++] = l;
     links.link_ids[next[links.b[l]]++] = l;
   }
+}
+
+}  // namespace
+
+Links make_links(const Particles& particles, const geometry::CutResult& cut) {
+  std::vector<Id> all(static_cast<std::size_t>(particles.size()));
+  std::iota(all.begin(), all.end(), Id{0});
+  Links links;
+  add_links(links, particles, find_pairs(particles, cut, all, 0, [&](Id i) { return particles.block[i]; }));
+  index_links(links, particles.size());
   return links;
+}
+
+Id append_links(Links& links, const Particles& particles, const geometry::CutResult& cut, Id first_new,
+                const std::vector<Id>& neighbours) {
+  std::vector<Id> ids = neighbours;
+  for (Id i = first_new; i < particles.size(); ++i) ids.push_back(i);
+  const Id before = links.size();
+  // Blocks as they were before fracture: Particles::block is relabelled by connectivity
+  // once links break, and make_particles set it from cut.element_block.
+  auto block = [&](Id i) { return cut.element_block.empty() ? Id{0} : cut.element_block[particles.element[i]]; };
+  add_links(links, particles, find_pairs(particles, cut, ids, first_new, block));
+  index_links(links, particles.size());
+  return links.size() - before;
 }
 
 double damage(const Links& links, Id i) {

@@ -41,6 +41,15 @@ struct Links {
 /// joint is a discontinuity, not a bond). Deterministic order (by particle a, then b).
 Links make_links(const Particles& particles, const geometry::CutResult& cut);
 
+/// Adds the links of the particles [first_new, particles.size()), which were appended to
+/// `particles` after `links` was made (an adaptive zone's conversion): between two of
+/// them and between one of them and a particle of `neighbours` (the old particles that
+/// may share an edge with them), by the rule of make_links, intact, in the order
+/// (a, b) after the existing links; the CSR adjacency is rebuilt. Returns the number
+/// added.
+Id append_links(Links& links, const Particles& particles, const geometry::CutResult& cut, Id first_new,
+                const std::vector<Id>& neighbours);
+
 /// Fraction of the links of particle i that are broken (0 with no link): the `damage`
 /// of the particle output.
 double damage(const Links& links, Id i);

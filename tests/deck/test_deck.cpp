@@ -489,13 +489,13 @@ TEST(DeckFunctionNames, AreUniqueAndQualified) {
                         "range.polygon",   "range.halfplane", "range.fn",
                         "range.group",     "range.boundary",  "material.define",
                         "material.assign", "joint.define",    "zone.group",
-                        "zone.method",     "contact.params",  "wall.add",
+                        "zone.method",     "zone.adaptive",   "contact.params",  "wall.add",
                         "bc.fix",          "bc.displacement", "bc.traction",
                         "bc.stress",       "bc.pressure",     "bc.viscous",
                         "load.body",       "stress.initial",  "history.add",
                         "output.vtk",      "output.fragments", "model.solve",    "model.reset_displacement", "model.excavate"})
     EXPECT_EQ(unique.count(n), 1u) << n;
-  EXPECT_EQ(names.size(), 35u);
+  EXPECT_EQ(names.size(), 36u);
 }
 
 }  // namespace

@@ -1,0 +1,274 @@
+#include "coupling/adaptive.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "common/parallel.hpp"
+#include "coupling/model.hpp"
+#include "coupling/pnmm_build.hpp"
+#include "geometry/union_find.hpp"
+
+namespace nmmkit::coupling {
+namespace {
+
+/// Moves entry i of `from` to the back of `to`.
+template <class T>
+void move_entry(std::vector<T>& from, std::vector<T>& to, Id i) {
+  to.push_back(from[static_cast<size_t>(i)]);
+}
+
+/// The weakest of the strengths of particles [begin, end): each field's least value
+/// (the largest reference rate, which gives the smallest rate factor), principal plane.
+pnmm::Strength weakest_of(const std::vector<pnmm::Strength>& s, Id begin, Id end) {
+  pnmm::Strength w = s[begin];
+  for (Id p = begin + 1; p < end; ++p) {
+    w.tensile = std::min(w.tensile, s[p].tensile);
+    w.cohesion = std::min(w.cohesion, s[p].cohesion);
+    w.tan_friction = std::min(w.tan_friction, s[p].tan_friction);
+    w.jhb_C = std::min(w.jhb_C, s[p].jhb_C);
+    w.ref_rate = std::max(w.ref_rate, s[p].ref_rate);
+  }
+  w.criterion = pnmm::Criterion::Principal;  // at least the facet's demand
+  return w;
+}
+
+}  // namespace
+
+void set_aside_waiting(Model& m, const std::vector<Id>& waiting, const std::vector<int>& zone) {
+  PnmmState& z = m.pnmm;
+  AdaptiveZones& A = z.adaptive;
+  const Id ne = m.n_elements();
+  A.zone.assign(ne, -1);
+  for (size_t i = 0; i < waiting.size(); ++i) A.zone[waiting[i]] = zone[i];
+  A.waiting = waiting;
+  A.converted_at.assign(ne, -1.0);
+  A.weakest.assign(ne, pnmm::Strength{});
+
+  // Split the particles (sorted by element) into those of PNMM elements, which stay, and
+  // the waiting ones; both keep the element order and their element_start.
+  pnmm::Particles& P = z.particles;
+  pnmm::Particles keep;
+  PnmmState kept;  // the per-particle arrays of the particles that stay
+  pnmm::Particles& R = A.reserve;
+  R = pnmm::Particles{};
+  keep.element_start.assign(static_cast<size_t>(ne) + 1, 0);
+  R.element_start.assign(static_cast<size_t>(ne) + 1, 0);
+  for (Id p = 0; p < P.size(); ++p) {
+    const bool waits = A.zone[P.element[p]] >= 0;
+    pnmm::Particles& to = waits ? R : keep;
+    ++to.element_start[P.element[p] + 1];
+    move_entry(P.centroid, to.centroid, p);
+    move_entry(P.area, to.area, p);
+    move_entry(P.radius, to.radius, p);
+    move_entry(P.element, to.element, p);
+    move_entry(P.material, to.material, p);
+    move_entry(P.block, to.block, p);
+    move_entry(P.nodes, to.nodes, p);
+    if (waits) {
+      move_entry(z.material, A.material, p);
+      move_entry(z.D, A.D, p);
+      move_entry(z.E, A.E, p);
+      move_entry(z.rho, A.rho, p);
+      move_entry(z.strength, A.strength, p);
+    } else {
+      move_entry(z.material, kept.material, p);
+      move_entry(z.D, kept.D, p);
+      move_entry(z.E, kept.E, p);
+      move_entry(z.rho, kept.rho, p);
+      move_entry(z.strength, kept.strength, p);
+      move_entry(z.stress, kept.stress, p);
+    }
+  }
+  for (Id e = 0; e < ne; ++e) {
+    keep.element_start[e + 1] += keep.element_start[e];
+    R.element_start[e + 1] += R.element_start[e];
+  }
+  keep.vertices = std::move(P.vertices);
+  P = std::move(keep);
+  z.material = std::move(kept.material);
+  z.D = std::move(kept.D);
+  z.E = std::move(kept.E);
+  z.rho = std::move(kept.rho);
+  z.strength = std::move(kept.strength);
+  z.stress = std::move(kept.stress);
+  z.strain.assign(static_cast<size_t>(P.size()), Eigen::Vector3d::Zero());
+  z.strain_rate.assign(static_cast<size_t>(P.size()), Eigen::Vector3d::Zero());
+  for (Id e : waiting)
+    if (R.end(e) > R.begin(e)) A.weakest[e] = weakest_of(A.strength, R.begin(e), R.end(e));
+}
+
+std::vector<Id> triggered_elements(const Model& m, const Eigen::VectorXd* velocity) {
+  const AdaptiveZones& A = m.pnmm.adaptive;
+  const auto n = static_cast<Id>(A.waiting.size());
+  // Checked in parallel into one flag per waiting element, collected in order after.
+  std::vector<std::uint8_t> fires(static_cast<size_t>(n), 0);
+#pragma omp parallel for schedule(static) if (n >= parallel_min())
+  for (Id i = 0; i < n; ++i) {
+    const Id e = A.waiting[i];
+    const Eigen::Vector3d rate = velocity ? m.space->strain(e, *velocity) : Eigen::Vector3d::Zero();
+    const double ratio = pnmm::check_link(m.stress[e], rate, Vec2(1, 0), A.weakest[e]).ratio;
+    fires[static_cast<size_t>(i)] = ratio >= m.scene->zone_methods[A.zone[e]].trigger;
+  }
+  std::vector<Id> out;
+  for (Id i = 0; i < n; ++i)
+    if (fires[static_cast<size_t>(i)]) out.push_back(A.waiting[i]);
+  return out;
+}
+
+CrackFront crack_front(Model& m, const std::vector<Id>& broken) {
+  PnmmState& z = m.pnmm;
+  AdaptiveZones& A = z.adaptive;
+  const auto& topo = z.topology;
+  CrackFront out;
+  if (A.crack_stopped.size() < A.zone.size()) A.crack_stopped.resize(A.zone.size(), 0);
+  for (Id l : broken)
+    for (Id p : {z.links.a[l], z.links.b[l]})
+      for (Id c : topo.element_covers[z.particles.element[p]])
+        for (Id e : topo.cover_elements[c]) {
+          if (!topo.element_particles[e].empty()) continue;
+          if (e < static_cast<Id>(A.zone.size()) && A.zone[e] >= 0) {
+            out.convert.push_back(e);
+          } else if (e < static_cast<Id>(A.crack_stopped.size()) && !A.crack_stopped[e]) {
+            A.crack_stopped[e] = 1;
+            out.stopped.push_back(e);
+          }
+        }
+  std::sort(out.convert.begin(), out.convert.end());
+  out.convert.erase(std::unique(out.convert.begin(), out.convert.end()), out.convert.end());
+  if (!out.stopped.empty()) z.crack_reached_zone_boundary = true;
+  A.crack_stops += static_cast<long>(out.stopped.size());
+  return out;
+}
+
+std::string crack_stop_message(const Model& m, Id e) {
+  const Vec2 c = m.element_centroid(e);
+  int line = 0;
+  for (const auto& zm : m.scene->zone_methods)
+    if (zm.method == "pnmm") line = zm.line;
+  char buf[480];
+  std::snprintf(buf, sizeof buf,
+                "t = %.6g s: a crack reached NMM element %d at (%.4g, %.4g) m, outside every zone.adaptive range, "
+                "and stops there (a cover it shares with the PNMM zone cannot split). To let it run on, widen the "
+                "zone.method at line %d or add a zone.adaptive that holds this point",
+                m.time, static_cast<int>(e), c.x(), c.y(), line);
+  return buf;
+}
+
+Id convert_elements(Model& m, const std::vector<Id>& seeds, const Eigen::VectorXd& d_total,
+                    const Eigen::VectorXd* velocity) {
+  PnmmState& z = m.pnmm;
+  AdaptiveZones& A = z.adaptive;
+  auto& topo = z.topology;
+  const Scene& scene = *m.scene;
+  auto waits = [&](Id e) { return e >= 0 && e < static_cast<Id>(A.zone.size()) && A.zone[e] >= 0; };
+  // The seeds and their buffer rings: neighbours share a cover; each seed reaches as many
+  // rings as its zone's buffer (a breadth-first search with the rings left).
+  std::vector<int> rings_left(A.zone.size(), -1);
+  std::vector<Id> queue;
+  for (Id e : seeds)
+    if (waits(e) && rings_left[e] < 0) rings_left[e] = scene.zone_methods[A.zone[e]].buffer, queue.push_back(e);
+  for (size_t i = 0; i < queue.size(); ++i) {
+    const Id e = queue[i];
+    if (rings_left[e] == 0) continue;
+    for (Id c : topo.element_covers[e])
+      for (Id n : topo.cover_elements[c])
+        if (waits(n) && rings_left[n] < rings_left[e] - 1) {
+          if (rings_left[n] < 0) queue.push_back(n);
+          rings_left[n] = rings_left[e] - 1;
+        }
+  }
+  std::sort(queue.begin(), queue.end());
+  if (queue.empty()) return 0;
+
+  // Old particles that may share an edge with the new ones: those of the elements that
+  // share a cover with a converted element.
+  std::vector<Id> neighbours;
+  for (Id e : queue)
+    for (Id c : topo.element_covers[e])
+      for (Id n : topo.cover_elements[c])
+        for (Id p : topo.element_particles[n]) neighbours.push_back(p);
+  std::sort(neighbours.begin(), neighbours.end());
+  neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
+
+  pnmm::Particles& P = z.particles;
+  const pnmm::Particles& R = A.reserve;
+  const Id first_new = P.size();
+  const double thick = scene.thickness;
+  for (Id e : queue) {
+    const Eigen::Vector3d eps = m.space->strain(e, d_total);
+    const Eigen::Vector3d rate = velocity ? m.space->strain(e, *velocity) : Eigen::Vector3d::Zero();
+    auto& ids = topo.element_particles[e];
+    for (Id r = R.begin(e); r < R.end(e); ++r) {
+      ids.push_back(P.size());
+      P.centroid.push_back(R.centroid[r]);
+      P.area.push_back(R.area[r]);
+      P.radius.push_back(R.radius[r]);
+      P.element.push_back(e);
+      P.material.push_back(R.material[r]);
+      P.block.push_back(R.block[r]);
+      P.nodes.push_back(R.nodes[r]);
+      z.material.push_back(A.material[r]);
+      z.D.push_back(A.D[r]);
+      z.E.push_back(A.E[r]);
+      z.rho.push_back(A.rho[r]);
+      z.strength.push_back(A.strength[r]);
+      z.stress.push_back(m.stress[e]);
+      z.strain.push_back(eps);
+      z.strain_rate.push_back(rate);
+    }
+    const Eigen::Matrix3d D_before = m.element_D[e];
+    m.element_method[e] = 1;
+    refresh_pnmm_element(m, e);
+    A.stiffness_energy_change += 0.5 * eps.dot((m.element_D[e] - D_before) * eps) * m.space->area(e) * thick;
+    A.zone[e] = -1;
+    A.converted_at[e] = m.time;
+  }
+  const Id added = pnmm::append_links(z.links, P, m.cut, first_new, neighbours);
+  refresh_link_strengths(m);
+  if (!z.link_interface.empty()) z.link_interface.resize(static_cast<size_t>(z.links.size()), -1);
+  z.blocks_dirty = true;
+  A.waiting.erase(std::remove_if(A.waiting.begin(), A.waiting.end(), [&](Id e) { return A.zone[e] < 0; }),
+                  A.waiting.end());
+  A.converted += static_cast<long>(queue.size());
+  A.particles_added += P.size() - first_new;
+  A.links_added += added;
+  ++A.events;
+  if (A.first_time < 0) A.first_time = m.time;
+  return static_cast<Id>(queue.size());
+}
+
+Id body_labels(const Model& m, std::vector<Id>& label, std::vector<Id>& node_of_element) {
+  const auto& z = m.pnmm;
+  const auto& topo = z.topology;
+  const auto& L = z.links;
+  const auto& zone = z.adaptive.zone;
+  const Id np = z.particles.size();
+  node_of_element.assign(static_cast<size_t>(m.n_elements()), -1);
+  Id n = np;
+  for (Id e = 0; e < static_cast<Id>(zone.size()); ++e)
+    if (zone[e] >= 0) node_of_element[e] = n++;
+  geometry::UnionFind uf(static_cast<size_t>(n));
+  for (Id l = 0; l < L.size(); ++l)
+    if (L.intact(l)) uf.unite(L.a[l], L.b[l]);
+  for (Id e = 0; e < static_cast<Id>(zone.size()); ++e) {
+    if (node_of_element[e] < 0) continue;
+    for (Id c : topo.element_covers[e])
+      for (Id k : topo.cover_elements[c]) {
+        if (node_of_element[k] >= 0) uf.unite(node_of_element[e], node_of_element[k]);
+        for (Id p : topo.element_particles[k]) uf.unite(node_of_element[e], p);
+      }
+  }
+  uf.label(label);
+  Id bodies = 0;
+  for (Id p = 0; p < np; ++p) bodies = std::max(bodies, label[p] + 1);
+  return bodies;
+}
+
+double pnmm_area(const Model& m) {
+  double area = 0;
+  for (Id e = 0; e < m.n_elements(); ++e)
+    if (m.element_method[e] == 1) area += m.space->area(e);
+  return area;
+}
+
+}  // namespace nmmkit::coupling

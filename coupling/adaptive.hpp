@@ -1,0 +1,109 @@
+#pragma once
+// Adaptive zones (zone.adaptive): NMM elements that become PNMM during a run, where the
+// rock is about to fail, so the near field grows by itself instead of being drawn in
+// advance.
+//
+// * Particles are meshed at the build, together with the PNMM zones' (one constrained
+//   Delaunay mesh, so they conform along every element edge), and wait here, with their
+//   material, Weibull-scaled modulus and strength, until their element converts. A
+//   waiting particle costs memory only: the step loops (particle stresses, link checks,
+//   contacts) see the converted ones alone.
+// * An element converts when its failure indicator, the JHB ratio of pnmm/strength.hpp
+//   (principal criterion, with the rate law) of its stress against the weakest of its
+//   particles' strengths, reaches `trigger`, or when a broken link touches one of its
+//   covers (the crack would otherwise stop there). `buffer` rings of waiting neighbours
+//   (elements sharing a cover) convert with it, so a crack always has particles ahead.
+// * A converted particle takes its element's stress σ_e, strain ε_e (at the total
+//   displacement) and strain rate (B v), so with homogeneous particles the element is
+//   unchanged: D̄_e = Σ D A_p / A_e = D_e, σ̄_e = σ_e, and the particle-sum mass and
+//   gravity are the element's (pnmm/particle_integrals.hpp): a conversion changes the
+//   solution by rounding only. With Weibull heterogeneity D̄_e ≠ D_e; the elastic energy
+//   the element's strain would store changes by ½ εᵀ(D̄_e − D_e) ε A_e t, summed in
+//   `stiffness_energy_change` (the stress, and so the force, does not jump).
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pnmm/particles.hpp"
+#include "pnmm/strength.hpp"
+
+namespace nmmkit::coupling {
+
+struct Model;
+struct Material;
+
+struct AdaptiveZones {
+  // Waiting particles, sorted by element: those of element e are
+  // reserve.begin(e) .. reserve.end(e) (element ids of the build; elements made later by
+  // splits are PNMM already). reserve.vertices is empty: nodes index the model's
+  // PnmmState::particles.vertices, the one mesh of all particles.
+  pnmm::Particles reserve;
+  std::vector<const Material*> material;
+  std::vector<Eigen::Matrix3d> D;  // Pa, after Weibull scaling
+  std::vector<double> E, rho;      // Pa, kg/m³
+  std::vector<pnmm::Strength> strength;
+
+  // Per element of the build: the zone.adaptive (index into Scene::zone_methods) whose
+  // range holds it while it waits (-1: not waiting), the weakest strength of its
+  // particles (each field's minimum: a lower bound, so the indicator is an upper bound),
+  // and the model time it converted (-1: never).
+  std::vector<int> zone;
+  std::vector<pnmm::Strength> weakest;
+  std::vector<double> converted_at;
+  std::vector<Id> waiting;  // the waiting elements, ascending (compacted as they convert)
+
+  // Counts.
+  long converted = 0, events = 0;  // elements converted, steps in which some did
+  long particles_added = 0, links_added = 0;
+  double first_time = -1;                // s: the first conversion (-1: none)
+  double stiffness_energy_change = 0;    // J: ½ Σ εᵀ(D̄ − D) ε A t at the conversions
+  long crack_stops = 0;  // NMM elements outside every adaptive range that a crack reached
+  std::vector<std::uint8_t> crack_stopped;  // per element of the build: reached (counted once)
+
+  bool any_waiting() const { return !waiting.empty(); }
+};
+
+/// At the build (coupling/pnmm_build.cpp): moves the particles of the elements `waiting`
+/// (ascending; zone[i] the zone.adaptive of waiting[i]) and their per-particle arrays out
+/// of Model::pnmm into its AdaptiveZones, which then waits with them.
+void set_aside_waiting(Model& m, const std::vector<Id>& waiting, const std::vector<int>& zone);
+
+/// The waiting elements whose failure indicator reaches their zone's trigger at the
+/// model's current stress, with `velocity` for the strain rate (nullptr: static, rate 0).
+std::vector<Id> triggered_elements(const Model& m, const Eigen::VectorXd* velocity);
+
+/// The NMM elements that share a cover with an element holding a particle of one of the
+/// links `broken`: the waiting ones go into `convert`; for the others (outside every
+/// adaptive range) the crack stops at the zone's edge: counted once per element, and the
+/// first logged at `log` with the place and the deck line to change.
+struct CrackFront {
+  std::vector<Id> convert;
+  std::vector<Id> stopped;  // newly reached NMM elements outside every adaptive range
+};
+CrackFront crack_front(Model& m, const std::vector<Id>& broken);
+
+/// The message for a crack that stopped at NMM element e (for the log).
+std::string crack_stop_message(const Model& m, Id e);
+
+/// Converts the elements `seeds` and their zone's buffer rings of waiting neighbours
+/// (header). d_total is the displacement since the build (m), velocity the current one
+/// (nullptr: rates 0). Returns the number of elements converted; the caller rebuilds the
+/// system (the pattern is the same; D̄, the masses and the links changed).
+Id convert_elements(Model& m, const std::vector<Id>& seeds, const Eigen::VectorXd& d_total,
+                    const Eigen::VectorXd* velocity);
+
+/// Bodies of the particles and the waiting elements: nodes 0..P-1 are the particles,
+/// node P + i the element waiting[i]... as indexed by `node_of_element` (-1 for an element
+/// that does not wait). Joined: particles by intact links; a waiting element with every
+/// particle and waiting element whose element shares a cover with it (covers shared with
+/// NMM elements never split, so nothing separates them, and a full-PNMM run would have
+/// them linked). label[node] is 0..k-1 in the order of each body's lowest node, so the
+/// bodies holding particles come first, in the order of their lowest particle id.
+/// Returns the number of bodies that hold a particle.
+Id body_labels(const Model& m, std::vector<Id>& label, std::vector<Id>& node_of_element);
+
+/// The area of the elements that carry particles (m²): the near field's extent.
+double pnmm_area(const Model& m);
+
+}  // namespace nmmkit::coupling
