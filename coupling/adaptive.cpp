@@ -120,19 +120,21 @@ CrackFront crack_front(Model& m, const std::vector<Id>& broken) {
   AdaptiveZones& A = z.adaptive;
   const auto& topo = z.topology;
   CrackFront out;
-  if (A.crack_stopped.size() < A.zone.size()) A.crack_stopped.resize(A.zone.size(), 0);
+  if (A.crack_stopped.size() < static_cast<size_t>(m.n_elements())) A.crack_stopped.resize(m.n_elements(), 0);
   for (Id l : broken)
-    for (Id p : {z.links.a[l], z.links.b[l]})
-      for (Id c : topo.element_covers[z.particles.element[p]])
+    for (Id p : {z.links.a[l], z.links.b[l]}) {
+      const Id from = z.particles.element[p];
+      for (Id c : topo.element_covers[from])
         for (Id e : topo.cover_elements[c]) {
           if (!topo.element_particles[e].empty()) continue;
           if (e < static_cast<Id>(A.zone.size()) && A.zone[e] >= 0) {
             out.convert.push_back(e);
           } else if (e < static_cast<Id>(A.crack_stopped.size()) && !A.crack_stopped[e]) {
             A.crack_stopped[e] = 1;
-            out.stopped.push_back(e);
+            out.stopped.push_back({e, from});
           }
         }
+    }
   std::sort(out.convert.begin(), out.convert.end());
   out.convert.erase(std::unique(out.convert.begin(), out.convert.end()), out.convert.end());
   if (!out.stopped.empty()) z.crack_reached_zone_boundary = true;
@@ -140,17 +142,23 @@ CrackFront crack_front(Model& m, const std::vector<Id>& broken) {
   return out;
 }
 
-std::string crack_stop_message(const Model& m, Id e) {
-  const Vec2 c = m.element_centroid(e);
-  int line = 0;
-  for (const auto& zm : m.scene->zone_methods)
-    if (zm.method == "pnmm") line = zm.line;
-  char buf[480];
+std::string crack_stop_message(const Model& m, const CrackFront::Stop& stop) {
+  const Vec2 c = m.element_centroid(stop.element);
+  // The zone the crack came from (an element split off after the build: the first zone
+  // with particles).
+  const auto& lines = m.pnmm.element_zone_line;
+  int line = stop.from < static_cast<Id>(lines.size()) ? lines[stop.from] : 0;
+  const char* what = "zone";
+  for (const auto& zm : m.scene->zone_methods) {
+    if (line == 0 && zm.has_particles()) line = zm.line;
+    if (zm.line == line) what = zm.method == "adaptive" ? "zone.adaptive" : "zone.method";
+  }
+  char buf[520];
   std::snprintf(buf, sizeof buf,
                 "t = %.6g s: a crack reached NMM element %d at (%.4g, %.4g) m, outside every zone.adaptive range, "
                 "and stops there (a cover it shares with the PNMM zone cannot split). To let it run on, widen the "
-                "zone.method at line %d or add a zone.adaptive that holds this point",
-                m.time, static_cast<int>(e), c.x(), c.y(), line);
+                "%s at line %d or add a zone.adaptive that holds this point",
+                m.time, static_cast<int>(stop.element), c.x(), c.y(), what, line);
   return buf;
 }
 
@@ -197,6 +205,14 @@ Id convert_elements(Model& m, const std::vector<Id>& seeds, const Eigen::VectorX
   for (Id e : queue) {
     const Eigen::Vector3d eps = m.space->strain(e, d_total);
     const Eigen::Vector3d rate = velocity ? m.space->strain(e, *velocity) : Eigen::Vector3d::Zero();
+    // The particles' mean stiffness D̄ = Σ D_p A_p / A: each particle takes
+    // σ_p = σ_e + (D_p − D̄) ε_e, the spread about the mean that a particle zone drawn in
+    // advance has (σ_p − σ̄ = (D_p − D̄) ε for an elastic history), while the mean
+    // Σ σ_p A_p / A stays σ_e, so the force does not jump. Homogeneous: σ_p = σ_e.
+    Eigen::Matrix3d DA = Eigen::Matrix3d::Zero();
+    double area = 0;
+    for (Id r = R.begin(e); r < R.end(e); ++r) DA += A.D[r] * R.area[r], area += R.area[r];
+    const Eigen::Matrix3d D_mean = DA / area;
     auto& ids = topo.element_particles[e];
     for (Id r = R.begin(e); r < R.end(e); ++r) {
       ids.push_back(P.size());
@@ -212,7 +228,7 @@ Id convert_elements(Model& m, const std::vector<Id>& seeds, const Eigen::VectorX
       z.E.push_back(A.E[r]);
       z.rho.push_back(A.rho[r]);
       z.strength.push_back(A.strength[r]);
-      z.stress.push_back(m.stress[e]);
+      z.stress.push_back(m.stress[e] + (A.D[r] - D_mean) * eps);
       z.strain.push_back(eps);
       z.strain_rate.push_back(rate);
     }

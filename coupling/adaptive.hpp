@@ -13,13 +13,14 @@
 //   particles' strengths, reaches `trigger`, or when a broken link touches one of its
 //   covers (the crack would otherwise stop there). `buffer` rings of waiting neighbours
 //   (elements sharing a cover) convert with it, so a crack always has particles ahead.
-// * A converted particle takes its element's stress σ_e, strain ε_e (at the total
-//   displacement) and strain rate (B v), so with homogeneous particles the element is
-//   unchanged: D̄_e = Σ D A_p / A_e = D_e, σ̄_e = σ_e, and the particle-sum mass and
-//   gravity are the element's (pnmm/particle_integrals.hpp): a conversion changes the
-//   solution by rounding only. With Weibull heterogeneity D̄_e ≠ D_e; the elastic energy
-//   the element's strain would store changes by ½ εᵀ(D̄_e − D_e) ε A_e t, summed in
-//   `stiffness_energy_change` (the stress, and so the force, does not jump).
+// * A converted particle takes its element's strain ε_e (at the total displacement),
+//   strain rate (B v) and stress σ_p = σ_e + (D_p − D̄_e) ε_e, D̄_e = Σ D_p A_p / A_e:
+//   the mean is σ_e, so the force does not jump, and the spread about it is the one a
+//   zone drawn in advance has. With homogeneous particles the element is unchanged:
+//   D̄_e = D_e, σ_p = σ_e, and the particle-sum mass and gravity are the element's
+//   (pnmm/particle_integrals.hpp): a conversion changes the solution by rounding only.
+//   With Weibull heterogeneity D̄_e ≠ D_e; the elastic energy the element's strain would
+//   store changes by ½ εᵀ(D̄_e − D_e) ε A_e t, summed in `stiffness_energy_change`.
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
@@ -78,13 +79,15 @@ std::vector<Id> triggered_elements(const Model& m, const Eigen::VectorXd* veloci
 /// adaptive range) the crack stops at the zone's edge: counted once per element, and the
 /// first logged at `log` with the place and the deck line to change.
 struct CrackFront {
+  struct Stop { Id element, from; };  // the NMM element reached; the PNMM element it came from
   std::vector<Id> convert;
-  std::vector<Id> stopped;  // newly reached NMM elements outside every adaptive range
+  std::vector<Stop> stopped;  // newly reached NMM elements outside every adaptive range
 };
 CrackFront crack_front(Model& m, const std::vector<Id>& broken);
 
-/// The message for a crack that stopped at NMM element e (for the log).
-std::string crack_stop_message(const Model& m, Id e);
+/// The log line for a crack that stopped: the place, and the deck line of the zone it
+/// came from (the zone.method or zone.adaptive to widen).
+std::string crack_stop_message(const Model& m, const CrackFront::Stop& stop);
 
 /// Converts the elements `seeds` and their zone's buffer rings of waiting neighbours
 /// (header). d_total is the displacement since the build (m), velocity the current one

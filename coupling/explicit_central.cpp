@@ -227,10 +227,6 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   double pull_energy = 0;
   if (pulled) force_->add_pull(t0, pull), pull_energy = force_->pull_energy(t0);
   std::vector<Vec2> wall_prev = m_.pnmm.wall_force;
-  auto grown = [&](Eigen::VectorXd& v) {  // fracture added covers: they start from zero
-    const Eigen::Index old = v.size();
-    if (old < m_.n_dofs()) v.conservativeResize(m_.n_dofs()), v.tail(m_.n_dofs() - old).setZero();
-  };
   // R_ at time t for the current state; the damping forces lag at v_lag (v_{n+½}). With
   // `count` the step's dissipation, the moving walls' work and the contacts' friction and
   // dashpot work enter the budget; without (the same instant again, after a fracture)
@@ -334,8 +330,16 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
         if (fracture_after_step(h)) {
           explicit_masses(stage.max_added_mass);
           update_internal_force();  // the split elements' stresses (work vectors were remade)
-          grown(f_ext);             // new covers: their share of the load comes next step
-          if (pulled) grown(pull);
+          // The loads and the fixity pull at this instant on the new covers: the next
+          // step's trapezoid work then starts from them. (Zero-extended, a pull that moved
+          // onto new covers under a bc.displacement read as a jump in P at fixed D:
+          // −D·ΔP, 90 J of spurious work in a 10 J pull of tests/adaptive's bar.)
+          external_force(t1, f_ext);
+          if (pulled) {
+            pull.setZero(m_.n_dofs());
+            force_->add_pull(t1, pull);
+            pull_energy = force_->pull_energy(t1);
+          }
           // a_{n+1} of the new topology; its damping lags at v_{n+½}, as in the step.
           v_half_ = d_v - (h / 2) * d_a;
           const int finer = level_for(critical());

@@ -5,8 +5,8 @@
 --   zone.adaptive, or none.
 -- -D zone=all|part: the zone is the whole bar, or (part) its lower 60 % next to the band
 --   (the rest NMM, outside every adaptive range): a crack there reaches the zone's edge.
--- -D load=pull|pulse: the far end pulled along the axis at 0.05 m/s (the near end held
---   along the axis), or a compressive pulse (1 MPa for 20 us) on the near end of a free
+-- -D load=pull|pulse: the far end pulled along the axis at 0.05 m/s (reached smoothly
+--   over 0.1 ms; the near end held), or a compressive pulse (1 MPa for 20 us) on the near end of a free
 --   bar. -D strong=1: strengths 1e6 times higher (nothing breaks). -D trigger=<fraction>,
 --   -D weibull=<m>, -D fd=<fracture_damping>, -D time=<s>.
 local L, H, theta = 0.6, 0.1, math.rad(20)
@@ -43,9 +43,13 @@ if mode == "adaptive" and param.zone == "part" then
   end
 end
 
-local v = 0.05
+-- The pull speeds up smoothly over tr: a speed that jumps at t = 0 puts a blow on the
+-- end that the stiff fixity springs take within one step (its energy shows as the
+-- budget's closing error, 5.7 J of 38 J here).
+local v, tr = 0.05, 1e-4
+local function pulled(t) return t < tr and v * t * t / (2 * tr) or v * (t - tr / 2) end
 if (param.load or "pull") == "pull" then
-  bc.displacement(range.boundary("far"), { x = function(t) return v * t * a[1] end, y = function(t) return v * t * a[2] end })
+  bc.displacement(range.boundary("far"), { x = function(t) return pulled(t) * a[1] end, y = function(t) return pulled(t) * a[2] end })
   -- held along the axis only, at its mid-point across too (no rigid motion)
   bc.displacement(range.boundary("near"), { x = 0, y = 0 })
 else

@@ -1,0 +1,214 @@
+// zone.adaptive (coupling/adaptive.hpp): NMM elements that become PNMM during a run.
+// All cases use tests/adaptive/decks/bar.lua, a bar inclined at 20° (so no load, facet or
+// boundary is along an axis), explicit, with a weak band across it.
+//
+//  * Elastic equality: a homogeneous PNMM element is its NMM element, so a run whose
+//    elements convert early (trigger 0.05, a pulse that loads them to ~0.2 of their
+//    strength: nothing breaks) equals the run in which they never convert, and the plain
+//    NMM run, to rounding (1e-10 of each history's range; measured ~1e-14).
+//  * Same break: pulled to failure, the bar left to a zone.adaptive breaks at the same
+//    stress, at the same time, along the same links as the bar drawn all PNMM in
+//    advance (2 % asked; measured equal to rounding, since the elements convert at 0.8 of
+//    their strength before any link can fail), with under half the particle work.
+//  * With Weibull heterogeneity the runs differ (the converted particles' mean stress
+//    followed the element's D until they converted): reported, and bounded.
+//  * A crack that reaches an NMM element outside every adaptive range stops there with
+//    one log line naming the place and the deck line; one that reaches an adaptive
+//    range converts it and runs on.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "../deck/deck_test_util.hpp"
+#include "../verification/pipeline.hpp"
+#include "coupling/adaptive.hpp"
+
+namespace nmmkit::testing {
+namespace {
+
+using Params = std::map<std::string, std::string>;
+
+const std::string kDeck = std::string(NMMKIT_SOURCE_DIR) + "/tests/adaptive/decks/bar.lua";
+const Vec2 kAxis(std::cos(20 * M_PI / 180), std::sin(20 * M_PI / 180));
+
+/// One run: every history column after every step, and what the test compares.
+struct BarRun {
+  std::vector<std::vector<double>> rows;  // per step: the deck's history columns
+  std::vector<std::string> names;
+  double peak_axial = 0;        // Pa: the largest axial stress a·σ·a at the band probe
+  double first_break_time = -1;  // s
+  long particle_steps = 0;      // Σ over the steps of the particles stepped
+  double wall_s = 0;
+  std::vector<Vec2> broken_midpoints;  // sorted
+  coupling::AdaptiveZones adaptive;    // a copy at the end
+  double closing = 0, largest = 0;     // J: the last stage's closing error and largest term
+  test::LogRecord log;
+  Id n_elements = 0;
+};
+
+BarRun run(const Params& params) {
+  BarRun r;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto s = run_deck_stages(
+      kDeck, params, true,
+      [&r](const Solved& s) {
+        std::vector<double> row;
+        if (r.names.empty())
+          for (const auto& p : s.model->probes) r.names.push_back(p.name);
+        for (const auto& p : s.model->probes) row.push_back(s.stepper->probe(p));
+        r.rows.push_back(row);
+        const Eigen::Vector3d sig = s.stress_at(Vec2(0.2 * kAxis.x() - 0.05 * kAxis.y(), 0.2 * kAxis.y() + 0.05 * kAxis.x()));
+        const double axial = kAxis.x() * kAxis.x() * sig[0] + kAxis.y() * kAxis.y() * sig[1] +
+                             2 * kAxis.x() * kAxis.y() * sig[2];
+        r.peak_axial = std::max(r.peak_axial, axial);
+        const auto& z = s.model->pnmm;
+        if (r.first_break_time < 0 && z.links.size() > z.links.count(pnmm::LinkState::Intact))
+          r.first_break_time = s.model->time;
+        r.particle_steps += z.particles.size();
+      },
+      r.log.logger());
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto& z = s.model->pnmm;
+  for (Id l = 0; l < z.links.size(); ++l)
+    if (!z.links.intact(l)) r.broken_midpoints.push_back(0.5 * (z.links.p[l] + z.links.q[l]));
+  std::sort(r.broken_midpoints.begin(), r.broken_midpoints.end(),
+            [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  r.adaptive = z.adaptive;
+  const auto& E = s.reports.back().budget;
+  r.closing = E.closing;
+  r.largest = std::max({E.kinetic, std::abs(E.internal), E.external, E.damping, E.contact_dashpots});
+  r.n_elements = s.model->n_elements();
+  return r;
+}
+
+/// The largest difference of two runs' histories, each column relative to its range in b.
+double history_difference(const BarRun& a, const BarRun& b, const std::vector<std::string>& columns) {
+  EXPECT_EQ(a.rows.size(), b.rows.size());
+  double worst = 0;
+  for (const auto& name : columns) {
+    const size_t c = std::find(b.names.begin(), b.names.end(), name) - b.names.begin();
+    EXPECT_LT(c, b.names.size()) << name;
+    if (c >= b.names.size()) continue;
+    double range = 0, diff = 0;
+    for (size_t i = 0; i < std::min(a.rows.size(), b.rows.size()); ++i) {
+      range = std::max(range, std::abs(b.rows[i][c]));
+      diff = std::max(diff, std::abs(a.rows[i][c] - b.rows[i][c]));
+    }
+    EXPECT_GT(range, 0) << name << ": a column that never moves compares nothing";
+    worst = std::max(worst, diff / range);
+  }
+  return worst;
+}
+
+const std::vector<std::string> kMotion = {"ux_mid", "vy_mid", "s_band", "Ek"};
+const Params kPulse = {{"load", "pulse"}, {"time", "3e-4"}};
+
+Params with(Params p, const Params& more) {
+  for (const auto& [k, v] : more) p[k] = v;
+  return p;
+}
+
+TEST(Adaptive, ConversionChangesNothingInTheElasticState) {
+  // Without fracture damping: against the plain NMM bar.
+  const BarRun early = run(with(kPulse, {{"mode", "adaptive"}, {"trigger", "0.05"}, {"fd", "0"}}));
+  const BarRun nmm = run(with(kPulse, {{"mode", "nmm"}, {"fd", "0"}}));
+  ASSERT_GT(early.adaptive.converted, early.n_elements / 2) << "the early trigger must convert most of the bar";
+  EXPECT_GT(early.adaptive.events, 10) << "conversions spread over many steps, as the pulse travels";
+  for (const auto& row : early.rows) EXPECT_EQ(row[3], 0.0) << "the pulse must break nothing";
+  const double d0 = history_difference(early, nmm, kMotion);
+  std::printf("early conversion vs NMM (no fracture damping): %.3g of each history's range, %ld elements in %ld "
+              "events\n",
+              d0, early.adaptive.converted, early.adaptive.events);
+  EXPECT_LT(d0, 1e-10);
+  EXPECT_NEAR(early.closing, nmm.closing, 1e-10 * nmm.largest) << "no energy jump at a conversion";
+  EXPECT_NEAR(early.adaptive.stiffness_energy_change, 0.0, 1e-12 * nmm.largest);
+
+  // With the default fracture damping (on waiting elements as on PNMM ones): against the
+  // same zone whose trigger is never reached.
+  const BarRun fires = run(with(kPulse, {{"mode", "adaptive"}, {"trigger", "0.05"}}));
+  const BarRun never = run(with(kPulse, {{"mode", "adaptive"}, {"trigger", "1"}}));
+  EXPECT_EQ(never.adaptive.converted, 0);
+  const double d1 = history_difference(fires, never, kMotion);
+  std::printf("early conversion vs none (fracture damping 0.15): %.3g\n", d1);
+  EXPECT_LT(d1, 1e-10);
+}
+
+TEST(Adaptive, BreaksAtTheSameLoadAlongTheSamePathAsTheZoneDrawnInAdvance) {
+  const BarRun drawn = run({{"mode", "pnmm"}});
+  const BarRun adaptive = run({{"mode", "adaptive"}});
+  ASSERT_GT(drawn.first_break_time, 0);
+  ASSERT_GT(adaptive.first_break_time, 0);
+  const double load = adaptive.peak_axial / drawn.peak_axial - 1;
+  const double time = adaptive.first_break_time / drawn.first_break_time - 1;
+  const double work = static_cast<double>(adaptive.particle_steps) / static_cast<double>(drawn.particle_steps);
+  std::printf("peak axial stress %.6g Pa (drawn %.6g Pa, %+.2g); first break at %.6g s (%+.2g); %zu broken links "
+              "(drawn %zu); %ld of %d elements converted; particle-steps %.3f of the drawn zone's, wall time %.3f\n",
+              adaptive.peak_axial, drawn.peak_axial, load, adaptive.first_break_time, time,
+              adaptive.broken_midpoints.size(), drawn.broken_midpoints.size(), adaptive.adaptive.converted,
+              static_cast<int>(adaptive.n_elements), work, adaptive.wall_s / drawn.wall_s);
+  // The weak band's tension: σt = 5 MPa (the principal criterion breaks at σt).
+  EXPECT_NEAR(drawn.peak_axial, 5e6, 0.03 * 5e6);
+  EXPECT_LT(std::abs(load), 0.02);
+  EXPECT_LT(std::abs(time), 0.02);
+  // The same path: one mesh for both, so the same facets.
+  ASSERT_EQ(adaptive.broken_midpoints.size(), drawn.broken_midpoints.size());
+  for (size_t i = 0; i < drawn.broken_midpoints.size(); ++i)
+    EXPECT_LT((adaptive.broken_midpoints[i] - drawn.broken_midpoints[i]).norm(), 1e-9) << i;
+  EXPECT_LT(work, 0.5) << "the particles of the elements that never came near failure are never stepped";
+  EXPECT_LT(std::abs(adaptive.closing), 0.01 * adaptive.largest);
+}
+
+TEST(Adaptive, WeibullHeterogeneityIsReportedAndBounded) {
+  // The converted particles' mean stress followed the element's D (not their own D̄)
+  // until they converted, so the runs part: measured first break 1.6 % later, peak 1.2 %
+  // lower, 95 against 85 broken links. Bounds: 5 % on the first break, the energy budget
+  // closing within 1 % of its largest term, and a stiffness change that is reported.
+  const BarRun drawn = run({{"mode", "pnmm"}, {"weibull", "6"}});
+  const BarRun adaptive = run({{"mode", "adaptive"}, {"weibull", "6"}});
+  const double change = adaptive.adaptive.stiffness_energy_change;
+  std::printf("Weibull m = 6: first break %.6g s (drawn %.6g s), peak %.6g Pa (drawn %.6g Pa), broken %zu (drawn %zu), "
+              "stiffness energy change %.3g J (largest budget term %.3g J)\n",
+              adaptive.first_break_time, drawn.first_break_time, adaptive.peak_axial, drawn.peak_axial,
+              adaptive.broken_midpoints.size(), drawn.broken_midpoints.size(), change, adaptive.largest);
+  EXPECT_TRUE(std::isfinite(change));
+  EXPECT_NE(change, 0.0);
+  EXPECT_LT(std::abs(adaptive.first_break_time / drawn.first_break_time - 1), 0.05);
+  EXPECT_LT(std::abs(adaptive.closing), 0.01 * adaptive.largest);
+  EXPECT_LT(std::abs(drawn.closing), 0.01 * drawn.largest);
+}
+
+long count_warnings(const BarRun& r, const std::string& part) {
+  return std::count_if(r.log.lines.begin(), r.log.lines.end(), [&](const auto& l) {
+    return l.first == LogLevel::Warn && l.second.find(part) != std::string::npos;
+  });
+}
+
+TEST(Adaptive, ACrackStopsAtAnNmmEdgeWithOneLineOrRunsOnIntoAnAdaptiveRange) {
+  // The particle zone is the lower 60 % of the bar; the crack across the weak band
+  // reaches the upper part.
+  const BarRun drawn = run({{"mode", "pnmm"}, {"zone", "part"}});
+  EXPECT_EQ(count_warnings(drawn, "a crack reached NMM element"), 1);
+  EXPECT_EQ(count_warnings(drawn, "widen the zone.method at line 36"), 1);
+  EXPECT_GT(drawn.adaptive.crack_stops, 0);
+  const BarRun adaptive = run({{"mode", "adaptive"}, {"zone", "part"}});
+  EXPECT_EQ(count_warnings(adaptive, "widen the zone.adaptive at line 37"), 1);
+  EXPECT_GT(adaptive.adaptive.crack_stops, 0);
+  // The upper part adaptive too: the crack converts it and nothing stops it; the result
+  // is the whole bar's adaptive run.
+  const BarRun on = run({{"mode", "adaptive"}, {"zone", "part"}, {"rest", "adaptive"}});
+  const BarRun whole = run({{"mode", "adaptive"}});
+  EXPECT_EQ(count_warnings(on, "a crack reached NMM element"), 0);
+  EXPECT_EQ(on.adaptive.crack_stops, 0);
+  EXPECT_EQ(on.broken_midpoints.size(), whole.broken_midpoints.size());
+  EXPECT_LT(history_difference(on, whole, kMotion), 1e-10);
+  // Stopped or not, every step was recorded.
+  EXPECT_EQ(drawn.rows.size(), on.rows.size());
+}
+
+}  // namespace
+}  // namespace nmmkit::testing

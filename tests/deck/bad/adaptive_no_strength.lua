@@ -1,0 +1,8 @@
+-- A zone.adaptive over a material without link strengths (checked when the model is built).
+geom.domain{ polygon = {{0,0},{10,0},{10,10},{0,10}}, edges = {"bottom","right","top","left"} }
+cover.mesh{ size = 1 }
+material.define("granite", { E = 60e9, nu = 0.25, rho = 2650 })
+material.assign(range.all(), "granite")
+zone.adaptive(range.all(), { particle_size = 0.5 })
+bc.fix(range.boundary("bottom"), "y")
+model.solve{ static = true }

@@ -1,0 +1,8 @@
+-- A zone.adaptive whose trigger is above the strength (it would never convert).
+geom.domain{ polygon = {{0,0},{10,0},{10,10},{0,10}}, edges = {"bottom","right","top","left"} }
+cover.mesh{ size = 1 }
+material.define("granite", { E = 60e9, nu = 0.25, rho = 2650, tensile = 10e6, cohesion = 30e6, friction = 35 })
+material.assign(range.all(), "granite")
+zone.adaptive(range.all(), { particle_size = 0.5, trigger = 1.5 })
+bc.fix(range.boundary("bottom"), "y")
+model.solve{ static = true }
