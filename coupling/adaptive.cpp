@@ -1,6 +1,7 @@
 #include "coupling/adaptive.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "common/parallel.hpp"
@@ -115,6 +116,47 @@ std::vector<Id> triggered_elements(const Model& m, const Eigen::VectorXd* veloci
   return out;
 }
 
+std::vector<Id> wall_reached_elements(const Model& m, const Eigen::VectorXd& d_total, double t) {
+  const auto& z = m.pnmm;
+  std::vector<Id> out;
+  if (z.walls.empty() || z.adaptive.waiting.empty()) return out;
+  const double margin = z.particle_size;
+  // A cheap bound first: a vertex moves at most max|d| (the weights are a partition of
+  // unity) and a wall at most |v| t, so an element that started farther than the margin
+  // plus both cannot be near yet.
+  double d_max = 0;
+  for (Eigen::Index i = 0; i + 1 < d_total.size(); i += 2)
+    d_max = std::max(d_max, std::hypot(d_total[i], d_total[i + 1]));
+  double wall_max = 0;
+  for (const auto& w : z.walls) wall_max = std::max(wall_max, w.velocity.norm() * std::abs(t));
+  auto& start = z.adaptive.wall_distance;
+  if (start.size() < z.adaptive.zone.size()) {
+    start.assign(z.adaptive.zone.size(), 0.0);
+    for (Id e : z.adaptive.waiting) {
+      double d = 1e300;
+      for (Id a : m.cut.elements[e].atoms)
+        for (const Vec2& x : m.cut.atoms[a].ring)
+          for (const auto& w : z.walls) d = std::min(d, (x - w.point).dot(w.normal));
+      start[e] = d;
+    }
+  }
+  for (Id e : z.adaptive.waiting) {
+    if (start[e] - d_max - wall_max >= margin) continue;
+    bool near = false;
+    for (Id a : m.cut.elements[e].atoms) {
+      for (const Vec2& x : m.cut.atoms[a].ring) {
+        const Vec2 now = x + m.space->displacement(e, x, d_total);
+        for (const auto& w : z.walls)
+          if ((now - (w.point + w.velocity * t)).dot(w.normal) < margin) near = true;
+        if (near) break;
+      }
+      if (near) break;
+    }
+    if (near) out.push_back(e);
+  }
+  return out;
+}
+
 CrackFront crack_front(Model& m, const std::vector<Id>& broken) {
   PnmmState& z = m.pnmm;
   AdaptiveZones& A = z.adaptive;
@@ -163,7 +205,7 @@ std::string crack_stop_message(const Model& m, const CrackFront::Stop& stop) {
 }
 
 Id convert_elements(Model& m, const std::vector<Id>& seeds, const Eigen::VectorXd& d_total,
-                    const Eigen::VectorXd* velocity) {
+                    const Eigen::VectorXd* velocity, std::vector<ConvertedElement>* replaced) {
   PnmmState& z = m.pnmm;
   AdaptiveZones& A = z.adaptive;
   auto& topo = z.topology;
@@ -233,6 +275,7 @@ Id convert_elements(Model& m, const std::vector<Id>& seeds, const Eigen::VectorX
       z.strain_rate.push_back(rate);
     }
     const Eigen::Matrix3d D_before = m.element_D[e];
+    if (replaced) replaced->push_back({e, D_before});
     m.element_method[e] = 1;
     refresh_pnmm_element(m, e);
     A.stiffness_energy_change += 0.5 * eps.dot((m.element_D[e] - D_before) * eps) * m.space->area(e) * thick;

@@ -53,6 +53,9 @@ struct AdaptiveZones {
   std::vector<pnmm::Strength> weakest;
   std::vector<double> converted_at;
   std::vector<Id> waiting;  // the waiting elements, ascending (compacted as they convert)
+  // Per element: its least distance from the walls at the build (m), for a cheap bound
+  // in wall_reached_elements (filled at its first call).
+  mutable std::vector<double> wall_distance;
 
   // Counts.
   long converted = 0, events = 0;  // elements converted, steps in which some did
@@ -74,6 +77,11 @@ void set_aside_waiting(Model& m, const std::vector<Id>& waiting, const std::vect
 /// model's current stress, with `velocity` for the strain rate (nullptr: static, rate 0).
 std::vector<Id> triggered_elements(const Model& m, const Eigen::VectorXd* velocity);
 
+/// The waiting elements that a wall (wall.add, at time t) comes within a particle size
+/// of, at the total displacement d_total: walls push on particles only, so an element
+/// converts before a wall reaches it.
+std::vector<Id> wall_reached_elements(const Model& m, const Eigen::VectorXd& d_total, double t);
+
 /// The NMM elements that share a cover with an element holding a particle of one of the
 /// links `broken`: the waiting ones go into `convert`; for the others (outside every
 /// adaptive range) the crack stops at the zone's edge: counted once per element, and the
@@ -91,10 +99,17 @@ std::string crack_stop_message(const Model& m, const CrackFront::Stop& stop);
 
 /// Converts the elements `seeds` and their zone's buffer rings of waiting neighbours
 /// (header). d_total is the displacement since the build (m), velocity the current one
-/// (nullptr: rates 0). Returns the number of elements converted; the caller rebuilds the
-/// system (the pattern is the same; D̄, the masses and the links changed).
+/// (nullptr: rates 0). Returns the number of elements converted; the pattern, the masses
+/// and the gravity are the same (to rounding: the NMM element's are kept), D̄ and the
+/// links changed.
+/// `replaced` (if given) gets each converted element with its D before (NMM) for the
+/// caller's in-place update of the stiffness.
+struct ConvertedElement {
+  Id element;
+  Eigen::Matrix3d D_before;
+};
 Id convert_elements(Model& m, const std::vector<Id>& seeds, const Eigen::VectorXd& d_total,
-                    const Eigen::VectorXd* velocity);
+                    const Eigen::VectorXd* velocity, std::vector<ConvertedElement>* replaced = nullptr);
 
 /// Bodies of the particles and the waiting elements: nodes 0..P-1 are the particles,
 /// node P + i the element waiting[i]... as indexed by `node_of_element` (-1 for an element

@@ -82,8 +82,16 @@ void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log) {
     m.element_method[e] = z && z->method == "pnmm" ? 1 : 0;
     if (z) m.pnmm.element_zone_line[e] = z->line;
     if (!z || !z->has_particles()) continue;
-    (z->method == "pnmm" ? selected : waiting).push_back(e);
-    if (z->method == "adaptive") waiting_zone.push_back(zone);
+    // Walls push on particles only: an adaptive element within a particle size of a wall
+    // is PNMM from the start (later ones convert as a wall comes near: adaptive.hpp).
+    bool at_wall = false;
+    if (z->method == "adaptive")
+      for (Id a : m.cut.elements[e].atoms)
+        for (const Vec2& x : m.cut.atoms[a].ring)
+          for (const auto& w : scene.walls) at_wall = at_wall || (x - w.point).dot(w.normal) < z->particle_size;
+    if (at_wall) m.element_method[e] = 1;
+    (z->method == "pnmm" || at_wall ? selected : waiting).push_back(e);
+    if (z->method == "adaptive" && !at_wall) waiting_zone.push_back(zone);
     meshed.push_back(e);
     size = size > 0 ? std::min(size, z->particle_size) : z->particle_size;
   }

@@ -316,13 +316,19 @@ bool Stepper::fracture_after_step(double dt) {
   auto& adaptive = m_.pnmm.adaptive;
   const Eigen::VectorXd* velocity = dt > 0 && m_.velocity.size() == m_.n_dofs() ? &m_.velocity : nullptr;
   Id converted = 0;
-  if (adaptive.any_waiting()) converted += convert_elements(m_, triggered_elements(m_, velocity), d_total, velocity);
+  std::vector<ConvertedElement> replaced;
+  if (adaptive.any_waiting()) {
+    std::vector<Id> seeds = triggered_elements(m_, velocity);
+    const std::vector<Id> walled = wall_reached_elements(m_, d_total, m_.time);
+    seeds.insert(seeds.end(), walled.begin(), walled.end());
+    converted += convert_elements(m_, seeds, d_total, velocity, &replaced);
+  }
   const std::vector<Id> broken = fail_links(m_, m_.time);
   if (!broken.empty()) {
     // A crack that reaches an NMM element converts it (inside an adaptive range) before
     // the covers are split, or stops there (outside one), said once per element.
     const CrackFront front = crack_front(m_, broken);
-    if (!front.convert.empty()) converted += convert_elements(m_, front.convert, d_total, velocity);
+    if (!front.convert.empty()) converted += convert_elements(m_, front.convert, d_total, velocity, &replaced);
     if (log_ && !front.stopped.empty() && adaptive.crack_stops == static_cast<long>(front.stopped.size()))
       log_(LogLevel::Warn, crack_stop_message(m_, front.stopped.front()) +
                                " (further stops are counted in summary.json crack_stops)");
@@ -343,7 +349,19 @@ bool Stepper::fracture_after_step(double dt) {
     contacts_.links_changed();
     change = apply_fracture(m_, broken);
   }
-  if (!change.pattern_changed() && converted == 0) return false;
+  if (!change.pattern_changed()) {
+    if (converted == 0) return false;
+    // Conversions alone keep the pattern, the masses and the loads (adaptive.hpp): the
+    // element pass and the stiffness values follow the new D̄, in place. (A rebuild per
+    // conversion event cost a symbolic analysis of the whole model: the tunnel's adaptive
+    // ring ran at half the speed of the ring drawn in advance.)
+    elements_.setup(m_);
+    for (const auto& r : replaced) sys_.update_element_stiffness(m_, r.element, r.D_before);
+    frequency_.reset();
+    if (held_ != Held::Mass) held_ = Held::None;
+    effective_.reset();
+    return true;
+  }
   const Id n = m_.n_dofs();
   const Eigen::Index old = reset_offset_.size();
   reset_offset_.conservativeResize(n);

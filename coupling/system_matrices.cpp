@@ -89,6 +89,14 @@ void SystemMatrices::assemble_stiffness(const Model& m, const InterfaceAssembly&
   assemble_s += seconds_since(t0);
 }
 
+void SystemMatrices::update_element_stiffness(const Model& m, Id e, const Eigen::Matrix3d& D_before) {
+  if (!assembled) return;
+  const double thick = m.scene->thickness;
+  const nmm::Matrix6d dK =
+      nmm::stiffness(*m.space, e, m.element_D[e], thick) - nmm::stiffness(*m.space, e, D_before, thick);
+  for (Eigen::VectorXd* v : {&kel0, &kel, &kfull, &kfull0}) K.add_to(v->data(), e, dK);
+}
+
 void SystemMatrices::refresh_interfaces(const InterfaceAssembly& add_interfaces) {
   const auto t0 = Clock::now();
   K.zero();

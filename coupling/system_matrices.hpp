@@ -46,6 +46,10 @@ struct SystemMatrices {
 
   /// kel0, kel, kfull, Kpen. add_interfaces adds the interface and contact terms.
   void assemble_stiffness(const Model& m, const InterfaceAssembly& add_interfaces);
+  /// kel0, kel, kfull and kfull0 with element e's stiffness for the model's D instead of
+  /// D_before (an adaptive zone's conversion: the pattern is the same); nothing before
+  /// the first assembly.
+  void update_element_stiffness(const Model& m, Id e, const Eigen::Matrix3d& D_before);
   /// kel and kfull with new interface and contact terms (the elements' part is kept).
   void refresh_interfaces(const InterfaceAssembly& add_interfaces);
   void ensure_consistent_mass(const Model& m);

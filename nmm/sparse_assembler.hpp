@@ -87,6 +87,18 @@ class SparseAssembler {
       }
   }
 
+  /// values += scale · m on the slot's entries of a value array of this pattern (one of
+  /// A's value arrays kept elsewhere, e.g. an assembled stiffness to update in place).
+  template <class Derived>
+  void add_to(double* values, Id slot, const Eigen::MatrixBase<Derived>& m, double scale = 1.0) const {
+    const Index n = slot_size_[slot];
+    assert(m.rows() == n && m.cols() == n);
+    const Index* p = positions_.data() + first_position_[slot];
+    for (Index j = 0; j < n; ++j)
+      for (Index i = 0; i < n; ++i, ++p)
+        if (*p >= 0) values[*p] += scale * m(i, j);
+  }
+
   /// A_ii += scale · diag_i for every dof i (e.g. a lumped mass); diag has n_dofs entries.
   void add_diagonal(const Eigen::VectorXd& diag, double scale = 1.0);
 

@@ -10,7 +10,7 @@
 -- steps>, -D mu=<friction angle of walls and contacts> (deg; -D mu_wall=, -D mu_contact=
 -- separately), -D kn=<contact normal stiffness, walls included> (Pa/m, default E / hp),
 -- -D ks=<contact shear stiffness> (Pa/m), -D oc=<max open-close iterations>, -D cuts=<max
--- halvings of a step whose contacts do not settle>.
+-- halvings of a step whose contacts do not settle>, -D adaptive=1 (below).
 local D = param.D or 0.1
 local R = D / 2
 local n = param.n or 64                       -- polygon vertices of the full circle
@@ -43,7 +43,14 @@ local E = 60e9
 material.define("granite", { E = E, nu = 0.25, rho = 2650,
                              tensile = 10e6, cohesion = 40e6, friction = 40 })
 material.assign(range.all(), "granite")
-zone.method("pnmm", range.all(), { particle_size = hp })
+-- -D adaptive=1: the disc starts as NMM and its elements become PNMM where the rock
+-- nears failure (zone.adaptive; those at the platens carry particles from the start).
+if (param.adaptive or 0) == 1 then
+  zone.adaptive(range.all(), { particle_size = hp })
+  history.add("pnmm_area", "pnmm_area")
+else
+  zone.method("pnmm", range.all(), { particle_size = hp })
+end
 
 wall.add{ name = "top", point = {0, y1}, normal = {0, -1}, velocity = {0, -v}, friction = param.mu_wall or param.mu or 30 }
 wall.add{ name = "bottom", point = {0, y0}, normal = {0, 1}, friction = param.mu_wall or param.mu or 30 }

@@ -15,7 +15,7 @@
 -- frames>, -D ejection_speed=<m/s>, -D m=<Weibull shape> (0: uniform),
 -- -D scheme=newmark|explicit, -D pnmm=0 (no near field: pure NMM), -D excavate=1 (below), -D tensile=<link
 -- tensile strength> (Pa), -D cohesion=<Pa>, -D fracture_damping=<ratio>, -D seed=<Weibull
--- seed>, -D stages=static (the in-situ stage only).
+-- seed>, -D stages=static (the in-situ stage only), -D adaptive=1 (below).
 local cases = { a = {20e6, 10e6}, b = {10e6, 1e6}, c = {20e6, 2e6} }
 local case = param.case or "a"
 assert(cases[case], "-D case must be a, b or c")
@@ -62,7 +62,14 @@ material.define("granite", { E = E, nu = nu, rho = rho,
                              weibull_m = weibull_m > 0 and weibull_m or nil,
                              seed = weibull_m > 0 and (param.seed or 1) or nil })
 material.assign(range.all(), "granite")
-if (param.pnmm or 1) == 1 then
+-- -D adaptive=1: the near field is not drawn in advance: the ring (or -D adaptive_ring=
+-- <outer radius / a>) starts as NMM and its elements become PNMM where the rock nears
+-- failure (zone.adaptive), so only the rock that fails pays for particles.
+if (param.adaptive or 0) == 1 then
+  local outer = (param.adaptive_ring or ring) * a
+  zone.adaptive(range.circle{center = {0, 0}, radius = outer}, { particle_size = hp })
+  history.add("pnmm_area", "pnmm_area")
+elseif (param.pnmm or 1) == 1 then
   zone.method("pnmm", range.circle{center = {0, 0}, radius = ring * a}, { particle_size = hp })
 end
 
