@@ -152,6 +152,8 @@ FractureChange apply_fracture(Model& m, const std::vector<Id>& broken) {
     m.element_method.push_back(1);
     m.element_body_force.push_back(m.element_body_force[ne.parent]);
     m.stress.push_back(m.stress[ne.parent]);
+    auto& converted_at = z.adaptive.converted_at;  // a child converted when its parent did
+    if (static_cast<Id>(converted_at.size()) == ne.element) converted_at.push_back(converted_at[ne.parent]);
     children[ne.parent].push_back(ne.element);
   }
   for (Id e : change.changed_elements) {

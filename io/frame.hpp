@@ -20,6 +20,9 @@ struct ElementFrame {
   std::vector<std::array<double, 4>> stress;
   std::vector<Id> element_id, block_id, method;  // method: 0 = NMM, 1 = PNMM
   std::vector<std::array<Id, 3>> cover_ids;
+  // With a zone.adaptive (else empty, not written): the model time (s) its element became
+  // PNMM, -1 for one that did not convert (NMM, or PNMM from the start).
+  std::vector<double> converted_at;
 };
 
 /// One output step of the PNMM particles: one triangle per particle (its own three

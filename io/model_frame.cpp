@@ -7,6 +7,10 @@ namespace nmmkit::io {
 ElementFrame element_frame(const coupling::Model& m) {
   ElementFrame f;
   const auto& cut = m.cut;
+  const auto& converted = m.pnmm.adaptive.converted_at;  // empty without a zone.adaptive
+  auto mark = [&](Id e) {
+    if (!converted.empty()) f.converted_at.push_back(e < static_cast<Id>(converted.size()) ? converted[e] : -1.0);
+  };
   f.cell_offsets.push_back(0);
   for (Id e = 0; e < m.n_elements(); ++e) {
     const auto& el = cut.elements[e];
@@ -30,6 +34,7 @@ ElementFrame element_frame(const coupling::Model& m) {
         f.block_id.push_back(cut.element_block[e]);
         f.method.push_back(1);
         f.cover_ids.push_back(el.covers);
+        mark(e);
       }
       continue;
     }
@@ -46,6 +51,7 @@ ElementFrame element_frame(const coupling::Model& m) {
       f.block_id.push_back(cut.element_block[e]);
       f.method.push_back(m.element_method[e]);
       f.cover_ids.push_back(el.covers);
+      mark(e);
     }
   }
   return f;

@@ -61,6 +61,8 @@ void check_frame(const ElementFrame& f) {
                      "block_id {}, method {}, cover_ids {}",
                      nc, f.stress.size(), f.element_id.size(), f.block_id.size(),
                      f.method.size(), f.cover_ids.size()));
+  if (!f.converted_at.empty() && f.converted_at.size() != nc)
+    fail(fmt::format("{} cells but converted_at has {} values", nc, f.converted_at.size()));
 }
 
 void check_frame(const ParticleFrame& f) {
@@ -212,6 +214,7 @@ vtkNew<vtkUnstructuredGrid> element_grid(double time, const ElementFrame& f) {
   cd->AddArray(ids("block_id", f.block_id));
   cd->AddArray(ids("method", f.method));
   cd->AddArray(ids("cover_ids", f.cover_ids));
+  if (!f.converted_at.empty()) cd->AddArray(scalars("converted_at", f.converted_at));
 
   add_time_value(*grid, time);
   return grid;

@@ -27,6 +27,7 @@
 #include "../deck/deck_test_util.hpp"
 #include "../verification/pipeline.hpp"
 #include "coupling/adaptive.hpp"
+#include "io/model_frame.hpp"
 
 namespace nmmkit::testing {
 namespace {
@@ -49,6 +50,10 @@ struct BarRun {
   double closing = 0, largest = 0;     // J: the last stage's closing error and largest term
   test::LogRecord log;
   Id n_elements = 0;
+  // The elements' output frame at the end: cells with a conversion time, and of those the
+  // ones not marked PNMM (must be none).
+  long frame_converted = 0, frame_converted_not_pnmm = 0;
+  bool frame_has_converted_at = false;
 };
 
 BarRun run(const Params& params) {
@@ -83,6 +88,10 @@ BarRun run(const Params& params) {
   r.closing = E.closing;
   r.largest = std::max({E.kinetic, std::abs(E.internal), E.external, E.damping, E.contact_dashpots});
   r.n_elements = s.model->n_elements();
+  const io::ElementFrame frame = io::element_frame(*s.model);
+  r.frame_has_converted_at = !frame.converted_at.empty();
+  for (size_t c = 0; c < frame.converted_at.size(); ++c)
+    if (frame.converted_at[c] >= 0) ++r.frame_converted, r.frame_converted_not_pnmm += frame.method[c] != 1;
   return r;
 }
 
@@ -160,6 +169,12 @@ TEST(Adaptive, BreaksAtTheSameLoadAlongTheSamePathAsTheZoneDrawnInAdvance) {
   for (size_t i = 0; i < drawn.broken_midpoints.size(); ++i)
     EXPECT_LT((adaptive.broken_midpoints[i] - drawn.broken_midpoints[i]).norm(), 1e-9) << i;
   EXPECT_LT(work, 0.5) << "the particles of the elements that never came near failure are never stepped";
+  // The .vtu marks them: converted_at on the cells of converted elements (one per
+  // particle: a PNMM element is drawn as its particles), all of them PNMM.
+  EXPECT_TRUE(adaptive.frame_has_converted_at);
+  EXPECT_FALSE(drawn.frame_has_converted_at) << "written only with a zone.adaptive";
+  EXPECT_EQ(adaptive.frame_converted, adaptive.adaptive.particles_added);
+  EXPECT_EQ(adaptive.frame_converted_not_pnmm, 0);
   EXPECT_LT(std::abs(adaptive.closing), 0.01 * adaptive.largest);
 }
 

@@ -27,6 +27,11 @@ else()
   message(STATUS "examples: ${examples_python} cannot import matplotlib; the example_*_plot tests are skipped")
 endif()
 
+# Figures that read the .vtp frames need /usr/bin/python3 with vtk (python3-vtk9, which
+# libvtk9-dev depends on).
+execute_process(COMMAND ${examples_python} -c "import vtk"
+                RESULT_VARIABLE examples_vtk_rc OUTPUT_QUIET ERROR_QUIET)
+
 # nmmkit_example(<case> <rows> <-D key=value ...>): the tests of examples/<case>; <rows>
 # is the least number of history.csv rows its shortened run must write.
 function(nmmkit_example case rows)
@@ -70,6 +75,32 @@ nmmkit_example(brazilian_disc 2 -D time=2e-4 -D every=20)
 # The pulse reaches the tunnel wall at 1.9 ms; 2.4 ms sees the first links break. Far-field
 # covers of 0.5 m (the default 0.125 m carries the pulse to 0.4 %: ctest Tunnel.*) keep it short.
 nmmkit_example(tunnel_rockburst 2 -D size=small -D h=0.5 -D time=2.4e-3)
+# -D adaptive=1 (zone.adaptive instead of the drawn zone): the same shortened runs, their
+# outputs, and the tunnel's adaptive figure against the drawn run above.
+function(adaptive_variant case rows)
+  set(name ${case}_adaptive)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/${name})
+  add_test(NAME example_${name}_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${out})
+  set_tests_properties(example_${name}_clean PROPERTIES LABELS examples FIXTURES_SETUP example_${name}_clean)
+  add_test(NAME example_${name}_run
+           COMMAND $<TARGET_FILE:nmmkit> run ${examples_dir}/${case}/deck.lua --out ${out} -D adaptive=1 ${ARGN})
+  set_tests_properties(example_${name}_run PROPERTIES LABELS examples TIMEOUT 60
+                       FIXTURES_REQUIRED example_${name}_clean FIXTURES_SETUP example_${name})
+  add_test(NAME example_${name}_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.sh ${out} ${rows})
+  set_tests_properties(example_${name}_outputs PROPERTIES LABELS examples TIMEOUT 60
+                       FIXTURES_REQUIRED example_${name})
+endfunction()
+adaptive_variant(brazilian_disc 2 -D time=2e-4 -D every=20)
+adaptive_variant(tunnel_rockburst 2 -D size=small -D h=0.5 -D time=2.4e-3)
+if(examples_plot AND examples_vtk_rc EQUAL 0)
+  add_test(NAME example_tunnel_rockburst_adaptive_plot
+           COMMAND ${examples_python} ${examples_dir}/tunnel_rockburst/plot_adaptive.py
+                   ${CMAKE_CURRENT_BINARY_DIR}/tunnel_rockburst_adaptive ${CMAKE_CURRENT_BINARY_DIR}/tunnel_rockburst
+                   ${CMAKE_CURRENT_BINARY_DIR}/tunnel_rockburst_adaptive/adaptive.png)
+  set_tests_properties(example_tunnel_rockburst_adaptive_plot PROPERTIES LABELS examples TIMEOUT 60
+                       FIXTURES_REQUIRED "example_tunnel_rockburst_adaptive;example_tunnel_rockburst"
+                       ENVIRONMENT "MPLBACKEND=Agg;MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/mplconfig")
+endif()
 # scripts/run.sh ends with this burst summary of the run.
 add_test(NAME example_tunnel_rockburst_summary
          COMMAND ${examples_python} ${examples_dir}/tunnel_rockburst/summary.py
@@ -88,8 +119,6 @@ set_tests_properties(example_tunnel_rockburst_summary PROPERTIES LABELS examples
 # 270 µs; measured +7.6 % and -8.0 %, as the full run (450 links at 0.089-0.126 m,
 # plane 0.092 m); about 9 s on 2 cores. Needs /usr/bin/python3 with vtk (python3-vtk9,
 # which libvtk9-dev depends on).
-execute_process(COMMAND ${examples_python} -c "import vtk"
-                RESULT_VARIABLE examples_vtk_rc OUTPUT_QUIET ERROR_QUIET)
 # example_<name>: a clean output folder, the spalling bar run to 273 µs with `extra`
 # parameters, then check_spall.py on its outputs (15 %), as three chained fixtures.
 function(spall_check name)
