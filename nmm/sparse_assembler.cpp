@@ -56,12 +56,6 @@ SparseAssembler::SparseAssembler(Id n_dofs, const DofSets& sets) {
   std::copy(inner.begin(), inner.end(), A_.innerIndexPtr());
   zero();
 
-  // Position of (row r, column c) in the value array, by binary search in column c.
-  auto position = [&](Id r, Id c) -> Index {
-    const Index* first = inner.data() + outer[c];
-    const Index* last = inner.data() + outer[c + 1];
-    return static_cast<Index>(std::lower_bound(first, last, r) - inner.data());
-  };
   slot_size_.resize(n_sets);
   first_position_.resize(n_sets);
   std::size_t total = 0;
@@ -70,14 +64,32 @@ SparseAssembler::SparseAssembler(Id n_dofs, const DofSets& sets) {
     first_position_[s] = total;
     total += static_cast<std::size_t>(sets.size(s)) * sets.size(s);
   }
-  positions_.resize(total);
-  for (Id s = 0; s < n_sets; ++s) {
-    const Id n = sets.size(s);
-    const Id* d = sets.dofs(s);
-    Index* p = positions_.data() + first_position_[s];
-    for (Id j = 0; j < n; ++j)
-      for (Id i = 0; i < n; ++i, ++p) *p = (d[i] < 0 || d[j] < 0) ? -1 : position(d[i], d[j]);
+  // Position of local entry (i, j) of every set: column by column, the rows of column j
+  // are spread into a dense row -> value index array (`where`), and each set holding dof
+  // j reads its rows from it: O(nonzeros + Σ set sizes²), no search. (A binary search per
+  // entry took a quarter of a fracturing tunnel run, which rebuilds the pattern at every
+  // fracture event.)
+  positions_.assign(total, -1);
+  std::vector<Index> where(n_dofs, -1);
+  for (Id j = 0; j < n_dofs; ++j) {
+    for (Index p = outer[j]; p < outer[j + 1]; ++p) where[inner[p]] = p;
+    for (std::size_t q = first_set[j]; q < first_set[j + 1]; ++q) {
+      const Id s = set_of[q];
+      const Id n = sets.size(s);
+      const Id* d = sets.dofs(s);
+      Index* p = positions_.data() + first_position_[s];
+      for (Id jl = 0; jl < n; ++jl) {
+        if (d[jl] != j) continue;
+        for (Id i = 0; i < n; ++i) p[i + jl * n] = d[i] < 0 ? -1 : where[d[i]];
+      }
+    }
   }
+  // The diagonal, by binary search in its column (once per dof).
+  auto position = [&](Id r, Id c) -> Index {
+    const Index* first = inner.data() + outer[c];
+    const Index* last = inner.data() + outer[c + 1];
+    return static_cast<Index>(std::lower_bound(first, last, r) - inner.data());
+  };
   diagonal_.resize(n_dofs);
   for (Id i = 0; i < n_dofs; ++i) diagonal_[i] = position(i, i);
 }
