@@ -102,7 +102,8 @@ std::vector<Id> triggered_elements(const Model& m, const Eigen::VectorXd* veloci
   const AdaptiveZones& A = m.pnmm.adaptive;
   const auto n = static_cast<Id>(A.waiting.size());
   // Checked in parallel into one flag per waiting element, collected in order after.
-  std::vector<std::uint8_t> fires(static_cast<size_t>(n), 0);
+  auto& fires = A.fires;
+  fires.assign(static_cast<size_t>(n), 0);
 #pragma omp parallel for schedule(static) if (n >= parallel_min())
   for (Id i = 0; i < n; ++i) {
     const Id e = A.waiting[i];

@@ -57,6 +57,7 @@ struct AdaptiveZones {
   // Per element: its least distance from the walls at the build (m), for a cheap bound
   // in wall_reached_elements (filled at its first call).
   mutable std::vector<double> wall_distance;
+  mutable std::vector<std::uint8_t> fires;  // triggered_elements' flags, kept to spare the allocation
 
   // Counts.
   long converted = 0, events = 0;  // elements converted, steps in which some did
