@@ -12,9 +12,9 @@
 namespace nmmkit::coupling {
 namespace {
 
-/// Moves entry i of `from` to the back of `to`.
+/// Appends a copy of entry i of `from` to `to`.
 template <class T>
-void move_entry(std::vector<T>& from, std::vector<T>& to, Id i) {
+void append_entry(const std::vector<T>& from, std::vector<T>& to, Id i) {
   to.push_back(from[static_cast<size_t>(i)]);
 }
 
@@ -58,26 +58,26 @@ void set_aside_waiting(Model& m, const std::vector<Id>& waiting, const std::vect
     const bool waits = A.zone[P.element[p]] >= 0;
     pnmm::Particles& to = waits ? R : keep;
     ++to.element_start[P.element[p] + 1];
-    move_entry(P.centroid, to.centroid, p);
-    move_entry(P.area, to.area, p);
-    move_entry(P.radius, to.radius, p);
-    move_entry(P.element, to.element, p);
-    move_entry(P.material, to.material, p);
-    move_entry(P.block, to.block, p);
-    move_entry(P.nodes, to.nodes, p);
+    append_entry(P.centroid, to.centroid, p);
+    append_entry(P.area, to.area, p);
+    append_entry(P.radius, to.radius, p);
+    append_entry(P.element, to.element, p);
+    append_entry(P.material, to.material, p);
+    append_entry(P.block, to.block, p);
+    append_entry(P.nodes, to.nodes, p);
     if (waits) {
-      move_entry(z.material, A.material, p);
-      move_entry(z.D, A.D, p);
-      move_entry(z.E, A.E, p);
-      move_entry(z.rho, A.rho, p);
-      move_entry(z.strength, A.strength, p);
+      append_entry(z.material, A.material, p);
+      append_entry(z.D, A.D, p);
+      append_entry(z.E, A.E, p);
+      append_entry(z.rho, A.rho, p);
+      append_entry(z.strength, A.strength, p);
     } else {
-      move_entry(z.material, kept.material, p);
-      move_entry(z.D, kept.D, p);
-      move_entry(z.E, kept.E, p);
-      move_entry(z.rho, kept.rho, p);
-      move_entry(z.strength, kept.strength, p);
-      move_entry(z.stress, kept.stress, p);
+      append_entry(z.material, kept.material, p);
+      append_entry(z.D, kept.D, p);
+      append_entry(z.E, kept.E, p);
+      append_entry(z.rho, kept.rho, p);
+      append_entry(z.strength, kept.strength, p);
+      append_entry(z.stress, kept.stress, p);
     }
   }
   for (Id e = 0; e < ne; ++e) {
