@@ -7,7 +7,8 @@
 -- strength of the particle lattice (above the link strength by the lattice factor).
 -- Parameters: -D hp=<particle size> (m), -D s0=<peak pressure> (Pa), -D tau=<pulse
 -- duration> (s), -D L=<bar length> (m), -D time=<duration> (s), -D dt=<step> (s),
--- -D every=<VTK output every n steps>, -D scheme=explicit (below), -D coupled=1 (below).
+-- -D every=<VTK output every n steps>, -D scheme=explicit (below), -D coupled=1 (below),
+-- -D adaptive=1 (below).
 local L, H = param.L or 1.0, 0.1
 local hp = param.hp or 0.01
 local h = param.h or 0.01                           -- cover (NMM) mesh size
@@ -25,7 +26,13 @@ material.define("granite", { E = E, nu = 0, rho = rho,
 material.assign(range.all(), "granite")
 -- -D coupled=1: PNMM in the right half only (where the bar spalls), NMM elsewhere.
 local pnmm_zone = (param.coupled or 0) == 1 and range.box{ min = {L / 2, 0}, max = {L, H} } or range.all()
-zone.method("pnmm", pnmm_zone, { particle_size = hp })
+-- -D adaptive=1: the zone left to a zone.adaptive (its elements become PNMM where the
+-- rock nears failure).
+if (param.adaptive or 0) == 1 then
+  zone.adaptive(pnmm_zone, { particle_size = hp })
+else
+  zone.method("pnmm", pnmm_zone, { particle_size = hp })
+end
 -- Steps whose contacts do not settle are accepted as they are (no step cuts, -D cuts=
 -- to allow them): the spalls have formed by then, and the fragments' contacts would
 -- need sub-steps of dt / 32 and more (small particles, stiff contacts), which made this
