@@ -12,6 +12,10 @@
 #include <string>
 #include <vector>
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 #include "io/deck.hpp"
 #include "io/run.hpp"
 
@@ -45,6 +49,19 @@ nmmkit::Logger make_logger(std::shared_ptr<spdlog::logger> logger) {
   };
 }
 
+/// A fracture event remakes the big work arrays of a run (the system's pattern and
+/// values, the dof vectors); glibc maps each large one fresh from the kernel and unmaps it
+/// when freed, so every event touched new pages again: 1.07 million page faults and a
+/// quarter of the time of a tunnel burst (examples/tunnel_rockburst to 2.5 ms: 61.8 s,
+/// 47.4 s with this, the same bits). Freed memory now stays in the heap for the next
+/// event; the resident size stays at its peak, which it reaches anyway.
+void keep_freed_memory() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+}
+
 }  // namespace
 
 /// SIGINT / SIGTERM: the first asks the run to stop at the end of its step and write its
@@ -61,6 +78,7 @@ extern "C" void on_stop_signal(int sig) {
 }
 
 int main(int argc, char** argv) {
+  keep_freed_memory();
   CLI::App app{"nmmkit: coupled NMM / particle NMM for dynamic rock fracturing"};
   app.set_version_flag("--version", std::string("nmmkit ") + nmmkit::io::version());
   app.require_subcommand(1);
