@@ -5,7 +5,8 @@
 //  * Elastic equality: a homogeneous PNMM element is its NMM element, so a run whose
 //    elements convert early (trigger 0.05, a pulse that loads them to ~0.2 of their
 //    strength: nothing breaks) equals the run in which they never convert, and the plain
-//    NMM run, to rounding (1e-10 of each history's range; measured ~1e-14).
+//    NMM run, to rounding (1e-10 of each history's range; measured ~1e-14), explicit
+//    and Newmark.
 //  * Same break: pulled to failure, the bar left to a zone.adaptive breaks at the same
 //    stress, at the same time, along the same links as the bar drawn all PNMM in
 //    advance (2 % asked; measured equal to rounding, since the elements convert at 0.8 of
@@ -145,6 +146,19 @@ TEST(Adaptive, ConversionChangesNothingInTheElasticState) {
   const double d1 = history_difference(fires, never, kMotion);
   std::printf("early conversion vs none (fracture damping 0.15): %.3g\n", d1);
   EXPECT_LT(d1, 1e-10);
+}
+
+TEST(Adaptive, ConversionChangesNothingUnderNewmarkEither) {
+  // The implicit path: a conversion drops the factor of K_eff (D̄ changed by rounding) and
+  // the next step refactorises; the histories stay those of the plain NMM bar.
+  const Params newmark = with(kPulse, {{"scheme", "newmark"}});
+  const BarRun early = run(with(newmark, {{"mode", "adaptive"}, {"trigger", "0.05"}}));
+  const BarRun nmm = run(with(newmark, {{"mode", "nmm"}}));
+  ASSERT_GT(early.adaptive.converted, early.n_elements / 2);
+  const double d = history_difference(early, nmm, kMotion);
+  std::printf("Newmark: early conversion vs NMM: %.3g, %ld elements in %ld events\n", d, early.adaptive.converted,
+              early.adaptive.events);
+  EXPECT_LT(d, 1e-10);
 }
 
 TEST(Adaptive, BreaksAtTheSameLoadAlongTheSamePathAsTheZoneDrawnInAdvance) {
