@@ -215,6 +215,59 @@ TEST(Adaptive, WeibullHeterogeneityIsReportedAndBounded) {
   EXPECT_LT(std::abs(drawn.closing), 0.01 * drawn.largest);
 }
 
+TEST(Adaptive, WallsPushOnTheSameParticlesAsWithTheZoneDrawnInAdvance) {
+  // examples/brazilian_disc in its elastic start (0.2 ms, explicit): walls push on
+  // particles only, so the adaptive disc's elements within a particle size of the platens
+  // carry particles from the start, and until the first element converts the wall forces
+  // equal the all-PNMM disc's to rounding (1e-10; measured 8e-15).
+  //
+  // Open finding: once elements next to the platens convert (the wall rule, at 0.11 ms)
+  // the forces part by 4e-9 to 9e-9 of their range (measured with and without friction,
+  // and with the trigger off), where the bars without walls stay at 1e-14. The cause is
+  // not found yet; the bound after the first conversion (1e-6) only guards against
+  // growth.
+  const std::string disc = std::string(NMMKIT_SOURCE_DIR) + "/examples/brazilian_disc/deck.lua";
+  struct Run {
+    std::vector<double> force;
+    std::vector<long> converted;
+    long waiting = 0, particles = 0;
+  };
+  auto run_disc = [&](const char* adaptive) {
+    Run r;
+    auto s = run_deck_stages(disc, {{"adaptive", adaptive}, {"scheme", "explicit"}, {"time", "2e-4"}}, true,
+                             [&r](const Solved& s) {
+                               for (const auto& p : s.model->probes)
+                                 if (p.name == "F_top") r.force.push_back(s.stepper->probe(p));
+                               r.converted.push_back(s.model->pnmm.adaptive.converted);
+                             });
+    r.waiting = static_cast<long>(s.model->pnmm.adaptive.waiting.size());
+    r.particles = s.model->pnmm.particles.size();
+    return r;
+  };
+  const Run drawn = run_disc("0");
+  const Run adaptive = run_disc("1");
+  EXPECT_EQ(drawn.waiting, 0);
+  EXPECT_GT(adaptive.waiting, 0);
+  EXPECT_GT(adaptive.particles, 0) << "the elements at the platens carry particles from the start";
+  EXPECT_LT(adaptive.particles, drawn.particles / 2);
+  ASSERT_EQ(drawn.force.size(), adaptive.force.size());
+  double range = 0, before = 0, after = 0;
+  size_t first = drawn.force.size();
+  for (size_t i = 0; i < drawn.force.size(); ++i) {
+    range = std::max(range, std::abs(drawn.force[i]));
+    if (first == drawn.force.size() && adaptive.converted[i] > 0) first = i;
+    double& worst = i < first ? before : after;
+    worst = std::max(worst, std::abs(adaptive.force[i] - drawn.force[i]));
+  }
+  ASSERT_GT(range, 0) << "the platens must load the disc";
+  ASSERT_GT(first, 10u) << "the comparison before the first conversion must cover some steps";
+  std::printf("disc to 0.2 ms: wall force differs by %.3g of its range before the first conversion (step %zu), "
+              "%.3g after (%ld and %ld particles)\n",
+              before / range, first, after / range, adaptive.particles, drawn.particles);
+  EXPECT_LT(before / range, 1e-10);
+  EXPECT_LT(after / range, 1e-6);
+}
+
 long count_warnings(const BarRun& r, const std::string& part) {
   return std::count_if(r.log.lines.begin(), r.log.lines.end(), [&](const auto& l) {
     return l.first == LogLevel::Warn && l.second.find(part) != std::string::npos;
