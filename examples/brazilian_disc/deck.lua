@@ -10,7 +10,8 @@
 -- steps>, -D mu=<friction angle of walls and contacts> (deg; -D mu_wall=, -D mu_contact=
 -- separately), -D kn=<contact normal stiffness, walls included> (Pa/m, default E / hp),
 -- -D ks=<contact shear stiffness> (Pa/m), -D oc=<max open-close iterations>, -D cuts=<max
--- halvings of a step whose contacts do not settle>, -D adaptive=1 (below).
+-- halvings of a step whose contacts do not settle>, -D contact_damping=<the contacts' dashpot
+-- fraction of critical> (library default 0.1), -D adaptive=1 (below).
 local D = param.D or 0.1
 local R = D / 2
 local n = param.n or 64                       -- polygon vertices of the full circle
@@ -64,7 +65,7 @@ wall.add{ name = "bottom", point = {0, y0}, normal = {0, 1}, friction = param.mu
 local explicit = param.scheme == "explicit"
 contact.params{ friction = param.mu_contact or param.mu or 30, max_open_close = param.oc or 8,
                 kn = param.kn or (not explicit and E / hp or nil), ks = param.ks,
-                max_step_halvings = param.cuts or 5 }
+                max_step_halvings = param.cuts or 5, damping = param.contact_damping }
 if (param.hold or 0) == 1 then bc.fix(range.boundary("base"), "x") end
 
 history.add("F_top", "wall_force_y", "top")

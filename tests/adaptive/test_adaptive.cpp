@@ -221,20 +221,25 @@ TEST(Adaptive, WallsPushOnTheSameParticlesAsWithTheZoneDrawnInAdvance) {
   // carry particles from the start, and until the first element converts the wall forces
   // equal the all-PNMM disc's to rounding (1e-10; measured 8e-15).
   //
-  // Open finding: once elements next to the platens convert (the wall rule, at 0.11 ms)
-  // the forces part by 4e-9 to 9e-9 of their range (measured with and without friction,
-  // and with the trigger off), where the bars without walls stay at 1e-14. The cause is
-  // not found yet; the bound after the first conversion (1e-6) only guards against
-  // growth.
+  // After elements next to the platens convert (the wall rule, at 0.11 ms) the forces
+  // part by 4e-9 to 9e-9 of their range (with and without friction, with the trigger
+  // off): the new particles reorder the contact sums, a rounding difference, and the
+  // contacts' normal dashpots, which act on closed points only, switch on or off at a
+  // platen point whose gap is zero to rounding: the switch turns a rounding difference
+  // into a 1e-8 one. Without
+  // them (-D contact_damping=0) the runs stay equal to 1e-10 throughout (measured 2e-14).
+  // With them the bound after the first conversion (1e-6) guards against growth.
   const std::string disc = std::string(NMMKIT_SOURCE_DIR) + "/examples/brazilian_disc/deck.lua";
   struct Run {
     std::vector<double> force;
     std::vector<long> converted;
     long waiting = 0, particles = 0;
   };
-  auto run_disc = [&](const char* adaptive) {
+  auto run_disc = [&](const char* adaptive, const char* contact_damping = nullptr) {
     Run r;
-    auto s = run_deck_stages(disc, {{"adaptive", adaptive}, {"scheme", "explicit"}, {"time", "2e-4"}}, true,
+    Params params = {{"adaptive", adaptive}, {"scheme", "explicit"}, {"time", "2e-4"}};
+    if (contact_damping) params["contact_damping"] = contact_damping;
+    auto s = run_deck_stages(disc, params, true,
                              [&r](const Solved& s) {
                                for (const auto& p : s.model->probes)
                                  if (p.name == "F_top") r.force.push_back(s.stepper->probe(p));
@@ -266,6 +271,17 @@ TEST(Adaptive, WallsPushOnTheSameParticlesAsWithTheZoneDrawnInAdvance) {
               before / range, first, after / range, adaptive.particles, drawn.particles);
   EXPECT_LT(before / range, 1e-10);
   EXPECT_LT(after / range, 1e-6);
+
+  const Run drawn_undamped = run_disc("0", "0");
+  const Run adaptive_undamped = run_disc("1", "0");
+  ASSERT_EQ(drawn_undamped.force.size(), adaptive_undamped.force.size());
+  ASSERT_GT(adaptive_undamped.converted.back(), 0) << "elements must convert for the comparison to mean anything";
+  double undamped = 0;
+  for (size_t i = 0; i < drawn_undamped.force.size(); ++i)
+    undamped = std::max(undamped, std::abs(adaptive_undamped.force[i] - drawn_undamped.force[i]));
+  std::printf("without contact dashpots: %.3g of the range, %ld elements converted\n", undamped / range,
+              adaptive_undamped.converted.back());
+  EXPECT_LT(undamped / range, 1e-10);
 }
 
 long count_warnings(const BarRun& r, const std::string& part) {
