@@ -223,10 +223,10 @@ TEST(Adaptive, WallsPushOnTheSameParticlesAsWithTheZoneDrawnInAdvance) {
   //
   // After elements next to the platens convert (the wall rule, at 0.11 ms) the forces
   // part by 4e-9 to 9e-9 of their range (with and without friction, with the trigger
-  // off): the new particles reorder the contact sums, a rounding difference, and the
-  // contacts' normal dashpots, which act on closed points only, switch on or off at a
-  // platen point whose gap is zero to rounding: the switch turns a rounding difference
-  // into a 1e-8 one. Without
+  // off): the conversion step re-evaluates the forces and adds particles to the contact
+  // sums, a rounding difference, and the contacts' normal dashpots, which act on closed
+  // points only, switch on or off at a platen point whose gap is zero to rounding: the
+  // switch turns a rounding difference into a 1e-8 one. Without
   // them (-D contact_damping=0) the runs stay equal to 1e-10 throughout (measured 2e-14).
   // With them the bound after the first conversion (1e-6) guards against growth.
   const std::string disc = std::string(NMMKIT_SOURCE_DIR) + "/examples/brazilian_disc/deck.lua";
