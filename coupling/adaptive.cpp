@@ -12,10 +12,26 @@
 namespace nmmkit::coupling {
 namespace {
 
-/// Appends a copy of entry i of `from` to `to`.
-template <class T>
-void append_entry(const std::vector<T>& from, std::vector<T>& to, Id i) {
-  to.push_back(from[static_cast<size_t>(i)]);
+/// Appends particle p of `from` (its geometry, element, material id, block, nodes) to `to`.
+void append_particle(const pnmm::Particles& from, Id p, pnmm::Particles& to) {
+  to.centroid.push_back(from.centroid[p]);
+  to.area.push_back(from.area[p]);
+  to.radius.push_back(from.radius[p]);
+  to.element.push_back(from.element[p]);
+  to.material.push_back(from.material[p]);
+  to.block.push_back(from.block[p]);
+  to.nodes.push_back(from.nodes[p]);
+}
+
+/// Appends particle p's material, Weibull-scaled modulus and strength of `from` to `to`:
+/// PnmmState and AdaptiveZones hold them under the same names.
+template <class From, class To>
+void append_material(const From& from, Id p, To& to) {
+  to.material.push_back(from.material[p]);
+  to.D.push_back(from.D[p]);
+  to.E.push_back(from.E[p]);
+  to.rho.push_back(from.rho[p]);
+  to.strength.push_back(from.strength[p]);
 }
 
 /// The weakest of the strengths of particles [begin, end): each field's least value
@@ -58,26 +74,12 @@ void set_aside_waiting(Model& m, const std::vector<Id>& waiting, const std::vect
     const bool waits = A.zone[P.element[p]] >= 0;
     pnmm::Particles& to = waits ? R : keep;
     ++to.element_start[P.element[p] + 1];
-    append_entry(P.centroid, to.centroid, p);
-    append_entry(P.area, to.area, p);
-    append_entry(P.radius, to.radius, p);
-    append_entry(P.element, to.element, p);
-    append_entry(P.material, to.material, p);
-    append_entry(P.block, to.block, p);
-    append_entry(P.nodes, to.nodes, p);
+    append_particle(P, p, to);
     if (waits) {
-      append_entry(z.material, A.material, p);
-      append_entry(z.D, A.D, p);
-      append_entry(z.E, A.E, p);
-      append_entry(z.rho, A.rho, p);
-      append_entry(z.strength, A.strength, p);
+      append_material(z, p, A);
     } else {
-      append_entry(z.material, kept.material, p);
-      append_entry(z.D, kept.D, p);
-      append_entry(z.E, kept.E, p);
-      append_entry(z.rho, kept.rho, p);
-      append_entry(z.strength, kept.strength, p);
-      append_entry(z.stress, kept.stress, p);
+      append_material(z, p, kept);
+      kept.stress.push_back(z.stress[p]);
     }
   }
   for (Id e = 0; e < ne; ++e) {
@@ -259,18 +261,8 @@ Id convert_elements(Model& m, const std::vector<Id>& seeds, const Eigen::VectorX
     auto& ids = topo.element_particles[e];
     for (Id r = R.begin(e); r < R.end(e); ++r) {
       ids.push_back(P.size());
-      P.centroid.push_back(R.centroid[r]);
-      P.area.push_back(R.area[r]);
-      P.radius.push_back(R.radius[r]);
-      P.element.push_back(e);
-      P.material.push_back(R.material[r]);
-      P.block.push_back(R.block[r]);
-      P.nodes.push_back(R.nodes[r]);
-      z.material.push_back(A.material[r]);
-      z.D.push_back(A.D[r]);
-      z.E.push_back(A.E[r]);
-      z.rho.push_back(A.rho[r]);
-      z.strength.push_back(A.strength[r]);
+      append_particle(R, r, P);  // R.element[r] is e
+      append_material(A, r, z);
       z.stress.push_back(m.stress[e] + (A.D[r] - D_mean) * eps);
       z.strain.push_back(eps);
       z.strain_rate.push_back(rate);
