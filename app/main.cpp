@@ -94,6 +94,9 @@ int main(int argc, char** argv) {
   run->add_flag("-v,--verbose", verbose, "debug log lines");
   run->add_option("--threads", options.threads, "threads of the step loops (default: all cores; the results are the same)")
       ->check(CLI::PositiveNumber);
+  run->add_option("--restart", options.restart,
+                  "continue from a checkpoint (output.checkpoint, or the one a Ctrl-C stop writes) with the same deck")
+      ->check(CLI::ExistingFile);
 
   auto* check = app.add_subcommand("check", "read the deck and build the model; solve nothing");
   check->add_option("deck", options.deck_path, "the Lua deck")->required()->check(CLI::ExistingFile);

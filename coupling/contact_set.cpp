@@ -303,4 +303,36 @@ long ContactSet::explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen
   return cache_capped_;
 }
 
+void ContactSet::save(ArchiveWriter& out) const {
+  out.section("contacts");
+  out.put(points_);
+  out.put(committed_);
+  out.put(trial_);
+  out.put(static_cast<std::uint64_t>(n_pairs_));
+  out.put(candidates_);
+  out.put(blocks_at_filter_);
+  out.put(d_at_pairs_);
+  out.put(pairs_searched_);
+  out.put(pair_offset_);
+}
+
+void ContactSet::load(ArchiveReader& in) {
+  in.section("contacts");
+  in.get(points_);
+  in.get(committed_);
+  in.get(trial_);
+  n_pairs_ = static_cast<size_t>(in.take<std::uint64_t>());
+  in.get(candidates_);
+  in.get(blocks_at_filter_);
+  in.get(d_at_pairs_);
+  in.get(pairs_searched_);
+  in.get(pair_offset_);
+  if (committed_.size() != points_.size() || trial_.size() != points_.size() || n_pairs_ > points_.size())
+    throw std::runtime_error("checkpoint damaged: the contact states do not match the contact points");
+  // Made again from what was restored: the same bits as the ones kept (they are functions
+  // of the points, the topology and the masses alone).
+  free_valid_ = false;
+  cache_valid_ = false;
+}
+
 }  // namespace nmmkit::coupling

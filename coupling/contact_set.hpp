@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/archive.hpp"
 #include "coupling/model.hpp"
 #include "nmm/sparse_assembler.hpp"
 #include "pnmm/contact.hpp"
@@ -96,6 +97,11 @@ class ContactSet {
   long explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen::VectorXd& v, double t, double damping,
                        const Eigen::VectorXd& mass, double omega2_cap, Eigen::VectorXd& R, Eigen::VectorXd& rows,
                        nmm::ExplicitTotals& totals);
+
+  /// Checkpoints: the points, their states and the search's memory (the Verlet list, the
+  /// displacement it was made at, the pairs' initial overlaps). Caches are made again.
+  void save(ArchiveWriter& out) const;
+  void load(ArchiveReader& in);
 
  private:
   std::vector<pnmm::ContactPoint> points_;

@@ -95,35 +95,39 @@ void Stepper::explicit_interface_forces(double t, Eigen::VectorXd& R) {
 
 StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& observe) {
   const auto t_stage = Clock::now();
-  StageReport report;
-  report.kind = Stage::Kind::Dynamic;
-  report.scheme = "explicit";
-  report.mass = "lumped";
-  report.dt_auto = stage.dt_auto;
+  const bool resume = begin_stage_run();
+  StageReport& report = run_.report;
   const double alpha = stage.damping_alpha, beta_r = stage.damping_beta;
   const double zeta = has_interfaces() || has_pnmm() ? m_.scene->contact.damping : 0.0;
   enter_explicit_mode(true);
   contact_damping_ = 0;  // Newmark's β_c K; the explicit contacts have their own dashpots
   last_mass_lumped_ = true;
-  const double t0 = m_.time;
-  contact_time_ = t0;
-  find_contacts(t0);  // in explicit mode the pattern holds no pairs: it never changes here
-  max_capped_contacts_ = 0;
-  explicit_masses(stage.max_added_mass);
-
   Eigen::VectorXd& d_v = m_.velocity;
   Eigen::VectorXd& d_a = m_.acceleration;
-  update_internal_force();
-
-  // The contacts at the start give the first bound (and the initial acceleration).
-  residual(t0, R_, false);
-  explicit_interface_forces(t0, R_);
-  // The PNMM elements' Kelvin–Voigt damping: ξ = fracture_damping at the elastic bound
-  // ω_el of the stage start, β_f = 2 ξ / ω_el (s); resolved waves (ω ≪ ω_el) keep
-  // ξ(ω) = β_f ω / 2.
-  const double beta_f =
-      has_pnmm() && stage.fracture_damping > 0 && omega_el2_ > 0 ? 2 * stage.fracture_damping / std::sqrt(omega_el2_) : 0.0;
-  report.fracture_damping_beta = beta_f;
+  double& beta_f = run_.beta_f;
+  if (!resume) {
+    report.kind = Stage::Kind::Dynamic;
+    report.scheme = "explicit";
+    report.mass = "lumped";
+    report.dt_auto = stage.dt_auto;
+    run_.t0 = m_.time;
+    contact_time_ = m_.time;
+    find_contacts(m_.time);  // in explicit mode the pattern holds no pairs: it never changes here
+    max_capped_contacts_ = 0;
+    explicit_masses(stage.max_added_mass);
+    update_internal_force();
+    // The contacts at the start give the first bound (and the initial acceleration).
+    residual(m_.time, R_, false);
+    explicit_interface_forces(m_.time, R_);
+    // The PNMM elements' Kelvin–Voigt damping: ξ = fracture_damping at the elastic bound
+    // ω_el of the stage start, β_f = 2 ξ / ω_el (s); resolved waves (ω ≪ ω_el) keep
+    // ξ(ω) = β_f ω / 2.
+    beta_f = has_pnmm() && stage.fracture_damping > 0 && omega_el2_ > 0
+                 ? 2 * stage.fracture_damping / std::sqrt(omega_el2_)
+                 : 0.0;
+    report.fracture_damping_beta = beta_f;
+  }
+  const double t0 = run_.t0;
   // The damping ratio of the highest mode ω (ω² ≤ w2): Rayleigh's β K gives at most
   // β ω / 2. The PNMM elements' β_f K_pnmm gives ξ = β_f φᵀK_pnmm φ / (2ω) with
   // φᵀK_pnmm φ ≤ ω_el² (unit modal mass), so above ω_el, where contacts and cracks carry
@@ -136,23 +140,27 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
     const double xi = beta_r * omega / 2 + beta_f * std::min(w2, omega_el2_) / (2 * omega);
     return stable_step(w2, w2 > omega_el2_ ? std::max(xi, zeta) : xi);
   };
-  const double crit0 = critical();
-  report.critical_dt = crit0;
-  double dt = stage.dt;
-  if (stage.dt_auto) {
-    dt = kAutoFraction * crit0;
-    if (!(dt > 0) || dt > stage.time) dt = stage.time;
+  if (!resume) {
+    const double crit0 = critical();
+    report.critical_dt = crit0;
+    double dt = stage.dt;
+    if (stage.dt_auto) {
+      dt = kAutoFraction * crit0;
+      if (!(dt > 0) || dt > stage.time) dt = stage.time;
+    }
+    run_.n = step_count(stage.time, dt);
+    run_.dt = stage.time / static_cast<double>(run_.n);
+    report.steps = run_.n;
+    report.dt = run_.dt;
   }
-  const long n = step_count(stage.time, dt);
-  dt = stage.time / static_cast<double>(n);
-  report.steps = n;
-  report.dt = dt;
+  const long n = run_.n;
+  const double dt = run_.dt, crit0 = report.critical_dt;
   // A step far below the mesh's own, with mass scaling at its bound: stiff interface
   // springs (a bonded joint, a crack, a contact) on small pieces set it. Runs, but slowly:
   // say what sets it and the cures (tests/extremes: a bonded joint cutting a 1 cm corner
   // off a 0.1 m element took the step to 0.05 of the mesh's).
   const double mesh_step = critical_step(m_, FrequencyBound{0, -1}, 0).h_over_cp_1;
-  if (log_ && crit0 < 0.25 * mesh_step && stage.max_added_mass > 0 &&
+  if (log_ && !resume && crit0 < 0.25 * mesh_step && stage.max_added_mass > 0 &&
       scaling_.added >= stage.max_added_mass * (1 - 1e-6))
     log_(LogLevel::Warn,
          "explicit stage (line " + std::to_string(stage.line) + "): the critical step " + fmt_g(crit0) + " s is " +
@@ -161,7 +169,10 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
              "max_added_mass = " + fmt_g(stage.max_added_mass) +
              ". The run is right but slow: raise max_added_mass (model.solve), or soften the springs there "
              "(joint.define kn, ks; contact.params kn)");
-  if (log_) {
+  if (log_ && resume) {
+    log_(LogLevel::Info, "explicit stage (line " + std::to_string(stage.line) + "): continued from step " +
+                             std::to_string(run_.step) + " of " + std::to_string(n) + " at t = " + fmt_g(m_.time) + " s");
+  } else if (log_) {
     std::string scaled;
     if (scaling_.scaled_dofs > 0)
       scaled = "; mass scaling added " + fmt_g(100 * scaling_.added) + " % of the mass on " +
@@ -174,14 +185,18 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
                                                ", beta = " + fmt_g(beta_f) + " s)"
                                          : ""));
   }
-  long rescaled_at = -1;  // the grid step of the last mass scaling for contacts
+  long& rescaled_at = run_.rescaled_at;  // the grid step of the last mass scaling for contacts
   auto level_for = [&](double crit) {
     int k = 0;
     while (k < kMaxSubstepLevels && dt / static_cast<double>(1L << k) > kSubstepFraction * crit) ++k;
     return k;
   };
-  int level = level_for(crit0);  // sub-steps of Δ / 2^level
-  double h = dt / static_cast<double>(1L << level);
+  int& level = run_.level;  // sub-steps of Δ / 2^level
+  double& h = run_.h;
+  if (!resume) {
+    level = level_for(crit0);
+    h = dt / static_cast<double>(1L << level);
+  }
   setup_dynamic(stage, h, &report);
   const bool damped = alpha != 0 || beta_r != 0 || beta_f != 0 || sys_.has_cdash;
   auto damping_force = [&](const Eigen::VectorXd& v, Eigen::VectorXd& R) {
@@ -201,32 +216,40 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
       force_->add_pull(t, R, -1);
     }
   };
-  forward_springs(t0, d_v, R_);
-  if (damped) damping_force(d_v, R_);
-  if (sys_.has_cdash) sparse_add(sys_.Cdash, d_v, R_, -1);
-  explicit_.solve(R_, d_a);
-  report.initial_acceleration = "solved";
-  report.energy_start = total_energy();
   // The budget (StageReport::Energy): works by the trapezoid rule over each step's Δd,
   // dissipation from each point's power (exact for the explicit part at v_{n+½}).
   StageReport::Energy& E = budget_;
-  E = {};
-  E.start = kinetic_energy() + explicit_totals_.stored + spring_energy();
+  if (!resume) {
+    forward_springs(t0, d_v, R_);
+    if (damped) damping_force(d_v, R_);
+    if (sys_.has_cdash) sparse_add(sys_.Cdash, d_v, R_, -1);
+    explicit_.solve(R_, d_a);
+    report.initial_acceleration = "solved";
+    report.energy_start = total_energy();
+    E = {};
+    E.start = kinetic_energy() + explicit_totals_.stored + spring_energy();
+  }
   // The fixity springs' energy ½ (D − ū)ᵀ K (D − ū) (spring_energy) counts their pull and
   // the force they held through reset_displacement; bc.displacement works on them by
   // −∫ Dᵀ dP + Δ(½ t ∫ k ū² ds), the moving supports' work.
-  Eigen::VectorXd f_ext = Eigen::VectorXd::Zero(m_.n_dofs()), f_ext_prev, fint_prev;
+  Eigen::VectorXd& f_ext = run_.f_ext;
+  Eigen::VectorXd f_ext_prev, fint_prev;
   auto external_force = [&](double t, Eigen::VectorXd& f) {
     f.setZero(m_.n_dofs());
     force_->add_loads(t, f);
     m_.add_excavation_hold(t, f);  // its work is the strain energy the excavation releases
   };
-  external_force(t0, f_ext);
   const bool pulled = force_->has_pull();
-  Eigen::VectorXd pull = Eigen::VectorXd::Zero(m_.n_dofs()), pull_prev;
-  double pull_energy = 0;
-  if (pulled) force_->add_pull(t0, pull), pull_energy = force_->pull_energy(t0);
-  std::vector<Vec2> wall_prev = m_.pnmm.wall_force;
+  Eigen::VectorXd& pull = run_.pull;
+  Eigen::VectorXd pull_prev;
+  double& pull_energy = run_.pull_energy;
+  std::vector<Vec2>& wall_prev = run_.wall_prev;
+  if (!resume) {
+    external_force(t0, f_ext);
+    pull.setZero(m_.n_dofs());
+    if (pulled) force_->add_pull(t0, pull), pull_energy = force_->pull_energy(t0);
+    wall_prev = m_.pnmm.wall_force;
+  }
   // R_ at time t for the current state; the damping forces lag at v_lag (v_{n+½}). With
   // `count` the step's dissipation, the moving walls' work and the contacts' friction and
   // dashpot work enter the budget; without (the same instant again, after a fracture)
@@ -256,10 +279,10 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
     }
   };
   const int solves0 = explicit_.stats().solves;
-  report.min_explicit_substep = h;
+  if (!resume) report.min_explicit_substep = h;
 
   ProgressMeter meter(log_, "explicit", n);
-  for (long s = 1; s <= n; ++s) {
+  for (long s = run_.step + 1; s <= n; ++s) {
     const double t_end = t0 + static_cast<double>(s) * dt;
     // Sub-steps in ticks of Δ / 2^kMaxSubstepLevels, so the grid is met exactly.
     const long ticks = 1L << kMaxSubstepLevels;
@@ -354,6 +377,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
       pos += len;
       check_bounded(stage, s, t1);
     }
+    run_.step = s;
     const auto tc = Clock::now();
     if (observe) observe({s, n, m_.time, dt, 0, s == n});
     if (meter.due()) meter.report(s, m_.time, h, 0, total_energy(), converted_for_progress());
@@ -366,7 +390,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
                              std::to_string(max_capped_contacts_) + " points at once; summary.json capped_contact_points)");
   report.added_mass = scaling_.added;
   report.scaled_dofs = scaling_.scaled_dofs;
-  report.solves = explicit_.stats().solves - solves0;
+  report.solves += explicit_.stats().solves - solves0;
   report.energy_end = total_energy();
   E.kinetic = kinetic_energy();
   E.contact = explicit_totals_.stored;
@@ -375,7 +399,8 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   report.budget = E;
   report.time = m_.time;
   report.assemble_s = sys_.assemble_s;
-  report.wall_s = seconds_since(t_stage);
+  report.wall_s += seconds_since(t_stage);
+  run_.active = false;
   return report;
 }
 

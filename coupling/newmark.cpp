@@ -37,31 +37,12 @@ void Stepper::warn_if_waves_unresolved(const Stage& stage, double dt) const {
                            " s (or scheme = \"explicit\"); for slow loading this is what you want");
 }
 
-StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
-  const auto t_stage = Clock::now();
-  StageReport report;
-  report.kind = Stage::Kind::Dynamic;
-  report.scheme = "newmark";
-  report.mass = stage.mass;
-  const long n = step_count(stage);
-  const double dt = stage.time / static_cast<double>(n);
-  report.steps = n;
-  report.dt = dt;
-  const bool lumped = stage.mass == "lumped";
+// The start of a Newmark stage: the initial acceleration, the effective matrix for the
+// first step, and the warnings about the stage's settings.
+void Stepper::newmark_start(const Stage& stage, bool lumped, bool damped, StageReport& report) {
   const double alpha = stage.damping_alpha, beta_r = stage.damping_beta;
-  ensure_matrices(lumped);
-  last_mass_lumped_ = lumped;
-  // PNMM crack and particle contacts: a dashpot β_c K_contact with β_c = Δt on every
-  // closed contact. Contacts between fragments of a few particles are stiff springs on
-  // small masses (ω Δt ≫ 1); without dissipation the open-close switching of hundreds of
-  // them pumped energy into a fractured bar without bound (tension bar, 2316 particles:
-  // kinetic + strain energy 88 J -> 5e6 J in 200 steps); with it the energy decays. The
-  // ratio of this damping at frequency ω is ξ = ω Δt / 2: critical and above only for
-  // modes the step does not resolve anyway.
-  contact_damping_ = has_pnmm() ? dt : 0.0;  // β_c = Δt of the stage, sub-steps too
-  const bool damped = alpha != 0 || beta_r != 0 || sys_.has_cdash || contact_damping_ > 0;
-  const int solves0 = solver_.stats().solves;
-  const double t0 = m_.time;
+  const double t0 = run_.t0, dt = run_.dt, h = run_.h;
+  const double b = stage.beta, g = stage.gamma;
   Eigen::VectorXd& d_v = m_.velocity;
   Eigen::VectorXd& d_a = m_.acceleration;
   update_internal_force();
@@ -90,11 +71,9 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
       solver_.solve_in_place(d_a);
     }
   }
-  double h = dt;  // the step in use: dt, or dt / 2^cut while contact states do not settle
   setup_dynamic(stage, h, &report);
   report.energy_start = total_energy();
 
-  const double b = stage.beta, g = stage.gamma;
   if (has_pnmm() && g <= 0.5 && log_)
     log_(LogLevel::Warn, "newmark stage (line " + std::to_string(stage.line) +
                              "): a PNMM model with gamma = 0.5 has no numerical damping; penalty supports and "
@@ -109,6 +88,53 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
                                fmt_g(dt) + " s; use beta >= gamma/2 (e.g. the default 0.25, 0.5)");
   }
   warn_if_waves_unresolved(stage, dt);
+}
+
+StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
+  const auto t_stage = Clock::now();
+  const bool resume = begin_stage_run();
+  StageReport& report = run_.report;
+  const long n = step_count(stage);
+  const double dt = stage.time / static_cast<double>(n);
+  if (!resume) {
+    report.kind = Stage::Kind::Dynamic;
+    report.scheme = "newmark";
+    report.mass = stage.mass;
+    report.steps = n;
+    report.dt = dt;
+    run_.t0 = m_.time;
+    run_.n = n;
+    run_.dt = dt;
+    run_.h = dt;  // the step in use: dt, or dt / 2^cut while contact states do not settle
+  }
+  const bool lumped = stage.mass == "lumped";
+  const double alpha = stage.damping_alpha, beta_r = stage.damping_beta;
+  ensure_matrices(lumped);
+  last_mass_lumped_ = lumped;
+  // PNMM crack and particle contacts: a dashpot β_c K_contact with β_c = Δt on every
+  // closed contact. Contacts between fragments of a few particles are stiff springs on
+  // small masses (ω Δt ≫ 1); without dissipation the open-close switching of hundreds of
+  // them pumped energy into a fractured bar without bound (tension bar, 2316 particles:
+  // kinetic + strain energy 88 J -> 5e6 J in 200 steps); with it the energy decays. The
+  // ratio of this damping at frequency ω is ξ = ω Δt / 2: critical and above only for
+  // modes the step does not resolve anyway.
+  contact_damping_ = has_pnmm() ? dt : 0.0;  // β_c = Δt of the stage, sub-steps too
+  const bool damped = alpha != 0 || beta_r != 0 || sys_.has_cdash || contact_damping_ > 0;
+  const int solves0 = solver_.stats().solves;
+  const double t0 = run_.t0;
+  Eigen::VectorXd& d_v = m_.velocity;
+  Eigen::VectorXd& d_a = m_.acceleration;
+  double& h = run_.h;
+  if (resume) {
+    setup_dynamic(stage, h, &report);
+    if (log_)
+      log_(LogLevel::Info, "newmark stage (line " + std::to_string(stage.line) + "): continued from step " +
+                               std::to_string(run_.step) + " of " + std::to_string(n) + " at t = " + fmt_g(m_.time) +
+                               " s");
+  } else {
+    newmark_start(stage, lumped, damped, report);
+  }
+  const double b = stage.beta, g = stage.gamma;
   const double a2 = 1 / (2 * b) - 1, a3 = 1 - g / b;
   const int oc_limit = interface_iteration_limit(false);
   // Time-step control (as DDA's): a step whose contact states do not settle in oc_limit
@@ -129,8 +155,9 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
   // crack came out as a diffuse band (the first 100 links spanned 0.29 D, not 0.45 D).
   const int max_cuts = has_pnmm() || !m_.interfaces.empty() ? m_.scene->contact.max_step_halvings : 0;
   const long ticks = 1L << max_cuts;
-  int cut = 0, settled_run = 0;
-  report.min_substep = dt;
+  int& cut = run_.cut;
+  int& settled_run = run_.settled_run;
+  if (!resume) report.min_substep = dt;
   ProgressMeter meter(log_, "newmark", n);
   // Makes the system for the step in use. The contact dashpot keeps β_c = Δt in
   // sub-steps: a model property of the stage, so a cut step damps the fragments as its
@@ -145,7 +172,7 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
     ensure_matrices(lumped);
     setup_dynamic(stage, h, &report);
   };
-  for (long s = 1; s <= n; ++s) {
+  for (long s = run_.step + 1; s <= n; ++s) {
     int open_close = 0;  // open-close iterations of the step's last sub-step
     for (long pos = 0; pos < ticks;) {
       while (cut > 0 && settled_run >= 2 && pos % (ticks >> (cut - 1)) == 0) --cut, settled_run = 0;
@@ -270,16 +297,18 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
       report.update_s += seconds_since(tc);
       check_bounded(stage, s, t1);
     }
+    run_.step = s;
     const auto tc = Clock::now();
     if (observe) observe({s, n, m_.time, dt, open_close, s == n});
     if (meter.due()) meter.report(s, m_.time, h, open_close, total_energy(), converted_for_progress());
     report.observe_s += seconds_since(tc);
   }
-  report.solves = solver_.stats().solves - solves0;
+  report.solves += solver_.stats().solves - solves0;
   report.energy_end = total_energy();
   report.time = m_.time;
   report.assemble_s = sys_.assemble_s;
-  report.wall_s = seconds_since(t_stage);
+  report.wall_s += seconds_since(t_stage);
+  run_.active = false;
   return report;
 }
 

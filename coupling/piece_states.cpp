@@ -111,4 +111,18 @@ void PieceStates::add_rows(const Model& m, Eigen::VectorXd& rows) const {
   }
 }
 
+void PieceStates::save(ArchiveWriter& out) const {
+  out.section("piece states");
+  out.put(committed_);
+  out.put(trial_);
+  out.put(scale_);
+}
+
+void PieceStates::load(ArchiveReader& in) {
+  in.section("piece states");
+  in.get(committed_);
+  in.get(trial_);
+  in.get(scale_);
+}
+
 }  // namespace nmmkit::coupling

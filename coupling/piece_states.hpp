@@ -6,6 +6,8 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "common/archive.hpp"
+
 #include "coupling/model.hpp"
 #include "nmm/interface.hpp"
 #include "nmm/sparse_assembler.hpp"
@@ -48,6 +50,10 @@ class PieceStates {
   /// omega2_cap (as ContactSet::explicit_forces); 0 removes the caps. Returns the pieces
   /// capped. Used by explicit_forces and add_rows until the next call.
   long cap_pnmm_cracks(const Model& m, const Eigen::VectorXd& mass, double omega2_cap);
+
+  /// Checkpoints: the states and the caps.
+  void save(ArchiveWriter& out) const;
+  void load(ArchiveReader& in);
 
  private:
   std::vector<nmm::InterfaceState> committed_, trial_;

@@ -25,6 +25,16 @@
 
 namespace nmmkit::coupling {
 
+/// A change of the PNMM topology during a run, logged in the order they happen so that a
+/// restart can make the same elements, covers, particles and links again from the model
+/// the deck builds (coupling/model_state.hpp): no mesh or cover structure is stored.
+struct TopologyEvent {
+  enum class Kind : std::uint8_t { Convert, Fracture };
+  Kind kind = Kind::Fracture;
+  std::vector<Id> ids;  // Convert: the seed elements (convert_elements); Fracture: the broken links
+  std::vector<pnmm::LinkState> modes;  // Fracture: how each link broke
+};
+
 struct PnmmState {
   pnmm::Particles particles;
   pnmm::Links links;
@@ -51,6 +61,7 @@ struct PnmmState {
   bool blocks_dirty = false;  // fracture changed connectivity: refresh_blocks relabels (O(n))
   long splits_elements = 0, splits_covers = 0;
   bool crack_reached_zone_boundary = false;
+  std::vector<TopologyEvent> events;  // since the build
 
   // zone.adaptive: the particles that wait for their element to convert, and what
   // converted (coupling/adaptive.hpp). Per element of the build, the deck line of the

@@ -143,6 +143,17 @@ struct VtkOutput {
   int line = 0;
 };
 
+// output.checkpoint: when a run writes the checkpoint it can be continued from
+// (nmmkit run deck.lua --restart FILE, io/checkpoint.hpp). A stop on request (Ctrl-C)
+// writes one in any case.
+struct CheckpointOutput {
+  double every = 0;   // s of model time between checkpoints (0: not by model time)
+  double wall = 0;    // s of wall-clock time between checkpoints (0: not by wall time)
+  bool stages = false;  // also after every stage (the in-situ state, before a pulse)
+  bool keep = false;  // keep each as checkpoint_<k>.nmmck (else only the latest, checkpoint.nmmck)
+  int line = 0;
+};
+
 // output.fragments: what counts as ejected (coupling/fragments.hpp).
 struct FragmentOutput {
   double ejection_speed = 1.0;  // m/s: fragments faster than this are ejected
@@ -210,6 +221,7 @@ struct Scene {
 
   std::vector<History> histories;
   VtkOutput vtk;
+  CheckpointOutput checkpoint;
   FragmentOutput fragments;
   std::vector<Stage> stages;
 };

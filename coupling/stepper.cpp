@@ -155,7 +155,7 @@ void Stepper::prepare_stage(const Stage& deck_stage) {
 StageReport Stepper::dynamic_stage(const Stage& deck_stage, const StepObserver& observe) {
   if (deck_stage.kind != Stage::Kind::Dynamic) throw std::logic_error("dynamic_stage: not a dynamic stage");
   const Stage stage = resolved(deck_stage);
-  check_stage(stage);
+  if (!run_.resume) check_stage(stage);  // a stage continued from a checkpoint was checked at its start
   if (stage.scheme == "explicit") return explicit_central(stage, observe);
   enter_explicit_mode(false);
   return newmark(stage, observe);
@@ -317,18 +317,24 @@ bool Stepper::fracture_after_step(double dt) {
   const Eigen::VectorXd* velocity = dt > 0 && m_.velocity.size() == m_.n_dofs() ? &m_.velocity : nullptr;
   Id converted = 0;
   std::vector<ConvertedElement> replaced;
+  // Each topology change is logged (PnmmState::events) for a restart to make again.
+  auto convert = [&](const std::vector<Id>& seeds) {
+    const Id n = convert_elements(m_, seeds, d_total, velocity, &replaced);
+    if (n > 0) m_.pnmm.events.push_back({TopologyEvent::Kind::Convert, seeds, {}});
+    return n;
+  };
   if (adaptive.any_waiting()) {
     std::vector<Id> seeds = triggered_elements(m_, velocity);
     const std::vector<Id> walled = wall_reached_elements(m_, d_total, m_.time);
     seeds.insert(seeds.end(), walled.begin(), walled.end());
-    converted += convert_elements(m_, seeds, d_total, velocity, &replaced);
+    converted += convert(seeds);
   }
   const std::vector<Id> broken = fail_links(m_, m_.time);
   if (!broken.empty()) {
     // A crack that reaches an NMM element converts it (inside an adaptive range) before
     // the covers are split, or stops there (outside one), said once per element.
     const CrackFront front = crack_front(m_, broken);
-    if (!front.convert.empty()) converted += convert_elements(m_, front.convert, d_total, velocity, &replaced);
+    if (!front.convert.empty()) converted += convert(front.convert);
     if (log_ && !front.stopped.empty() && adaptive.crack_stops == static_cast<long>(front.stopped.size()))
       log_(LogLevel::Warn, crack_stop_message(m_, front.stopped.front()) +
                                " (further stops are counted in summary.json crack_stops)");
@@ -347,6 +353,9 @@ bool Stepper::fracture_after_step(double dt) {
   if (!broken.empty()) {
     ++fracture_events_;
     contacts_.links_changed();
+    TopologyEvent event{TopologyEvent::Kind::Fracture, broken, {}};
+    for (Id l : broken) event.modes.push_back(m_.pnmm.links.state[l]);
+    m_.pnmm.events.push_back(std::move(event));
     change = apply_fracture(m_, broken);
   }
   if (!change.pattern_changed()) {

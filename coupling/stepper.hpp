@@ -38,6 +38,7 @@
 #include <string>
 #include <vector>
 
+#include "common/archive.hpp"
 #include "coupling/contact_set.hpp"
 #include "coupling/critical_step.hpp"
 #include "coupling/divergence_guard.hpp"
@@ -191,6 +192,20 @@ class Stepper {
   /// internal force of the stress, fixity springs and interface forces.
   Eigen::VectorXd out_of_balance(double t) const;
 
+  /// Checkpoints (coupling/stepper_state.cpp): everything a run carries from one step to
+  /// the next that the model does not hold (interface and contact states, the explicit
+  /// masses and energy budget, the matrices' values, and a dynamic stage under way with
+  /// its step control), so that a restart continues with the very same bits.
+  void save_state(ArchiveWriter& out) const;
+  /// Into a stepper made on the model as the deck builds it, after the model's state
+  /// (coupling/model_state.hpp) was restored. A dynamic stage that was under way is
+  /// continued by the next dynamic_stage call, from the step after the checkpoint.
+  /// Throws std::runtime_error when the data do not fit the model.
+  void load_state(ArchiveReader& in);
+  /// A dynamic stage is under way: called from its step observer, or restored by
+  /// load_state and not yet continued.
+  bool in_stage() const { return run_.active; }
+
  private:
   enum class Held { None, Stiffness, Effective, Mass };  // what solver_ holds a factor of
 
@@ -218,6 +233,37 @@ class Stepper {
   double contact_damping_ = 0;  // β_c (s) of the contact dashpots β_c K_contact (Newmark)
   long fracture_events_ = 0;
   long unsettled_steps_ = 0;  // PNMM (sub-)steps accepted with contact states still changing
+
+  // The dynamic stage under way: what its step loop carries from one grid step to the
+  // next beyond the model's state, kept here so that a checkpoint holds it.
+  struct StageRun {
+    bool active = false;  // a dynamic stage is under way
+    bool resume = false;  // restored by load_state: the next dynamic_stage continues it
+    long step = 0;        // grid steps done
+    StageReport report;   // so far
+    double t0 = 0, dt = 0, h = 0;  // the stage's start (s), its grid step and the step in use
+    long n = 0;           // grid steps of the stage
+    // Explicit: the sub-step level, the grid step of the last mass scaling for contacts,
+    // the PNMM elements' damping, and the budget's loads, fixity pull and wall forces
+    // at the last step.
+    int level = 0;
+    long rescaled_at = -1;
+    double beta_f = 0;
+    Eigen::VectorXd f_ext, pull;
+    double pull_energy = 0;
+    std::vector<Vec2> wall_prev;
+    // Newmark: the step cut in use and the settled sub-steps since the last change.
+    int cut = 0, settled_run = 0;
+  } run_;
+  /// At a dynamic stage's start: true when it continues the stage a checkpoint restored
+  /// (from its step run_.step, with everything the loop carries), else run_ starts anew.
+  bool begin_stage_run() {
+    const bool resume = run_.resume;
+    if (!resume) run_ = StageRun{};
+    run_.active = true;
+    run_.resume = false;
+    return resume;
+  }
 
   // Work vectors of the step loops, sized once per pattern.
   Eigen::VectorXd R_, w_, u_, dd_, tmp_, dtrial_, prev_dd_, v_half_;
@@ -258,6 +304,7 @@ class Stepper {
   const Eigen::VectorXd& total() const;
 
   StageReport newmark(const Stage& stage, const StepObserver& observe);
+  void newmark_start(const Stage& stage, bool lumped, bool damped, StageReport& report);
   void warn_if_waves_unresolved(const Stage& stage, double dt) const;  // newmark.cpp
   StageReport explicit_central(const Stage& stage, const StepObserver& observe);
 

@@ -88,6 +88,24 @@ int output_vtk(lua_State* L, Builder& b) {
   return 0;
 }
 
+int output_checkpoint(lua_State* L, Builder& b) {
+  check_arg_count(L, 1, 1, "output.checkpoint{ every = 1e-3 } or output.checkpoint{ wall = 600 }");
+  auto& c = b.scene.checkpoint;
+  if (c.line) fail(fmt::format("already called at line {}; call it once", c.line));
+  TableArg t(L, 1, "argument 1", {"every", "wall", "stages", "keep"});
+  if (!t.has("every") && !t.has("wall") && !t.has("stages"))
+    fail("give every (s of model time between checkpoints), wall (s of wall-clock time) or stages = true "
+         "(after every stage)");
+  c.every = t.number_or("every", 0);
+  if (t.has("every")) check_positive(c.every, "every", " (s of model time)");
+  c.wall = t.number_or("wall", 0);
+  if (t.has("wall")) check_positive(c.wall, "wall", " (s of wall-clock time)");
+  c.stages = t.boolean_or("stages", false);
+  c.keep = t.boolean_or("keep", false);
+  c.line = b.line;
+  return 0;
+}
+
 int output_fragments(lua_State* L, Builder& b) {
   check_arg_count(L, 1, 1, "output.fragments{ ejection_speed = 2, surface = \"tunnel\" }");
   auto& f = b.scene.fragments;
@@ -108,7 +126,8 @@ int output_fragments(lua_State* L, Builder& b) {
 const std::vector<DeckFunction>& output_functions() {
   static const std::vector<DeckFunction> fs = {{"history", "add", history_add},
                                                {"output", "vtk", output_vtk},
-                                               {"output", "fragments", output_fragments}};
+                                               {"output", "fragments", output_fragments},
+                                               {"output", "checkpoint", output_checkpoint}};
   return fs;
 }
 

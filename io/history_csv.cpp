@@ -1,5 +1,8 @@
 #include "io/history_csv.hpp"
 
+#include <fstream>
+#include <iterator>
+
 #include <fmt/format.h>
 
 #include <iterator>
@@ -40,6 +43,23 @@ HistoryCsv::HistoryCsv(std::filesystem::path path, std::vector<std::string> name
   }
   line_ += '\n';
   file_.stream() << line_;
+  header_bytes_ = line_.size();
+}
+
+std::string HistoryCsv::rows_text() {
+  if (file_.committed()) throw std::logic_error("HistoryCsv::rows_text after commit: " + file_.path().string());
+  file_.stream().flush();
+  std::ifstream in(file_.temp_path(), std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(header_bytes_));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.eof() && in.fail()) throw std::runtime_error("cannot read back " + file_.temp_path().string());
+  return text;
+}
+
+void HistoryCsv::append_rows(const std::string& text, std::size_t rows) {
+  if (file_.committed()) throw std::logic_error("HistoryCsv::append_rows after commit: " + file_.path().string());
+  file_.stream() << text;
+  rows_ += rows;
 }
 
 void HistoryCsv::append(double time, const std::vector<double>& values) {

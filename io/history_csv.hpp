@@ -27,11 +27,17 @@ class HistoryCsv {
   const std::vector<std::string>& names() const { return names_; }
   std::size_t rows() const { return rows_; }
 
+  /// Checkpoints: the rows written so far, as text (after the header line), and rows
+  /// appended from such a text (a restart continues the history where it stood).
+  std::string rows_text();
+  void append_rows(const std::string& text, std::size_t rows);
+
  private:
   std::vector<std::string> names_;
   AtomicOutputFile file_;
   std::string line_;  // reused row buffer: no allocation per step once it has grown
   std::size_t rows_ = 0;
+  std::size_t header_bytes_ = 0;
 };
 
 }  // namespace nmmkit::io

@@ -52,6 +52,12 @@ Json::Json(std::string_view s) : text_(quoted(s)) {}
 Json Json::object() { return Json(Kind::object); }
 Json Json::array() { return Json(Kind::array); }
 
+Json Json::raw(std::string text) {
+  Json j;
+  j.text_ = std::move(text);
+  return j;
+}
+
 Json& Json::set(std::string key, Json value) {
   if (kind_ != Kind::object) throw std::logic_error("Json::set on a value that is not an object");
   std::string k = quoted(key);

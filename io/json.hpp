@@ -36,6 +36,9 @@ class Json {
 
   static Json object();
   static Json array();
+  /// A value given as JSON text (from an earlier dump(), as a checkpoint keeps it);
+  /// written as it is.
+  static Json raw(std::string text);
 
   /// Object member; setting an existing key replaces its value in place (it keeps its
   /// position; the key search is linear, summary objects are small). Throws

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "common/clock.hpp"
@@ -15,6 +17,7 @@
 #include "common/input_error.hpp"
 #include "coupling/fragments.hpp"
 #include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
 #include "io/deck.hpp"
 #include "io/history_csv.hpp"
 #include "io/json.hpp"
@@ -55,6 +58,9 @@ class VtkSchedule {
     }
     return false;
   }
+  /// Model time of the next frame by interval (a checkpoint keeps it).
+  double next() const { return next_; }
+  void set_next(double t) { next_ = t; }
 
  private:
   const coupling::VtkOutput& v_;
@@ -119,12 +125,35 @@ RunSummary run(const RunOptions& options, const Logger& log) {
     if (log) log(LogLevel::Info, s);
   };
 
+  stop_requested.store(false);  // a stop asked of an earlier run in this process is not this one's
   if (options.threads > 0) set_threads(options.threads);
   info(fmt::format("threads: {}", max_threads()));
+  // A restart takes the deck's -D values from the checkpoint and needs the same deck.
+  std::optional<Checkpoint> restart;
+  std::map<std::string, std::string> params = options.params;
+  if (!options.restart.empty()) {
+    restart = Checkpoint::read(options.restart);
+    if (!params.empty() && params != restart->params()) {
+      std::string given;
+      for (const auto& [k, v] : restart->params()) given += fmt::format(" -D {}={}", k, v);
+      throw DeckError(fmt::format("--restart {}: the checkpoint was written with{}; give the same -D values or none",
+                                  options.restart.string(), given.empty() ? " no -D values" : given));
+    }
+    params = restart->params();
+  }
   auto t0 = Clock::now();
-  const coupling::Scene scene = load_deck(options.deck_path, options.params, log);
+  const coupling::Scene scene = load_deck(options.deck_path, params, log);
   const double deck_s = seconds_since(t0);
   info(fmt::format("deck '{}' read in {:.3f} s", options.deck_path, deck_s));
+  if (restart && restart->deck_text() != scene.deck_text)
+    throw DeckError(fmt::format("--restart {}: {} is not the deck the checkpoint was written from (the text "
+                                "differs); continue with that deck (its text is in the checkpoint's summary.json "
+                                "deck_text), or run this one from the start",
+                                options.restart.string(), options.deck_path));
+  if (restart && restart->nmmkit_version() != version() && log)
+    log(LogLevel::Warn, fmt::format("--restart: the checkpoint was written by nmmkit {}, this is {}: the run goes on, "
+                                    "but its bits may differ from the run that was never stopped",
+                                    restart->nmmkit_version(), version()));
 
   // The model, its stepper and the scenes they point into; an excavation replaces them.
   coupling::Simulation sim;
@@ -186,6 +215,32 @@ RunSummary run(const RunOptions& options, const Logger& log) {
   };
   check_span(0);
 
+  // A restart: the excavations before the checkpoint's stage made again (on the model as
+  // built: the state is the checkpoint's), then its state.
+  int first_stage = 0;
+  if (restart) {
+    const DriverState& d = restart->driver();
+    if (d.stage < 0 || d.stage > n_stages || (d.in_stage && d.stage == n_stages))
+      throw std::runtime_error(fmt::format("--restart {}: it stands at stage {} of a deck with {} stages",
+                                           options.restart.string(), d.stage + 1, n_stages));
+    int span = 0;
+    for (int i = 0; i < d.stage; ++i)
+      if (scene.stages[i].kind == coupling::Stage::Kind::Excavate) {
+        try {
+          coupling::excavate(sim, i, Logger{});
+        } catch (const InputError& e) {
+          throw located(options.deck_path, e);
+        }
+        span = i + 1;
+      }
+    if (span > 0) check_span(span);
+    restart->restore(sim);
+    first_stage = d.stage;
+    info(fmt::format("restarted from {} at t = {:.6g} s, {} stage {} (line {})", options.restart.string(),
+                     sim.model->time, d.in_stage ? "in" : "before", d.stage + 1,
+                     d.stage < n_stages ? scene.stages[d.stage].line : 0));
+  }
+
   if (stop_requested.load()) {
     if (log) log(LogLevel::Warn, "stopped on request before the first stage: nothing written");
     summary.stopped = true;
@@ -199,6 +254,11 @@ RunSummary run(const RunOptions& options, const Logger& log) {
   VtkSeries vtk(summary.out_dir / "vtk", scene.deck_name);
 
   Json stages = Json::array();
+  std::vector<std::string> stage_json;  // the entries' text, for checkpoints
+  auto push_stage = [&](Json entry) {
+    stage_json.push_back(entry.dump(0));
+    stages.push(std::move(entry));
+  };
   double output_s = 0;
   std::vector<double> row;
   row.reserve(sim.model->probes.size());
@@ -227,6 +287,79 @@ RunSummary run(const RunOptions& options, const Logger& log) {
     output_s += seconds_since(t_out);
   };
   std::vector<std::string> table;  // the final table, one line per stage
+  // The outputs a restart continues: history rows, VTK files (copied from the run's
+  // folder into this one when they differ), fragments rows, summary entries, timers.
+  double stress_s = 0, step_rhs_s = 0, step_solve_s = 0, step_update_s = 0;
+  bool vtk_written = false;
+  const auto& checkpoints = scene.checkpoint;
+  double next_checkpoint = checkpoints.every > 0 ? checkpoints.every : std::numeric_limits<double>::infinity();
+  std::int64_t checkpoint_sequence = 0;
+  if (restart) {
+    const DriverState& d = restart->driver();
+    history.append_rows(d.history_rows, d.history_row_count);
+    std::error_code same_error;
+    if (!std::filesystem::equivalent(d.out_dir, summary.out_dir, same_error))
+      for (const auto& f : d.vtk) {
+        const auto from = d.out_dir / "vtk" / f.file, to = summary.out_dir / "vtk" / f.file;
+        std::error_code copy_error;
+        if (std::filesystem::exists(from, copy_error))
+          std::filesystem::copy_file(from, to, std::filesystem::copy_options::overwrite_existing, copy_error);
+        if (copy_error && log)
+          log(LogLevel::Warn, fmt::format("--restart: {} listed by the checkpoint could not be copied: {}",
+                                          from.string(), copy_error.message()));
+      }
+    vtk.continue_from(d.vtk);
+    fragments_csv = d.fragments_csv;
+    for (const auto& text : d.stage_json) push_stage(Json::raw(text));
+    table = d.table;
+    vtk_written = d.vtk_written;
+    stress_s = d.stress_s, step_rhs_s = d.step_rhs_s, step_solve_s = d.step_solve_s;
+    step_update_s = d.step_update_s, output_s = d.output_s;
+    next_checkpoint = d.next_checkpoint;
+    checkpoint_sequence = d.sequence;
+  }
+  // Checkpoints: when output.checkpoint asks (model time past a multiple of `every`, or
+  // `wall` seconds since the last), and on a stop.
+  auto last_checkpoint = Clock::now();
+  auto checkpoint_due = [&] {
+    bool due = false;
+    const double now = sim.model->time;
+    if (now >= next_checkpoint - 1e-9 * checkpoints.every) {
+      due = true;
+      while (next_checkpoint <= now + 1e-9 * checkpoints.every) next_checkpoint += checkpoints.every;
+    }
+    if (checkpoints.wall > 0 && seconds_since(last_checkpoint) >= checkpoints.wall) due = true;
+    return due;
+  };
+  auto write_checkpoint_now = [&](int stage_index, bool in_stage, double vtk_next) {
+    const auto t_out = Clock::now();
+    DriverState d;
+    d.stage = stage_index;
+    d.in_stage = in_stage;
+    d.out_dir = std::filesystem::absolute(summary.out_dir);
+    d.history_rows = history.rows_text();
+    d.history_row_count = history.rows();
+    d.vtk = vtk.datasets();
+    d.fragments_csv = fragments_csv;
+    d.stage_json = stage_json;
+    d.table = table;
+    d.vtk_written = vtk_written;
+    d.vtk_next = vtk_next;
+    d.stress_s = stress_s, d.step_rhs_s = step_rhs_s, d.step_solve_s = step_solve_s;
+    d.step_update_s = step_update_s, d.output_s = output_s;
+    d.next_checkpoint = next_checkpoint;
+    d.sequence = ++checkpoint_sequence;
+    const auto path =
+        summary.out_dir / (checkpoints.keep ? fmt::format("checkpoint_{}.nmmck", d.sequence) : "checkpoint.nmmck");
+    write_checkpoint(path, scene.deck_text, params, d, sim);
+    summary.checkpoint = path;
+    last_checkpoint = Clock::now();
+    const double write_s = seconds_since(t_out);
+    output_s += write_s;
+    info(fmt::format("checkpoint {} at t = {:.6g} s ({} stage {}): {} ({:.3g} MB, {:.2f} s)", d.sequence,
+                     sim.model->time, in_stage ? "in" : "before", stage_index + 1, path.string(),
+                     static_cast<double>(std::filesystem::file_size(path)) / 1e6, write_s));
+  };
   auto table_line = [&](int index, const coupling::Stage& st, const std::string& kind, const std::string& scheme,
                         long steps, double dt, double t_end, double wall, int factorizations, int solves) {
     table.push_back(fmt::format("{:>5} {:>5}  {:<8} {:<20} {:>8} {:>10} {:>11} {:>9.3f} {:>7} {:>8}", index, st.line,
@@ -234,8 +367,6 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                                 dt > 0 ? fmt::format("{:.3g}", dt) : "-", fmt::format("{:.6g}", t_end), wall,
                                 factorizations, solves));
   };
-  double stress_s = 0, step_rhs_s = 0, step_solve_s = 0, step_update_s = 0;
-  bool vtk_written = false;
   int index = 0;
   // The table counts each stage's factorisations and solves, the checks before the first
   // stage (its factorisation) included in that stage.
@@ -257,18 +388,29 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                                       "state reached there (summary.json \"stopped\")",
                                       sim.model->time, where, index, stage.line));
   };
-  for (const auto& stage : scene.stages) {
+  // After a stage: a checkpoint before the next one, if one is due.
+  auto after_stage = [&] {
+    if (checkpoint_due() || checkpoints.stages) write_checkpoint_now(index, false, 0);
+  };
+  for (index = first_stage; index < n_stages;) {
+    const auto& stage = scene.stages[index];
     ++index;
-    if (stop_requested.load()) {
-      stop_here(stage, "before");
-      break;
+    // Restarted inside this stage: it was entered before the checkpoint.
+    const bool resuming = restart && index - 1 == first_stage && restart->driver().in_stage;
+    if (!resuming) {
+      if (stop_requested.load()) {
+        stop_here(stage, "before");
+        write_checkpoint_now(index - 1, false, 0);
+        break;
+      }
+      sim.stepper->enter_stage(index - 1);  // staged conditions (bc.* after a model.solve, :remove())
     }
-    sim.stepper->enter_stage(index - 1);  // staged conditions (bc.* after a model.solve, :remove())
     if (stage.kind == coupling::Stage::Kind::ResetDisplacement) {
       sim.stepper->reset_displacement();
       info("reset displacement");
-      stages.push(Json::object().set("kind", "reset_displacement").set("line", stage.line));
+      push_stage(Json::object().set("kind", "reset_displacement").set("line", stage.line));
       table_line(index, stage, "reset", "-", 0, 0, sim.model->time, 0, 0, 0);
+      after_stage();
       continue;
     }
     const auto t_stage = Clock::now();
@@ -280,7 +422,7 @@ RunSummary run(const RunOptions& options, const Logger& log) {
       }
       check_span(index);
       factor0 = solves0 = 0;  // a new stepper counts from zero
-      stages.push(Json::object()
+      push_stage(Json::object()
                       .set("kind", "excavate")
                       .set("line", stage.line)
                       .set("name", stage.excavation.outline.name)
@@ -288,6 +430,7 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                       .set("elements", static_cast<long>(sim.model->n_elements()))
                       .set("dofs", static_cast<long>(sim.model->n_dofs())));
       table_line(index, stage, "excavate", "-", 0, 0, sim.model->time, seconds_since(t_stage), 0, 0);
+      after_stage();
       continue;
     }
     if (stage.kind == coupling::Stage::Kind::Static) {
@@ -298,7 +441,7 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                        "solve {:.3f} s; residual {:.2e}",
                        stage.line, seconds_since(t_stage), sim.stepper->assemble_seconds(), s.analyse_s, s.factorize_s,
                        s.solve_s, r.residual_ratio));
-      stages.push(Json::object()
+      push_stage(Json::object()
                       .set("kind", "static")
                       .set("line", stage.line)
                       .set("time", r.time)
@@ -310,15 +453,17 @@ RunSummary run(const RunOptions& options, const Logger& log) {
       int nf = 0, ns = 0;
       counted(nf, ns);
       table_line(index, stage, "static", "-", 0, 0, sim.model->time, seconds_since(t_stage), nf, ns);
+      after_stage();
       continue;
     }
 
     // A dynamic stage: a history row every step, VTK frames as output.vtk says.
-    if (scene.vtk.enabled && !vtk_written) {
+    if (scene.vtk.enabled && !vtk_written && !resuming) {
       record_vtk();  // the initial state
       vtk_written = true;
     }
     VtkSchedule schedule(scene.vtk, stage, sim.model->time);
+    if (resuming) schedule.set_next(restart->driver().vtk_next);
     coupling::StageReport r;
     bool frame_now = false;  // the step just recorded wrote a VTK frame
     try {
@@ -326,12 +471,14 @@ RunSummary run(const RunOptions& options, const Logger& log) {
         record_history();
         frame_now = schedule.due(step);
         if (frame_now) record_vtk();
-        if (stop_requested.load(std::memory_order_relaxed) && !step.last) throw StopAtStep{step.time};
+        const bool stop = stop_requested.load(std::memory_order_relaxed) && !step.last;
+        if (stop || checkpoint_due()) write_checkpoint_now(index - 1, true, schedule.next());
+        if (stop) throw StopAtStep{step.time};
       });
     } catch (const StopAtStep&) {
       if (scene.vtk.enabled && !frame_now) record_vtk();  // the state it stopped in
       stop_here(stage, "in");
-      stages.push(Json::object().set("kind", "dynamic").set("line", stage.line).set("stopped_at", sim.model->time));
+      push_stage(Json::object().set("kind", "dynamic").set("line", stage.line).set("stopped_at", sim.model->time));
       break;
     }
     vtk_written = true;
@@ -422,10 +569,11 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                               .set("update", r.update_s)
                               .set("output", r.observe_s)
                               .set("total", r.wall_s));
-    stages.push(st);
+    push_stage(st);
     int nf = 0, ns = 0;
     counted(nf, ns);
     table_line(index, stage, "dynamic", scheme, r.steps, r.dt, sim.model->time, seconds_since(t_stage), nf, ns);
+    after_stage();
   }
   history.commit();
   info(fmt::format("{:>5} {:>5}  {:<8} {:<20} {:>8} {:>10} {:>11} {:>9} {:>7} {:>8}", "stage", "line", "kind",
@@ -518,6 +666,13 @@ RunSummary run(const RunOptions& options, const Logger& log) {
       .set("adaptive", adaptive_json(sim.model->pnmm.adaptive))
       .set("stages", stages)
       .set("stopped", stopped)
+      .set("checkpoint", summary.checkpoint.empty() ? Json() : Json(summary.checkpoint.string()))
+      .set("restarted_from", restart ? Json::object()
+                                           .set("file", options.restart.string())
+                                           .set("time", restart->time())
+                                           .set("stage", restart->driver().stage + 1)
+                                           .set("in_stage", restart->driver().in_stage)
+                                     : Json())
       .set("deck_text", scene.deck_text);
   write_file_atomic(summary.out_dir / "summary.json", summary_json.dump());
   info(fmt::format("wrote {} (history.csv, vtk/{}.pvd, {}summary.json) in {:.3f} s total", summary.out_dir.string(),

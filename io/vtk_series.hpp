@@ -64,13 +64,21 @@ class VtkSeries {
   /// Number of time steps listed so far.
   std::size_t steps() const { return datasets_.empty() ? 0 : datasets_.back().step + 1; }
 
- private:
   struct DataSet {
     std::size_t step;
     double time;
     Part part;
     std::string file;  // relative to the .pvd's folder
   };
+  /// Checkpoints: the files listed so far, and a series that continues such a list (the
+  /// files must be in the folder; the .pvd listing them is written at once).
+  const std::vector<DataSet>& datasets() const { return datasets_; }
+  void continue_from(std::vector<DataSet> listed) {
+    datasets_ = std::move(listed);
+    if (!datasets_.empty()) write_pvd();
+  }
+
+ private:
 
   std::size_t step_for(double time, Part part) const;
   std::string file_name(std::size_t step, Part part) const;

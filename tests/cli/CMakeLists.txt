@@ -50,3 +50,10 @@ foreach(sig INT TERM)
             ${CMAKE_CURRENT_BINARY_DIR}/stop_${sig} ${sig})
   set_tests_properties(cli_stop_on_sig${sig} PROPERTIES LABELS cli TIMEOUT 120)
 endforeach()
+
+# A run stopped by SIGINT continues from the checkpoint the stop wrote to the same bits
+# as the run that was never stopped (tests/cli/interrupt_restart.sh).
+add_test(NAME cli_restart_after_sigint
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_restart.sh $<TARGET_FILE:nmmkit> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/restart_after_sigint)
+set_tests_properties(cli_restart_after_sigint PROPERTIES LABELS cli TIMEOUT 240 COST 40)

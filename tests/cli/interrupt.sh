@@ -29,7 +29,7 @@ if [ -x /usr/bin/python3 ]; then
 import csv, json, sys
 out = sys.argv[1]
 stopped = json.load(open(out + "/summary.json"))["stopped"]
-assert stopped and stopped["where"] == "in" and stopped["line"] == 13, stopped
+assert stopped and stopped["where"] == "in" and stopped["line"] == 14, stopped
 last = list(csv.DictReader(open(out + "/history.csv")))[-1]
 assert float(last["time"]) == stopped["time"], (last["time"], stopped["time"])
 print("stopped at t =", stopped["time"], "s; history ends there")

@@ -493,9 +493,9 @@ TEST(DeckFunctionNames, AreUniqueAndQualified) {
                         "bc.fix",          "bc.displacement", "bc.traction",
                         "bc.stress",       "bc.pressure",     "bc.viscous",
                         "load.body",       "stress.initial",  "history.add",
-                        "output.vtk",      "output.fragments", "model.solve",    "model.reset_displacement", "model.excavate"})
+                        "output.vtk",      "output.fragments", "output.checkpoint", "model.solve",  "model.reset_displacement", "model.excavate"})
     EXPECT_EQ(unique.count(n), 1u) << n;
-  EXPECT_EQ(names.size(), 36u);
+  EXPECT_EQ(names.size(), 37u);
 }
 
 }  // namespace

@@ -76,6 +76,8 @@ const BadDeck kBadDecks[] = {
     {"error_object", 2, "error(...) was given a table value instead of a message"},
     {"fracture_damping_range", 8, "fracture_damping must be in [0, 1)"},
     {"adaptive_trigger", 6, "trigger must be in (0, 1]"},
+    {"checkpoint_every", 6, "every must be > 0"},
+    {"checkpoint_nothing", 6, "give every (s of model time between checkpoints), wall"},
     {"adaptive_buffer", 6, "buffer must be a whole number of element rings in [0, 8]"},
     {"adaptive_no_strength", 4, "is used in a PNMM zone, where links need a strength: add tensile", true},
     {"fracture_damping_newmark", 8, "fracture_damping belongs to the explicit scheme"},
