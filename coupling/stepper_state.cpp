@@ -60,8 +60,16 @@ void Stepper::save_state(ArchiveWriter& out) const {
   // The matrices' values: updated in place by conversions (SystemMatrices::
   // update_element_stiffness) and by open-close refreshes, so an assembly from scratch
   // would differ from them in the last bits.
+  // Without interface terms (explicit mode) kel is kel0 and kfull0 is kfull, bit for bit:
+  // stored once (a third of the file of the tunnel example).
   out.put(sys_.assembled);
-  if (sys_.assembled) out.put(sys_.kel0), out.put(sys_.kel), out.put(sys_.kfull), out.put(sys_.kfull0);
+  if (sys_.assembled) {
+    const bool kel_own = sys_.kel != sys_.kel0, kfull0_own = sys_.kfull0 != sys_.kfull;
+    out.put(kel_own), out.put(kfull0_own);
+    out.put(sys_.kel0), out.put(sys_.kfull);
+    if (kel_own) out.put(sys_.kel);
+    if (kfull0_own) out.put(sys_.kfull0);
+  }
   // The explicit scheme's masses, bounds and budget.
   out.put(mexp_), out.put(piece_rows_), out.put(contact_rows_);
   out.put(max_capped_contacts_), out.put(omega_el2_);
@@ -96,7 +104,17 @@ void Stepper::load_state(ArchiveReader& in) {
   if (in.take<bool>()) {
     ensure_assembled();
     const Eigen::Index nnz = sys_.kel0.size();
-    for (Eigen::VectorXd* v : {&sys_.kel0, &sys_.kel, &sys_.kfull, &sys_.kfull0}) get_sized(in, *v, nnz, "a matrix");
+    const bool kel_own = in.take<bool>(), kfull0_own = in.take<bool>();
+    get_sized(in, sys_.kel0, nnz, "a matrix");
+    get_sized(in, sys_.kfull, nnz, "a matrix");
+    if (kel_own)
+      get_sized(in, sys_.kel, nnz, "a matrix");
+    else
+      sys_.kel = sys_.kel0;
+    if (kfull0_own)
+      get_sized(in, sys_.kfull0, nnz, "a matrix");
+    else
+      sys_.kfull0 = sys_.kfull;
   }
   held_ = Held::None;
   effective_.reset();
