@@ -92,9 +92,11 @@ TEST(ExplicitContact, BlockSlidesDownInclinedWallsAsTheClosedForm) {
 // once it drops the block onto its contact springs, whose force then rings between 0 and
 // twice the weight and lets the block slip at the dips (a property of that start, not of
 // the contact). Measured 0.6–7 µm (the elastic settling); bound 1e-4 of the 0.5 m block.
-// Not at 45°: there the run gains energy (open defect, see the issue note).
+// 45° gained energy in an earlier version and was left out; it now settles as the others
+// (2.3 µm, and KE 6e-24 J after 1 s). Which later change cured it was not traced, so the
+// case is in again to guard against its return.
 TEST(ExplicitContact, BlockSticksOnInclinedWallsWhenFrictionExceedsTheSlope) {
-  for (const double theta : {20.0, 30.0, 60.0}) {
+  for (const double theta : {20.0, 30.0, 45.0, 60.0}) {
     double moved = 0;
     slide_down({{"theta", num(theta)}, {"phi", num(1.25 * theta)}, {"time", "0.3"}, {"ramp", "0.05"}}, theta, &moved);
     std::printf("theta %.0f, phi %.2f: moved %.3g m\n", theta, 1.25 * theta, moved);
