@@ -56,6 +56,9 @@ std::string num(double v) {
 double slide_down(const Params& p, double theta_deg, double* moved = nullptr) {
   DeckRun r = build("tests/pnmm_contact/decks/incline.lua", p);
   for (const auto& stage : r.scene->stages) r.reports.push_back(r.stepper->dynamic_stage(stage));
+  const double th = theta_deg * kPi / 180, ux = probe(r, "ux"), uy = probe(r, "uy");
+  if (moved) *moved = std::hypot(ux, uy);
+  if (p.count("scheme") && p.at("scheme") == "newmark") return -(ux * std::cos(th) + uy * std::sin(th));
   EXPECT_EQ(r.reports.back().scheme, "explicit");
   EXPECT_EQ(r.reports.back().max_open_close, 0);
   // The energy budget closes: gravity's work = kinetic + internal + springs + friction +
@@ -64,8 +67,6 @@ double slide_down(const Params& p, double theta_deg, double* moved = nullptr) {
   // law restarts its spring, is not counted, and it grows with the ringing on the wall).
   const auto& e = r.reports.back().budget;
   EXPECT_LT(std::abs(e.closing), 1e-2 * std::max(e.external, 1e-12)) << "closing " << e.closing << " J of " << e.external;
-  const double th = theta_deg * kPi / 180, ux = probe(r, "ux"), uy = probe(r, "uy");
-  if (moved) *moved = std::hypot(ux, uy);
   return -(ux * std::cos(th) + uy * std::sin(th));
 }
 
@@ -85,6 +86,26 @@ TEST(ExplicitContact, BlockSlidesDownInclinedWallsAsTheClosedForm) {
       std::printf("theta %.0f, phi %.2f: slide %.5f m, closed form %.5f m (%+.3f %%)\n", theta, phi, s, exact,
                   100 * (s / exact - 1));
       EXPECT_NEAR(s / exact, 1.0, 0.02) << "theta " << theta << ", phi " << phi;
+    }
+}
+
+// The same slides under Newmark (the deck's dt = 1 ms, average acceleration, the
+// open-close iteration with step cuts). The issue measured under a tenth of the closed
+// form, with thousands of step cuts; now +0.26 … +0.66 % to 45° and −0.9 / −2.6 % at 60°
+// (φ = 30°, 39°). Tolerance 3 %: the measured worst with a margin; the cause of the 60°
+// deficit (slower than the closed form, as a stick phase would give) is not traced.
+TEST(ExplicitContact, BlockSlidesDownInclinedWallsUnderNewmarkToo) {
+  const double T = 0.5, g = 9.81;
+  for (const double theta : {20.0, 30.0, 45.0, 60.0})
+    for (const double f : {0.5, 0.65}) {
+      const double phi = f * theta;
+      const double th = theta * kPi / 180, ph = phi * kPi / 180;
+      const double exact = 0.5 * g * (std::sin(th) - std::cos(th) * std::tan(ph)) * T * T;
+      const double s =
+          slide_down({{"theta", num(theta)}, {"phi", num(phi)}, {"time", num(T)}, {"scheme", "newmark"}}, theta);
+      std::printf("newmark: theta %.0f, phi %.2f: slide %.5f m, closed form %.5f m (%+.3f %%)\n", theta, phi, s, exact,
+                  100 * (s / exact - 1));
+      EXPECT_NEAR(s / exact, 1.0, 0.03) << "theta " << theta << ", phi " << phi;
     }
 }
 
