@@ -199,11 +199,12 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   }
   setup_dynamic(stage, h, &report);
   const bool damped = alpha != 0 || beta_r != 0 || beta_f != 0 || sys_.has_cdash;
-  auto damping_force = [&](const Eigen::VectorXd& v, Eigen::VectorXd& R) {
-    // C v with C = α M + β K_el + β_f K_pnmm (the viscous boundaries' C_dashpot apart, in
-    // radiation_force; the contact dashpots are in the contact forces).
+  // R −= C v with C = α M + β (K_el + K_pen) + β_f K_pnmm (the viscous boundaries'
+  // C_dashpot apart; the contact dashpots are in the contact forces); β K_pen on the
+  // springs' stretch rate v − ū̇, ū̇ over [ta, tb] (add_support_rate_damping).
+  auto damping_force = [&](const Eigen::VectorXd& v, double ta, double tb, Eigen::VectorXd& R) {
     if (alpha != 0) R.array() -= alpha * mexp_.array() * v.array();
-    if (beta_r != 0) sys_.multiply_add(sys_.kfull0, v, R, -beta_r);
+    if (beta_r != 0) sys_.multiply_add(sys_.kfull0, v, R, -beta_r), add_support_rate_damping(beta_r, ta, tb, R);
     if (beta_f != 0) elements_.subtract_pnmm_viscous_force(v, beta_f, R);
   };
   // The fixity springs act at the displacement the step will reach (explicit_system.hpp):
@@ -221,7 +222,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   StageReport::Energy& E = budget_;
   if (!resume) {
     forward_springs(t0, d_v, R_);
-    if (damped) damping_force(d_v, R_);
+    if (damped) damping_force(d_v, t0, t0 + h, R_);
     if (sys_.has_cdash) sparse_add(sys_.Cdash, d_v, R_, -1);
     explicit_.solve(R_, d_a);
     report.initial_acceleration = "solved";
@@ -260,7 +261,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
     forward_springs(t, v_lag, R_);
     if (damped) {
       tmp_ = R_;
-      damping_force(v_lag, R_);
+      damping_force(v_lag, t - h, t + h, R_);  // ū̇(t): A* puts β K_pen at v_{n+1}
       if (count) E.damping += (tmp_ - R_).dot(v_lag) * h;  // C v½ · v½ h
       if (sys_.has_cdash) {  // the viscous boundaries: what they radiate out
         tmp_ = R_;
@@ -338,6 +339,20 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
       report.rhs_s += seconds_since(tc);
       tc = Clock::now();
       explicit_.solve(R_, d_a);
+      // A* holds the boundary terms' damping at v_{n+1} = v_{n+½} + h/2 a_{n+1}: the
+      // budget has their part at v_{n+½} (forces_at), here the rest, h/2 C a_{n+1}.
+      // (Without it a strip pulled by a bc.displacement with Rayleigh β closed with 9 %
+      // of its work missing: the springs' β K_pen dragged through the start's ramp.)
+      if (beta_r != 0 && sys_.Kpen.nonZeros() > 0) {
+        tmp_.setZero();
+        sparse_add(sys_.Kpen, d_a, tmp_, beta_r * h / 2);
+        E.damping += tmp_.dot(d_v) * h;
+      }
+      if (sys_.has_cdash) {
+        tmp_.setZero();
+        sparse_add(sys_.Cdash, d_a, tmp_, h / 2);
+        E.radiated += tmp_.dot(d_v) * h;
+      }
       d_v.noalias() += (h / 2) * d_a;
       report.solve_s += seconds_since(tc);
       ++report.explicit_substeps;

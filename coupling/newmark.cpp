@@ -50,7 +50,7 @@ void Stepper::newmark_start(const Stage& stage, bool lumped, bool damped, StageR
   // Initial acceleration: M a0 = R(t0) − C v0, unless the state already satisfies it (at
   // rest in equilibrium, or continuing a stage with the same mass).
   residual(t0, R_);
-  if (damped) damping_times_add(lumped, alpha, beta_r, d_v, R_, -1);
+  if (damped) damping_times_add(lumped, alpha, beta_r, d_v, R_, -1), add_support_rate_damping(beta_r, t0, t0 + h, R_);
   w_ = R_;
   sys_.mass_times_add(lumped, d_a, w_, -1);
   double scale = fint_.norm();
@@ -198,6 +198,7 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
         if (damped) {
           u_.noalias() = a3 * d_v + a4 * d_a;
           damping_times_add(lumped, alpha, beta_r, u_, R_, -1);
+          add_support_rate_damping(beta_r, t1 - h, t1 + h, R_);  // ū̇ at t_{n+1}, where C v_{n+1} acts
         }
         report.rhs_s += seconds_since(tc);
         tc = Clock::now();

@@ -77,6 +77,12 @@ void Stepper::damping_times_add(bool lumped, double alpha, double beta, const Ei
   }
 }
 
+void Stepper::add_support_rate_damping(double beta, double t0, double t1, Eigen::VectorXd& R) const {
+  if (beta == 0 || !force_->has_pull() || !(t1 > t0)) return;
+  force_->add_pull(t1, R, beta / (t1 - t0));
+  force_->add_pull(t0, R, -beta / (t1 - t0));
+}
+
 // ---------------------------------------------------------------------------------------
 // Forces and state
 

@@ -300,6 +300,11 @@ class Stepper {
   /// y += s · C x with C = α M + β K + C_dashpot (+ β_c K_contact).
   void damping_times_add(bool lumped, double alpha, double beta, const Eigen::VectorXd& x, Eigen::VectorXd& y,
                          double s) const;
+  /// R += β (P(t1) − P(t0)) / (t1 − t0): Rayleigh's β K_pen acts on the fixity springs'
+  /// stretch rate v − ū̇, not on v alone (K_pen ū̇ = Ṗ, P the pull of bc.displacement).
+  /// Without it a moving support dragged the model by β K_pen ū̇: a strip pulled at
+  /// 0.1 m/s with β = 1e-6 s lost 80 kJ to damping instead of 0.11 J.
+  void add_support_rate_damping(double beta, double t0, double t1, Eigen::VectorXd& R) const;
   /// The total displacement into dtot_ (and a reference to it).
   const Eigen::VectorXd& total() const;
 

@@ -277,6 +277,31 @@ TEST(Energy, StiffnessProportionalDampingDissipates) {
 // the far end head-on. The energy left in the model once the pulse has reached the end
 // and its reflection travels back is below 2 % of the pulse's energy; without dashpots
 // it is all still there.
+// Rayleigh's β K includes the fixity springs; on a support that bc.displacement moves it
+// must act on the springs' stretch rate v − ū̇, not on v: damping the support's own motion
+// dragged the strip pulled at 0.1 m/s by β K_pen ū̇, and with β = 1e-6 s the damping took
+// 99.9 % of the support's work (80 kJ where the strip stores 108 J). Now, for β = 1e-6
+// and 1e-5 s: the strip's stress is E v0 (t − tr/2) / L (1 %: the ringing of the start),
+// the support does the work of the undamped run (1 %: the ringing's kinetic energy,
+// measured 0.3 %), the damping takes under 1 % of it (measured 0.05 % and 0.14 %: the
+// strip's own strain-rate dissipation is supplied through the support's damper), and
+// the budget closes within 0.5 % (measured 0.1 %, 0.02 %).
+TEST(Energy, RayleighDampingActsOnTheStretchOfMovingSupports) {
+  const double E = 60e9, v0 = 0.1, tr = 2e-4, L = 1.0;
+  const DeckRun plain = run_deck("pulled_strip.lua");
+  const double work0 = plain.reports.back().budget.external;
+  for (const char* beta : {"1e-6", "1e-5"}) {
+    const DeckRun r = run_deck("pulled_strip.lua", {{"beta", beta}});
+    const auto& b = r.reports.back().budget;
+    std::printf("beta %s s: external %.6g J (undamped %.6g), damping %.4g J, closing %.3g J\n", beta, b.external, work0,
+                b.damping, b.closing);
+    EXPECT_NEAR(r["sxx_mid"].back(), E * v0 * (r.time.back() - tr / 2) / L, 0.01 * E * v0 * r.time.back() / L);
+    EXPECT_NEAR(b.external, work0, 0.01 * work0);
+    EXPECT_LT(std::abs(b.damping), 0.01 * b.external);
+    EXPECT_LT(std::abs(b.closing), 0.005 * b.external);
+  }
+}
+
 TEST(Viscous, PWaveHeadOnReflectsLessThanTwoPercent) {
   for (const std::string scheme : {"newmark", "explicit"}) {
     for (int viscous : {1, 0}) {
