@@ -147,7 +147,7 @@ RunSummary run(const RunOptions& options, const Logger& log) {
   info(fmt::format("deck '{}' read in {:.3f} s", options.deck_path, deck_s));
   if (restart && restart->deck_text() != scene.deck_text)
     throw DeckError(fmt::format("--restart {}: {} is not the deck the checkpoint was written from (the text "
-                                "differs); continue with that deck (its text is in the checkpoint's summary.json "
+                                "differs); continue with that deck (the run that wrote it has its text in summary.json, "
                                 "deck_text), or run this one from the start",
                                 options.restart.string(), options.deck_path));
   if (restart && restart->nmmkit_version() != version() && log)
