@@ -163,7 +163,8 @@ RunSummary run(const RunOptions& options, const Logger& log) {
   } catch (const InputError& e) {
     throw located(options.deck_path, e);
   }
-  const auto& t = sim.model->times;
+  // The first model's build times, copied: an excavation replaces the model (and these).
+  const coupling::PhaseTimes t = sim.model->times;
   info(fmt::format("model: {} covers, {} elements ({} cut triangles), {} blocks, {} dofs", sim.model->cut.covers.size(),
                    sim.model->n_elements(), sim.model->cut.n_cut_triangles, sim.model->cut.n_blocks, sim.model->n_dofs()));
   info(fmt::format("build: mesh {:.3f} s, cut {:.3f} s, covers {:.3f} s, conditions {:.3f} s", t.mesh, t.cut,
