@@ -75,39 +75,33 @@ double slide_down(const Params& p, double theta_deg, double* moved = nullptr) {
 // drop onto them. Tolerance 2 % (the issue's). Closer to θ the friction deficit of that
 // ringing (stick phases of points whose normal stress dips) is magnified by tan φ /
 // (tan θ − tan φ): at φ = 0.8 θ the slide runs 2–10 % long (open; see the issue note).
-TEST(ExplicitContact, BlockSlidesDownInclinedWallsAsTheClosedForm) {
+/// The slide at t = 0.5 s for walls at 20°, 30°, 45°, 60° and φ = θ/2, 0.65 θ against
+/// ½ g (sin θ − cos θ tan φ) t², within `tolerance` (relative), with the deck's scheme
+/// ("explicit" unless `scheme` names one).
+void expect_slides_as_closed_form(const std::string& scheme, double tolerance) {
   const double T = 0.5, g = 9.81;
   for (const double theta : {20.0, 30.0, 45.0, 60.0})
     for (const double f : {0.5, 0.65}) {
       const double phi = f * theta;
       const double th = theta * kPi / 180, ph = phi * kPi / 180;
       const double exact = 0.5 * g * (std::sin(th) - std::cos(th) * std::tan(ph)) * T * T;
-      const double s = slide_down({{"theta", num(theta)}, {"phi", num(phi)}, {"time", num(T)}}, theta);
-      std::printf("theta %.0f, phi %.2f: slide %.5f m, closed form %.5f m (%+.3f %%)\n", theta, phi, s, exact,
-                  100 * (s / exact - 1));
-      EXPECT_NEAR(s / exact, 1.0, 0.02) << "theta " << theta << ", phi " << phi;
+      Params p = {{"theta", num(theta)}, {"phi", num(phi)}, {"time", num(T)}};
+      if (!scheme.empty()) p["scheme"] = scheme;
+      const double s = slide_down(p, theta);
+      std::printf("%s theta %.0f, phi %.2f: slide %.5f m, closed form %.5f m (%+.3f %%)\n",
+                  scheme.empty() ? "explicit" : scheme.c_str(), theta, phi, s, exact, 100 * (s / exact - 1));
+      EXPECT_NEAR(s / exact, 1.0, tolerance) << scheme << " theta " << theta << ", phi " << phi;
     }
 }
+
+TEST(ExplicitContact, BlockSlidesDownInclinedWallsAsTheClosedForm) { expect_slides_as_closed_form("", 0.02); }
 
 // The same slides under Newmark (the deck's dt = 1 ms, average acceleration, the
 // open-close iteration with step cuts). The issue measured under a tenth of the closed
 // form, with thousands of step cuts; now +0.26 … +0.66 % to 45° and −0.9 / −2.6 % at 60°
 // (φ = 30°, 39°). Tolerance 3 %: the measured worst with a margin; the cause of the 60°
 // deficit (slower than the closed form, as a stick phase would give) is not traced.
-TEST(ExplicitContact, BlockSlidesDownInclinedWallsUnderNewmarkToo) {
-  const double T = 0.5, g = 9.81;
-  for (const double theta : {20.0, 30.0, 45.0, 60.0})
-    for (const double f : {0.5, 0.65}) {
-      const double phi = f * theta;
-      const double th = theta * kPi / 180, ph = phi * kPi / 180;
-      const double exact = 0.5 * g * (std::sin(th) - std::cos(th) * std::tan(ph)) * T * T;
-      const double s =
-          slide_down({{"theta", num(theta)}, {"phi", num(phi)}, {"time", num(T)}, {"scheme", "newmark"}}, theta);
-      std::printf("newmark: theta %.0f, phi %.2f: slide %.5f m, closed form %.5f m (%+.3f %%)\n", theta, phi, s, exact,
-                  100 * (s / exact - 1));
-      EXPECT_NEAR(s / exact, 1.0, 0.03) << "theta " << theta << ", phi " << phi;
-    }
-}
+TEST(ExplicitContact, BlockSlidesDownInclinedWallsUnderNewmarkToo) { expect_slides_as_closed_form("newmark", 0.03); }
 
 // φ = 1.25 θ: the block must stay. Gravity is raised over 0.05 s (param ramp): applied at
 // once it drops the block onto its contact springs, whose force then rings between 0 and
