@@ -42,6 +42,19 @@ void ElementForces::setup(const Model& m) {
   for (Id e = 0; e < ne; ++e)
     for (int k = 0; k < 6; ++k) dof_slots_[fill[dofs_[e][k]]++] = 6 * e + k;
   slot_force_.assign(6 * static_cast<size_t>(ne), 0.0);
+  damped_.clear();
+  for (Id e = 0; e < ne; ++e)
+    if (pack_[e].pnmm) damped_.push_back(e);
+  damped_dofs_.clear();
+  damped_start_.assign(1, 0);
+  damped_slots_.clear();
+  for (Id d = 0; d < n; ++d) {
+    for (int q = dof_start_[d]; q < dof_start_[d + 1]; ++q)
+      if (pack_[dof_slots_[q] / 6].pnmm) damped_slots_.push_back(dof_slots_[q]);
+    if (static_cast<int>(damped_slots_.size()) == damped_start_.back()) continue;
+    damped_dofs_.push_back(d);
+    damped_start_.push_back(static_cast<int>(damped_slots_.size()));
+  }
 }
 
 void ElementForces::apply_increment(Model& m, const Eigen::VectorXd& dd, Eigen::VectorXd& f_int) const {
@@ -88,15 +101,12 @@ void ElementForces::gather(double scale, Eigen::VectorXd& out_vec, bool add) con
 void ElementForces::subtract_pnmm_viscous_force(const Eigen::VectorXd& v, double beta, Eigen::VectorXd& R) const {
   const double* x = v.data();
   double* slots = slot_force_.data();
-  const auto ne = static_cast<Id>(pack_.size());
-#pragma omp parallel for schedule(static) if (ne >= parallel_min())
-  for (Id e = 0; e < ne; ++e) {
+  const auto nd = static_cast<Id>(damped_.size());
+#pragma omp parallel for schedule(static) if (nd >= parallel_min())
+  for (Id i = 0; i < nd; ++i) {
+    const Id e = damped_[i];
     const Pack& p = pack_[e];
     double* f = slots + 6 * static_cast<size_t>(e);
-    if (!p.pnmm) {
-      for (int k = 0; k < 6; ++k) f[k] = 0;
-      continue;
-    }
     const Id* dofs = dofs_[e].data();
     double exx = 0, eyy = 0, gxy = 0;  // ε̇
     for (int k = 0; k < 3; ++k) {
@@ -112,7 +122,16 @@ void ElementForces::subtract_pnmm_viscous_force(const Eigen::VectorXd& v, double
       f[2 * k + 1] = gy * s[1] + gx * s[2];
     }
   }
-  gather(-1, R, true);
+  // R_d −= Σ of d's damped slots, in element order (as gather: the same bits for any
+  // thread count; the undamped elements' slots held zeros, which added nothing).
+  double* out = R.data();
+  const auto n = static_cast<Id>(damped_dofs_.size());
+#pragma omp parallel for schedule(static) if (n >= parallel_min())
+  for (Id i = 0; i < n; ++i) {
+    double sum = 0;
+    for (int q = damped_start_[i]; q < damped_start_[i + 1]; ++q) sum += slots[damped_slots_[q]];
+    out[damped_dofs_[i]] -= sum;
+  }
 }
 
 void ElementForces::internal_force(const Model& m, Eigen::VectorXd& f_int) const {

@@ -48,6 +48,12 @@ class ElementForces {
   std::vector<Eigen::Matrix3d> D_;  // the distinct material matrices
   mutable std::vector<double> slot_force_;  // 6 per element: its force entries, N
   std::vector<int> dof_start_, dof_slots_;  // dof d sums slot_force_[dof_slots_[dof_start_[d] ..]]
+  // The damped elements (Pack::pnmm) alone, and their dofs with their slots in element
+  // order: the fracture damping's pass costs the near field, not the whole model (a
+  // gather over every dof of the far field took 6 % of the default tunnel's run).
+  std::vector<Id> damped_;
+  std::vector<Id> damped_dofs_;
+  std::vector<int> damped_start_, damped_slots_;
 };
 
 }  // namespace nmmkit::coupling
