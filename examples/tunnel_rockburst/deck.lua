@@ -7,7 +7,9 @@
 --
 -- Cases (Li & Zhao's PNMM rockburst study): -D case=a (PH/PV = 20/10 MPa, the default),
 -- b (10/1) or c (20/2); or -D PH=<Pa> -D PV=<Pa> (compression positive).
--- Resolution: -D size=small (run.sh: particles 0.1 m), default (0.05 m), fine (0.025 m).
+-- Resolution: -D size=small (run.sh: particles 0.1 m), default (0.05 m), fine (0.025 m),
+-- production (0.025 m particles in a ring of 3.4 a, about 340 000 of them, in a 100 m x
+-- 100 m far field: covers 0.125 m within 15 m of the tunnel, graded to 0.25 m beyond).
 -- Other parameters: -D P0=<pulse peak> (Pa), -D T=<pulse duration> (s), -D ring=<near
 -- field outer radius / a>, -D L=<half width of the model> (m), -D hp=<particle size> (m),
 -- -D h=<far-field cover size> (m), -D time=<dynamic stage duration> (s), -D dt=<time step>
@@ -22,15 +24,19 @@ assert(cases[case], "-D case must be a, b or c")
 local PH = param.PH or cases[case][1]            -- Pa, compression positive
 local PV = param.PV or cases[case][2]
 
-local sizes = { small = 0.1, default = 0.05, fine = 0.025 }
+local sizes = { small = 0.1, default = 0.05, fine = 0.025, production = 0.025 }
 local size = param.size or "default"
-assert(sizes[size], "-D size must be small, default or fine")
+assert(sizes[size], "-D size must be small, default, fine or production")
+local production = size == "production"
 local hp = param.hp or sizes[size]               -- near-field particle size, m
 
 local a = 1.0                                    -- tunnel radius, m
-local ring = param.ring or 2.0                   -- near field: a <= r <= ring * a
-local L = param.L or 10.0                        -- model half width: boundaries 4.5 D from the wall
-local h = param.h or 0.125                      -- far-field cover size, m: 15 per pulse wavelength
+local ring = param.ring or (production and 3.4 or 2.0)  -- near field: a <= r <= ring * a
+local L = param.L or (production and 50.0 or 10.0)     -- model half width: boundaries 4.5 D from the wall
+local h = param.h or (production and 0.25 or 0.125)    -- far-field cover size, m: 15 per pulse wavelength
+-- Production: 0.125 m covers within r_mid = 15 m (15 per wavelength where the pulse meets
+-- the tunnel); beyond, 0.25 m (7.6 per wavelength: it reaches the tunnel about 2 % late).
+local r_mid = param.r_mid or (production and 15.0 or nil)
 
 -- Granite (Beishan-like): E = 50 GPa, nu = 0.25, rho = 2650 kg/m³: c_p = 4.77 km/s.
 local E, nu, rho = 50e9, 0.25, 2650
@@ -49,7 +55,9 @@ geom.domain{ polygon = {{-L, -L}, {L, -L}, {L, L}, {-L, L}}, edges = {"bottom", 
 local tunnel = { circle = {center = {0, 0}, radius = a}, segments = param.segments or 96, name = "tunnel" }
 local excavate = (param.excavate or 0) == 1
 if not excavate then geom.hole(tunnel) end
-cover.mesh{ size = h, refine = { {range = range.circle{center = {0, 0}, radius = ring * a}, size = 2 * hp} } }
+local refine = { {range = range.circle{center = {0, 0}, radius = ring * a}, size = 2 * hp} }
+if r_mid then refine[#refine + 1] = {range = range.circle{center = {0, 0}, radius = r_mid}, size = param.h_mid or 0.125} end
+cover.mesh{ size = h, refine = refine }
 
 -- Link strength: tensile 25 MPa, cohesion 40 MPa, friction 40°, Weibull m = 10 (each
 -- particle draws its strength and modulus). Case c's sidewalls start at 14 MPa of hoop
@@ -95,7 +103,7 @@ history.add("broken", "broken_links")
 history.add("broken_tension", "broken_links_tension")
 history.add("broken_shear", "broken_links_shear")
 history.add("Ek", "kinetic_energy")
-output.vtk{ interval = param.vtk_interval or 0.5e-3 }
+output.vtk{ interval = param.vtk_interval or (production and 2e-3 or 0.5e-3) }
 output.fragments{ ejection_speed = param.ejection_speed or 1.0, surface = "tunnel", sectors = 8 }
 
 model.solve{ static = true }
@@ -115,8 +123,9 @@ bc.viscous(range.boundary("left"), { incident = { normal = function(t)
   if tt <= 0 or tt >= T then return 0 end
   return -P0 * math.sin(math.pi * tt / T)
 end } })
--- The pulse needs (L - a) / cp = 1.9 ms to reach the wall; the run goes on 2.6 ms more.
-local time = param.time or 4.5e-3
+-- The pulse needs (L - a) / cp = 1.9 ms to reach the wall; the run goes on 2.6 ms more
+-- (4.5 ms in all at the default L = 10 m; 12.9 ms at L = 50 m).
+local time = param.time or math.max(4.5e-3, (L - a) / cp + 2.6e-3)
 if param.scheme == "newmark" then
   model.solve{ time = time, dt = param.dt or hp / cp, scheme = "newmark" }
 else
