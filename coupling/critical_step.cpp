@@ -3,29 +3,50 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "nmm/element_integrals.hpp"
 
 namespace nmmkit::coupling {
 
-FrequencyBound gershgorin_bound(const SystemMatrices& sys, const Eigen::VectorXd& k, const Eigen::VectorXd& m) {
+FrequencyBound gershgorin_bound(const SystemMatrices& sys, const Eigen::VectorXd& k, const Eigen::VectorXd& m,
+                                MassPowers* cache) {
+  constexpr std::array<double, 5> kPowers{0.0, 0.25, 0.5, 0.75, 1.0};
   const int* outer = sys.A.outerIndexPtr();
   const int* inner = sys.A.innerIndexPtr();
   const Eigen::Index n = sys.A.cols();
-  FrequencyBound best{-1, -1};
-  for (const double p : {0.0, 0.25, 0.5, 0.75, 1.0}) {
-    const Eigen::VectorXd mp = m.array().pow(-p);  // m_j^(−p)
-    double worst = 0;
-    Id worst_dof = 0;
-    for (Eigen::Index j = 0; j < n; ++j) {  // column j = row j (symmetric)
-      double s = 0;
-      for (int q = outer[j]; q < outer[j + 1]; ++q) s += std::abs(k[q]) * mp[inner[q]];
-      const double r = s / (m[j] * mp[j]);  // m_j^(p−1) = 1 / (m_j · m_j^(−p))
-      if (r > worst) worst = r, worst_dof = static_cast<Id>(j);
-    }
-    if (best.omega < 0 || std::sqrt(worst) < best.omega) best = {std::sqrt(worst), worst_dof};
+  MassPowers local;
+  MassPowers& mp = cache ? *cache : local;
+  if (mp.mass.size() != m.size()) {
+    mp.mass.setConstant(m.size(), std::numeric_limits<double>::quiet_NaN());  // NaN: not yet computed
+    mp.pow.resize(m.size(), 5);
   }
+  for (Eigen::Index i = 0; i < m.size(); ++i) {
+    if (mp.mass[i] == m[i]) continue;
+    mp.mass[i] = m[i];
+    for (int p = 0; p < 5; ++p) mp.pow(i, p) = std::pow(m[i], -kPowers[p]);  // m_j^(−p)
+  }
+  // The five scalings in one pass over the pattern; each sums its row in the same order
+  // as a pass of its own would.
+  std::array<double, 5> worst{};
+  std::array<Id, 5> worst_dof{};
+  const double* w = mp.pow.data();
+  for (Eigen::Index j = 0; j < n; ++j) {  // column j = row j (symmetric)
+    std::array<double, 5> s{};
+    for (int q = outer[j]; q < outer[j + 1]; ++q) {
+      const double a = std::abs(k[q]);
+      const double* wi = w + 5 * static_cast<Eigen::Index>(inner[q]);
+      for (int p = 0; p < 5; ++p) s[p] += a * wi[p];
+    }
+    for (int p = 0; p < 5; ++p) {
+      const double r = s[p] / (m[j] * w[5 * j + p]);  // m_j^(p−1) = 1 / (m_j · m_j^(−p))
+      if (r > worst[p]) worst[p] = r, worst_dof[p] = static_cast<Id>(j);
+    }
+  }
+  FrequencyBound best{-1, -1};
+  for (int p = 0; p < 5; ++p)
+    if (best.omega < 0 || std::sqrt(worst[p]) < best.omega) best = {std::sqrt(worst[p]), worst_dof[p]};
   return best;
 }
 
@@ -60,10 +81,18 @@ MassScaling scale_small_covers(const Eigen::VectorXd& mass, const Eigen::VectorX
   out.mass = mass;
   if (!(max_added > 0) || !(dt_target > 0)) return out;
   const double total = mass.sum() / 2;  // each cover's mass is on its x and y dof
+  // Only the dofs scaled at dt_target can be at a smaller step (ω_t² grows as dt falls);
+  // the others add exact zeros, so the sums over these alone are the same bits.
+  std::vector<Eigen::Index> candidates;
+  {
+    const double w2 = 4 / (dt_target * dt_target);
+    for (Eigen::Index i = 0; i < mass.size(); ++i)
+      if (rows[i] / w2 - mass[i] > 0) candidates.push_back(i);
+  }
   auto added_for = [&](double dt) {
     const double w2 = 4 / (dt * dt);
     double added = 0;
-    for (Eigen::Index i = 0; i < mass.size(); ++i) added += std::max(0.0, rows[i] / w2 - mass[i]);
+    for (const Eigen::Index i : candidates) added += std::max(0.0, rows[i] / w2 - mass[i]);
     return added / 2 / total;
   };
   // The largest step ≤ dt_target whose scaling stays within max_added (bisection on the

@@ -31,9 +31,19 @@ struct FrequencyBound {
   Id dof = -1;
 };
 
+/// The powers m_i^(−p) of the lumped masses for Gershgorin's scalings, kept from one call
+/// to the next: a fracture event changes the masses of a few covers only, so only theirs
+/// are recomputed (pow for every dof and scaling took 2.6 % of a fracturing tunnel run).
+struct MassPowers {
+  Eigen::VectorXd mass;                                          // kg: the masses they are of
+  Eigen::Matrix<double, Eigen::Dynamic, 5, Eigen::RowMajor> pow;  // m_i^(−p), p = 0, ¼, ½, ¾, 1
+};
+
 /// Gershgorin's bound for the stiffness values k (over sys.A's pattern) and the lumped
-/// mass m (per dof, kg).
-FrequencyBound gershgorin_bound(const SystemMatrices& sys, const Eigen::VectorXd& k, const Eigen::VectorXd& m);
+/// mass m (per dof, kg); with `cache`, the mass powers are reused where m is unchanged
+/// (the same bits as without).
+FrequencyBound gershgorin_bound(const SystemMatrices& sys, const Eigen::VectorXd& k, const Eigen::VectorXd& m,
+                                MassPowers* cache = nullptr);
 
 /// Σ_j |k_ij| per dof (the p = 0 Gershgorin row sums, N/m) of stiffness values over the pattern.
 Eigen::VectorXd row_sums(const SystemMatrices& sys, const Eigen::VectorXd& k);

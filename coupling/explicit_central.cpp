@@ -62,7 +62,7 @@ void Stepper::explicit_masses(double max_added_mass) {
   const CriticalStep plain = critical_step(m_, FrequencyBound{0, -1}, 0);
   scaling_ = scale_small_covers(sys_.mlump, rows, kMassScalingTarget * plain.h_over_cp_1, max_added_mass);
   mexp_ = scaling_.mass;
-  const FrequencyBound b = gershgorin_bound(sys_, sys_.kel0, mexp_);
+  const FrequencyBound b = gershgorin_bound(sys_, sys_.kel0, mexp_, &mass_powers_);
   omega_el2_ = b.omega * b.omega;
   contacts_.masses_changed();
   // Cracks of split PNMM elements on light fragments: their penalties capped as the

@@ -325,6 +325,7 @@ class Stepper {
   Eigen::VectorXd contact_rows_;   // ... of the contacts of the current step, N/m
   double omega_el2_ = -1;          // (rad/s)², from kel0 and mexp_
   MassScaling scaling_;
+  MassPowers mass_powers_;         // of mexp_, kept across fracture events
   nmm::ExplicitTotals explicit_totals_;  // of the last force evaluation
   // The explicit stage's energy budget as it runs (the history quantities external_work,
   // energy_error, ...); zero outside explicit stages.
