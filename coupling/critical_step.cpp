@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "nmm/element_integrals.hpp"
@@ -138,8 +140,14 @@ CriticalStep critical_step(const Model& m, const FrequencyBound& bound, double d
       }
   }
   if (c.element >= 0) c.centroid = m.element_centroid(c.element);
+  std::tie(c.h_over_cp, c.h_over_cp_1) = mesh_step(m);
+  return c;
+}
+
+std::pair<double, double> mesh_step(const Model& m) {
+  const auto& space = *m.space;
   // For comparison: the usual CST rule h_min / c_p with h_min the smallest altitude.
-  c.h_over_cp = 1e300;
+  double h_min = 1e300;
   const auto& mesh = m.cut.mesh;
   std::vector<double> steps;
   steps.reserve(static_cast<size_t>(m.n_elements()));
@@ -150,15 +158,15 @@ CriticalStep critical_step(const Model& m, const FrequencyBound& bound, double d
     const double area2 = std::abs(a.x() * b.y() - a.y() * b.x());
     const double longest = std::max({(p1 - p0).norm(), (p2 - p1).norm(), (p0 - p2).norm()});
     const double cp = p_wave_speed(*m.element_material[e], m.scene->plane);
-    if (cp > 0) steps.push_back(area2 / longest / cp), c.h_over_cp = std::min(c.h_over_cp, steps.back());
+    if (cp > 0) steps.push_back(area2 / longest / cp), h_min = std::min(h_min, steps.back());
   }
-  c.h_over_cp_1 = c.h_over_cp;
+  double h_1 = h_min;
   if (!steps.empty()) {
     const auto k = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 100);
     std::nth_element(steps.begin(), k, steps.end());
-    c.h_over_cp_1 = *k;
+    h_1 = *k;
   }
-  return c;
+  return {h_min, h_1};
 }
 
 }  // namespace nmmkit::coupling

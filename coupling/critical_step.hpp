@@ -9,6 +9,8 @@
 // piece (small m_i). Each is a rigorous bound, so their minimum is one too: the step is
 // safe as it stands (measured 1.0–1.15 times below the true limit on the tests' models).
 #include <Eigen/Core>
+#include <cstdint>
+#include <vector>
 
 #include "coupling/model.hpp"
 #include "coupling/system_matrices.hpp"
@@ -37,6 +39,10 @@ struct FrequencyBound {
 struct MassPowers {
   Eigen::VectorXd mass;                                          // kg: the masses they are of
   Eigen::Matrix<double, Eigen::Dynamic, 5, Eigen::RowMajor> pow;  // m_i^(−p), p = 0, ¼, ½, ¾, 1
+  // ElementRows::gershgorin only: each column's scaled row sums m_j^(p−1) Σ_i |K_ij| m_i^(−p),
+  // and the version of the column they were summed from.
+  Eigen::Matrix<double, Eigen::Dynamic, 5, Eigen::RowMajor> ratio;
+  std::vector<std::uint64_t> stamp;
 };
 
 /// Gershgorin's bound for the stiffness values k (over sys.A's pattern) and the lumped
@@ -74,6 +80,10 @@ struct MassScaling {
 };
 MassScaling scale_small_covers(const Eigen::VectorXd& mass, const Eigen::VectorXd& rows, double dt_target,
                                double max_added);
+
+/// The CST rule's step h / c_p of the mesh's triangles under the model's elements (s):
+/// the smallest, and the 1st percentile (CriticalStep::h_over_cp, h_over_cp_1).
+std::pair<double, double> mesh_step(const Model& m);
 
 /// Δt_crit for the bound with Rayleigh stiffness damping β (s), the element adding most
 /// to the limiting dof's row, and the CST rule h_min / c_p for comparison.

@@ -33,6 +33,9 @@ class ElementForces {
   void internal_force(const Model& m, Eigen::VectorXd& f) const;
 
   const std::array<Id, 6>& dofs(Id e) const { return dofs_[e]; }
+  /// The slots 6 e + k of the elements on dof d (k: d's place in e's dofs), in element order.
+  const int* slots_begin(Id d) const { return dof_slots_.data() + dof_start_[d]; }
+  const int* slots_end(Id d) const { return dof_slots_.data() + dof_start_[d + 1]; }
 
  private:
   struct Pack {

@@ -43,10 +43,33 @@ double stable_step(double omega2, double xi) {
 
 }  // namespace
 
-void Stepper::enter_explicit_mode(bool on) {
-  if (explicit_mode_ == on) return;
+void Stepper::enter_explicit_mode(bool on, bool pattern) {
+  const bool free = on && !pattern;
+  if (explicit_mode_ == on && pattern_free_ == free) return;
   explicit_mode_ = on;
-  setup_system();  // the pattern with or without the particle pairs
+  pattern_free_ = free;
+  if (!free) rows_.clear();
+  setup_system();  // the pattern with or without the particle pairs, or none
+}
+
+void Stepper::ensure_pattern() {
+  if (!pattern_free_) return;
+  pattern_free_ = false;
+  rows_.clear();
+  setup_system();
+}
+
+Eigen::VectorXd Stepper::element_row_sums() {
+  if (!pattern_free_) return row_sums(sys_, sys_.kel0);
+  rows_.update(m_, elements_);
+  return rows_.row_sums();
+}
+
+FrequencyBound Stepper::element_bound(const Eigen::VectorXd& m, MassPowers* cache) {
+  if (!pattern_free_) return gershgorin_bound(sys_, sys_.kel0, m, cache);
+  rows_.update(m_, elements_);
+  MassPowers local;
+  return rows_.gershgorin(m, cache ? *cache : local);
 }
 
 void Stepper::explicit_masses(double max_added_mass) {
@@ -58,11 +81,11 @@ void Stepper::explicit_masses(double max_added_mass) {
   if (contact_rows_.size() != n) contact_rows_.setZero(n);
   // The contacts of the last step count too: a sliver fragment in contact would
   // otherwise set the step through its contact springs alone.
-  const Eigen::VectorXd rows = row_sums(sys_, sys_.kel0) + piece_rows_ + contact_rows_;
-  const CriticalStep plain = critical_step(m_, FrequencyBound{0, -1}, 0);
-  scaling_ = scale_small_covers(sys_.mlump, rows, kMassScalingTarget * plain.h_over_cp_1, max_added_mass);
+  const Eigen::VectorXd rows = element_row_sums() + piece_rows_ + contact_rows_;
+  const double plain_step = mesh_step(m_).second;  // h / c_p of the uncut mesh (1st percentile)
+  scaling_ = scale_small_covers(sys_.mlump, rows, kMassScalingTarget * plain_step, max_added_mass);
   mexp_ = scaling_.mass;
-  const FrequencyBound b = gershgorin_bound(sys_, sys_.kel0, mexp_, &mass_powers_);
+  const FrequencyBound b = element_bound(mexp_, pattern_free_ ? &row_powers_ : &mass_powers_);
   omega_el2_ = b.omega * b.omega;
   contacts_.masses_changed();
   // Cracks of split PNMM elements on light fragments: their penalties capped as the
@@ -99,7 +122,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   StageReport& report = run_.report;
   const double alpha = stage.damping_alpha, beta_r = stage.damping_beta;
   const double zeta = has_interfaces() || has_pnmm() ? m_.scene->contact.damping : 0.0;
-  enter_explicit_mode(true);
+  enter_explicit_mode(true, beta_r != 0);  // β K v needs the stiffness over the pattern
   contact_damping_ = 0;  // Newmark's β_c K; the explicit contacts have their own dashpots
   last_mass_lumped_ = true;
   Eigen::VectorXd& d_v = m_.velocity;
@@ -159,12 +182,12 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   // springs (a bonded joint, a crack, a contact) on small pieces set it. Runs, but slowly:
   // say what sets it and the cures (tests/extremes: a bonded joint cutting a 1 cm corner
   // off a 0.1 m element took the step to 0.05 of the mesh's).
-  const double mesh_step = critical_step(m_, FrequencyBound{0, -1}, 0).h_over_cp_1;
-  if (log_ && !resume && crit0 < 0.25 * mesh_step && stage.max_added_mass > 0 &&
+  const double mesh_h = mesh_step(m_).second;
+  if (log_ && !resume && crit0 < 0.25 * mesh_h && stage.max_added_mass > 0 &&
       scaling_.added >= stage.max_added_mass * (1 - 1e-6))
     log_(LogLevel::Warn,
          "explicit stage (line " + std::to_string(stage.line) + "): the critical step " + fmt_g(crit0) + " s is " +
-             fmt_g(crit0 / mesh_step) + " of the mesh's own (h / c_p = " + fmt_g(mesh_step) +
+             fmt_g(crit0 / mesh_h) + " of the mesh's own (h / c_p = " + fmt_g(mesh_h) +
              " s): joint, crack or contact springs on small pieces set it, and mass scaling stopped at "
              "max_added_mass = " + fmt_g(stage.max_added_mass) +
              ". The run is right but slow: raise max_added_mass (model.solve), or soften the springs there "

@@ -15,17 +15,7 @@ bool ExplicitSystem::setup(const Model& m, const SystemMatrices& sys, const Eige
   for (Eigen::Index j = 0; j < sys.Kpen.outerSize(); ++j)
     for (Eigen::SparseMatrix<double>::InnerIterator it(sys.Kpen, j); it; ++it)
       trip.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), ck * it.value());
-  const double thick = m.scene->thickness;
-  for (const auto& v : m.viscous)
-    for (size_t i = 0; v.active && i < v.pieces.size(); ++i) {
-      const auto& p = v.pieces[i];
-      const nmm::Matrix6d C =
-          nmm::segment_dashpot(*m.space, p.element, p.a, p.b, v.normal_impedance[i], v.shear_impedance[i], thick);
-      const auto dofs = m.space->dofs(p.element);
-      for (int c = 0; c < 6; ++c)
-        for (int r = 0; r < 6; ++r)
-          if (C(r, c) != 0) trip.emplace_back(dofs[r], dofs[c], dt / 2 * C(r, c));
-    }
+  add_dashpot_triplets(m, dt / 2, trip);
   std::vector<Id> local(n, -1);
   coupled_.clear();
   for (const auto& t : trip)

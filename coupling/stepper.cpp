@@ -27,7 +27,10 @@ void Stepper::setup_system() {
   pieces_.resize(m_.interfaces.size());  // keeps the states of the pieces that existed
   // The explicit scheme needs no matrix entries for interfaces or particle pairs (no solve
   // couples them).
-  sys_.set_pattern(m_, explicit_mode_ ? std::vector<pnmm::ContactPoint>{} : contacts_.points(), !explicit_mode_);
+  if (pattern_free_)
+    sys_.drop_pattern();
+  else
+    sys_.set_pattern(m_, explicit_mode_ ? std::vector<pnmm::ContactPoint>{} : contacts_.points(), !explicit_mode_);
   for (auto* v : {&R_, &w_, &u_, &dd_, &tmp_, &fint_, &dtot_, &dtrial_, &prev_dd_}) v->setZero(n);
   if (reset_offset_.size() != n) reset_offset_.conservativeResize(n);  // grown by fracture_after_step
   if (m_.velocity.size() != n) m_.velocity = Eigen::VectorXd::Zero(n);
@@ -134,6 +137,7 @@ void Stepper::update_internal_force() {
 // Stages
 
 void Stepper::prepare() {
+  ensure_pattern();
   if (held_ == Held::Stiffness) return;
   ensure_assembled();
   try {
@@ -289,12 +293,14 @@ CriticalStep Stepper::critical_time_step(double damping_beta, double max_added_m
   ensure_assembled();
   sys_.ensure_lumped_mass(m_);
   if (max_added_mass <= 0 && !has_interfaces()) {
-    if (!frequency_) frequency_ = gershgorin_bound(sys_, sys_.kel, sys_.mlump);
+    // kel is kel0 here: no interface terms.
+    if (!frequency_) frequency_ = pattern_free_ ? element_bound(sys_.mlump, nullptr)
+                                                : gershgorin_bound(sys_, sys_.kel, sys_.mlump);
     return critical_step(m_, *frequency_, damping_beta);
   }
   // As an explicit stage sees it: the elements' bound on the scaled mass plus the pieces'.
   explicit_masses(max_added_mass);
-  FrequencyBound b = gershgorin_bound(sys_, sys_.kel0, mexp_);
+  FrequencyBound b = element_bound(mexp_, nullptr);
   b.omega = std::sqrt(explicit_omega2());
   return critical_step(m_, b, damping_beta);
 }

@@ -43,6 +43,7 @@
 #include "coupling/critical_step.hpp"
 #include "coupling/divergence_guard.hpp"
 #include "coupling/element_forces.hpp"
+#include "coupling/element_rows.hpp"
 #include "coupling/explicit_system.hpp"
 #include "coupling/external_force.hpp"
 #include "coupling/model.hpp"
@@ -319,13 +320,18 @@ class Stepper {
   // the step is bounded by ω² ≤ ω_el² + max_i (pieces_i + contacts_i) / m_i (Weyl:
   // λmax(A + B) ≤ λmax(A) + λmax(B)), ω_el from Gershgorin on the elements' stiffness.
   bool explicit_mode_ = false;     // the pattern holds no particle pairs; K no interfaces
+  // Explicit mode without a global pattern (no Rayleigh β K): the bounds come from rows_,
+  // so a fracture event costs no symbolic analysis and no assembly of the whole model.
+  bool pattern_free_ = false;
+  ElementRows rows_;
   Eigen::VectorXd mexp_;           // lumped mass with the small covers scaled, kg
   Eigen::VectorXd piece_rows_;     // Gershgorin rows of the interface pieces, N/m
   long max_capped_contacts_ = 0;   // explicit: most contact points capped in one step
   Eigen::VectorXd contact_rows_;   // ... of the contacts of the current step, N/m
   double omega_el2_ = -1;          // (rad/s)², from kel0 and mexp_
   MassScaling scaling_;
-  MassPowers mass_powers_;         // of mexp_, kept across fracture events
+  MassPowers mass_powers_;         // of mexp_, kept across fracture events (over the pattern)
+  MassPowers row_powers_;          // ... with rows_
   nmm::ExplicitTotals explicit_totals_;  // of the last force evaluation
   // The explicit stage's energy budget as it runs (the history quantities external_work,
   // energy_error, ...); zero outside explicit stages.
@@ -338,7 +344,14 @@ class Stepper {
   void explicit_interface_forces(double t, Eigen::VectorXd& R);
   /// The bound on ω² with the current contacts (rad²/s²).
   double explicit_omega2() const;
-  void enter_explicit_mode(bool on);
+  /// The explicit scheme's pattern: none (`pattern` false) unless a product with the
+  /// stiffness needs it (Rayleigh β K).
+  void enter_explicit_mode(bool on, bool pattern = true);
+  /// The global pattern back where a stage needs it (a static stage after an explicit one).
+  void ensure_pattern();
+  /// The elements' Gershgorin row sums (of kel0) and bound for masses m.
+  Eigen::VectorXd element_row_sums();
+  FrequencyBound element_bound(const Eigen::VectorXd& m, MassPowers* cache);
 
   // --- Open-close (open_close.cpp) ------------------------------------------------------
   // Interfaces and contacts have their stiffness for the trial modes in kel / kfull (so in

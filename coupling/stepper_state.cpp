@@ -50,7 +50,7 @@ void get_sized(ArchiveReader& in, Eigen::VectorXd& v, Eigen::Index size, const c
 
 void Stepper::save_state(ArchiveWriter& out) const {
   out.section("stepper");
-  out.put(explicit_mode_);
+  out.put(explicit_mode_), out.put(pattern_free_);
   pieces_.save(out);
   contacts_.save(out);
   out.put(reset_offset_), out.put(fint_);
@@ -61,9 +61,12 @@ void Stepper::save_state(ArchiveWriter& out) const {
   // update_element_stiffness) and by open-close refreshes, so an assembly from scratch
   // would differ from them in the last bits.
   // Without interface terms (explicit mode) kel is kel0 and kfull0 is kfull, bit for bit:
-  // stored once (a third of the file of the tunnel example).
-  out.put(sys_.assembled);
-  if (sys_.assembled) {
+  // stored once (a third of the file of the tunnel example). Without a pattern there are
+  // none: the bounds' columns (ElementRows) are computed afresh from the elements each
+  // time, so a restart computes the same bits.
+  const bool values = sys_.assembled && sys_.has_pattern;
+  out.put(values);
+  if (values) {
     const bool kel_own = sys_.kel != sys_.kel0, kfull0_own = sys_.kfull0 != sys_.kfull;
     out.put(kel_own), out.put(kfull0_own);
     out.put(sys_.kel0), out.put(sys_.kfull);
@@ -88,7 +91,7 @@ void Stepper::save_state(ArchiveWriter& out) const {
 
 void Stepper::load_state(ArchiveReader& in) {
   in.section("stepper");
-  in.get(explicit_mode_);
+  in.get(explicit_mode_), in.get(pattern_free_);
   pieces_.load(in);
   if (pieces_.size() != m_.interfaces.size())
     throw std::runtime_error("checkpoint does not fit this model: " + std::to_string(pieces_.size()) +

@@ -29,6 +29,20 @@ Eigen::Map<const Eigen::VectorXd> values_of(const nmm::SparseAssembler& K) {
 
 }  // namespace
 
+void add_dashpot_triplets(const Model& m, double scale, std::vector<Eigen::Triplet<double>>& out) {
+  const double thick = m.scene->thickness;
+  for (const auto& v : m.viscous)
+    for (size_t i = 0; v.active && i < v.pieces.size(); ++i) {
+      const auto& p = v.pieces[i];
+      const nmm::Matrix6d C =
+          nmm::segment_dashpot(*m.space, p.element, p.a, p.b, v.normal_impedance[i], v.shear_impedance[i], thick);
+      const auto dofs = m.space->dofs(p.element);
+      for (int c = 0; c < 6; ++c)
+        for (int r = 0; r < 6; ++r)
+          if (C(r, c) != 0) out.emplace_back(dofs[r], dofs[c], scale * C(r, c));
+    }
+}
+
 void sparse_add(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& x, Eigen::VectorXd& y, double s) {
   const int* outer = A.outerIndexPtr();
   const int* inner = A.innerIndexPtr();
@@ -58,30 +72,45 @@ void SystemMatrices::set_pattern(const Model& m, const std::vector<pnmm::Contact
     diagonal[j] = static_cast<int>(std::lower_bound(first, last, j) - A.innerIndexPtr());
   }
   assembled = has_mcons = has_mlump = has_cdash = false;
+  has_pattern = true;
+}
+
+void SystemMatrices::drop_pattern() {
+  K = nmm::SparseAssembler();
+  A = Eigen::SparseMatrix<double>();
+  diagonal.clear();
+  interface_slot = pair_slot = -1;
+  for (Eigen::VectorXd* v : {&kel0, &kel, &kfull0, &kfull, &mcons, &cdash}) v->resize(0);
+  assembled = has_mcons = has_mlump = has_cdash = false;
+  has_pattern = false;
 }
 
 void SystemMatrices::assemble_stiffness(const Model& m, const InterfaceAssembly& add_interfaces) {
   const auto t0 = Clock::now();
   const double thick = m.scene->thickness;
-  K.zero();
-  for (Id e = 0; e < m.n_elements(); ++e) K.add(e, nmm::stiffness(*m.space, e, m.element_D[e], thick));
-  kel0 = values_of(K);
-  add_interfaces(K);
-  kel = values_of(K);
+  if (has_pattern) {
+    K.zero();
+    for (Id e = 0; e < m.n_elements(); ++e) K.add(e, nmm::stiffness(*m.space, e, m.element_D[e], thick));
+    kel0 = values_of(K);
+    add_interfaces(K);
+    kel = values_of(K);
+  }
   std::vector<Eigen::Triplet<double>> pen;
   for (const auto& p : m.penalties)
     for (size_t i = 0; p.active && i < p.pieces.size(); ++i) {
       const auto& piece = p.pieces[i];
       const nmm::Matrix6d Kp =
           nmm::segment_penalty(*m.space, piece.element, piece.a, piece.b, p.stiffness[i], p.x, p.y, thick);
-      K.add(piece.element, Kp);
+      if (has_pattern) K.add(piece.element, Kp);
       const auto dofs = m.space->dofs(piece.element);
       for (int c = 0; c < 6; ++c)
         for (int r = 0; r < 6; ++r)
           if (Kp(r, c) != 0) pen.emplace_back(dofs[r], dofs[c], Kp(r, c));
     }
-  kfull = values_of(K);
-  kfull0 = kfull - (kel - kel0);
+  if (has_pattern) {
+    kfull = values_of(K);
+    kfull0 = kfull - (kel - kel0);
+  }
   Kpen.resize(m.n_dofs(), m.n_dofs());
   Kpen.setFromTriplets(pen.begin(), pen.end());
   Kpen.makeCompressed();
@@ -90,7 +119,7 @@ void SystemMatrices::assemble_stiffness(const Model& m, const InterfaceAssembly&
 }
 
 void SystemMatrices::update_element_stiffness(const Model& m, Id e, const Eigen::Matrix3d& D_before) {
-  if (!assembled) return;
+  if (!assembled || !has_pattern) return;
   const double thick = m.scene->thickness;
   const nmm::Matrix6d dK =
       nmm::stiffness(*m.space, e, m.element_D[e], thick) - nmm::stiffness(*m.space, e, D_before, thick);
@@ -109,6 +138,7 @@ void SystemMatrices::refresh_interfaces(const InterfaceAssembly& add_interfaces)
 
 void SystemMatrices::ensure_consistent_mass(const Model& m) {
   if (has_mcons) return;
+  if (!has_pattern) throw std::logic_error("SystemMatrices: the consistent mass needs the pattern");
   const auto t0 = Clock::now();
   const double thick = m.scene->thickness;
   K.zero();
@@ -151,6 +181,19 @@ void SystemMatrices::ensure_dashpots(const Model& m) {
   if (has_cdash || std::none_of(m.viscous.begin(), m.viscous.end(), [](const auto& v) { return v.active; })) return;
   const auto t0 = Clock::now();
   const double thick = m.scene->thickness;
+  if (!has_pattern) {
+    // The same sums as through the pattern: each entry over the pieces in order (Eigen
+    // sums duplicate triplets in their order); an entry that cancels to zero stays, and
+    // adds nothing.
+    std::vector<Eigen::Triplet<double>> t;
+    add_dashpot_triplets(m, 1.0, t);
+    Cdash.resize(m.n_dofs(), m.n_dofs());
+    Cdash.setFromTriplets(t.begin(), t.end());
+    Cdash.makeCompressed();
+    has_cdash = true;
+    assemble_s += seconds_since(t0);
+    return;
+  }
   K.zero();
   for (const auto& v : m.viscous)
     for (size_t i = 0; v.active && i < v.pieces.size(); ++i) {

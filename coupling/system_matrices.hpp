@@ -35,6 +35,10 @@ struct SystemMatrices {
   Eigen::VectorXd mlump;                                   // lumped mass per dof, kg
   Eigen::SparseMatrix<double> Kpen, Cdash, Mcover;
   bool assembled = false, has_mcons = false, has_mlump = false, has_cdash = false;
+  // No global pattern (drop_pattern): the explicit scheme's boundary terms (Kpen, Cdash)
+  // and lumped mass only; kel0 and the rest, the consistent mass and products with them
+  // need set_pattern.
+  bool has_pattern = false;
   double assemble_s = 0;  // time spent assembling, s (all calls)
 
   /// The pattern for the model's elements, its interface pieces (unless !interfaces) and
@@ -44,7 +48,12 @@ struct SystemMatrices {
   /// event that adds a crack piece does not grow it.
   void set_pattern(const Model& m, const std::vector<pnmm::ContactPoint>& contacts, bool interfaces = true);
 
-  /// kel0, kel, kfull, Kpen. add_interfaces adds the interface and contact terms.
+  /// No global pattern: drops it and every assembled matrix (the explicit scheme, whose
+  /// bounds come from ElementRows: no symbolic work per fracture event).
+  void drop_pattern();
+
+  /// kel0, kel, kfull, Kpen (without a pattern: Kpen alone). add_interfaces adds the
+  /// interface and contact terms.
   void assemble_stiffness(const Model& m, const InterfaceAssembly& add_interfaces);
   /// kel0, kel, kfull and kfull0 with element e's stiffness for the model's D instead of
   /// D_before (an adaptive zone's conversion: the pattern is the same); nothing before
@@ -65,6 +74,10 @@ struct SystemMatrices {
   /// ½ dᵀ K_pen d (J): the energy of the fixity springs.
   double spring_energy(const Eigen::VectorXd& d) const;
 };
+
+/// The active viscous boundaries' dashpot entries, each times `scale`, as triplets (the
+/// nonzero entries of every piece, in piece order).
+void add_dashpot_triplets(const Model& m, double scale, std::vector<Eigen::Triplet<double>>& out);
 
 /// y += s · A x for a compressed column matrix A.
 void sparse_add(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& x, Eigen::VectorXd& y, double s);

@@ -108,11 +108,6 @@ void CoverSpace::set_local_moments(Id e, const geometry::Moments& local) {
   el.global = shift(local, el.origin);
 }
 
-std::array<Id, 6> CoverSpace::dofs(Id e) const {
-  const auto& c = elements_[e].covers;
-  return {2 * c[0], 2 * c[0] + 1, 2 * c[1], 2 * c[1] + 1, 2 * c[2], 2 * c[2] + 1};
-}
-
 std::array<double, 3> CoverSpace::weights(Id e, const Vec2& x) const {
   const Element& el = elements_[e];
   const Vec2 r = x - el.origin;

@@ -32,7 +32,10 @@ class CoverSpace {
 
   const std::array<Id, 3>& covers(Id e) const { return elements_[e].covers; }
   /// Global dofs of the element in local order (x0, y0, x1, y1, x2, y2).
-  std::array<Id, 6> dofs(Id e) const;
+  std::array<Id, 6> dofs(Id e) const {  // inline: the per-element passes call it in their loops
+    const auto& c = elements_[e].covers;
+    return {2 * c[0], 2 * c[0] + 1, 2 * c[1], 2 * c[1] + 1, 2 * c[2], 2 * c[2] + 1};
+  }
   Id triangle(Id e) const { return elements_[e].triangle; }
 
   /// P1 weights w_k(x) (dimensionless); they sum to one and are affine in x, so points

@@ -1,0 +1,129 @@
+#include "coupling/element_rows.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "nmm/element_integrals.hpp"
+
+namespace nmmkit::coupling {
+
+void ElementRows::clear() {
+  snap_.clear();
+  rows_.clear();
+  values_.clear();
+  sums_.resize(0);
+  version_.clear();  // counter_ goes on: a cache's stamps never match a column made anew
+}
+
+void ElementRows::update(const Model& m, const ElementForces& ef) {
+  const Id n = m.n_dofs(), ne = m.n_elements();
+  const auto old_n = static_cast<Id>(rows_.size());
+  rows_.resize(static_cast<size_t>(n));
+  values_.resize(static_cast<size_t>(n));
+  sums_.conservativeResize(n);
+  version_.resize(static_cast<size_t>(n), 0);
+  acc_.resize(static_cast<size_t>(n), 0.0);
+  mark_.resize(static_cast<size_t>(n), 0);
+  // Columns to compute: the new dofs, and every dof an element that changed had or has.
+  std::vector<char> dirty(static_cast<size_t>(n), 0);
+  for (Id j = old_n; j < n; ++j) dirty[j] = 1;
+  const auto old_ne = static_cast<Id>(snap_.size());
+  snap_.resize(static_cast<size_t>(ne));
+  for (Id e = 0; e < ne; ++e) {
+    const auto& dofs = ef.dofs(e);
+    const auto& grad = m.space->weight_gradients(e);
+    const double area = m.space->area(e);
+    const Eigen::Matrix3d& D = m.element_D[e];
+    Snapshot& was = snap_[e];
+    if (e < old_ne && was.dofs == dofs && was.area == area && was.grad == grad && was.D == D) continue;
+    if (e < old_ne)
+      for (Id d : was.dofs)
+        if (d >= 0) dirty[d] = 1;
+    for (Id d : dofs)
+      if (d >= 0) dirty[d] = 1;
+    was = {dofs, grad, area, D};
+  }
+  for (Id j = 0; j < n; ++j)
+    if (dirty[j]) compute_column(m, ef, j);
+}
+
+void ElementRows::compute_column(const Model& m, const ElementForces& ef, Id j) {
+  const double thick = m.scene->thickness;
+  touched_.clear();
+  for (const int* q = ef.slots_begin(j); q != ef.slots_end(j); ++q) {
+    const Id e = *q / 6;
+    const int jl = *q % 6;
+    // K_ij += K^e(i, jl), elements in order: the assembler's sum for each entry.
+    const nmm::Matrix6d Ke = nmm::stiffness(*m.space, e, m.element_D[e], thick);
+    const auto& dofs = ef.dofs(e);
+    for (int i = 0; i < 6; ++i) {
+      const Id r = dofs[i];
+      if (r < 0) continue;
+      if (!mark_[r]) mark_[r] = 1, touched_.push_back(static_cast<int>(r));
+      acc_[r] += Ke(i, jl);
+    }
+  }
+  std::sort(touched_.begin(), touched_.end());
+  auto& rows = rows_[j];
+  auto& values = values_[j];
+  rows.assign(touched_.begin(), touched_.end());
+  values.resize(rows.size());
+  double s = 0;
+  for (size_t k = 0; k < rows.size(); ++k) {
+    const int r = rows[k];
+    values[k] = acc_[r];
+    s += std::abs(acc_[r]);
+    acc_[r] = 0;
+    mark_[r] = 0;
+  }
+  sums_[j] = s;
+  version_[j] = ++counter_;
+}
+
+FrequencyBound ElementRows::gershgorin(const Eigen::VectorXd& m, MassPowers& cache) const {
+  constexpr std::array<double, 5> kPowers{0.0, 0.25, 0.5, 0.75, 1.0};
+  const auto n = static_cast<Eigen::Index>(rows_.size());
+  const Eigen::Index old = cache.mass.size();
+  if (old != n) {  // fracture adds dofs at the end: the others keep what they had
+    cache.mass.conservativeResize(n);
+    if (n > old) cache.mass.tail(n - old).setConstant(std::numeric_limits<double>::quiet_NaN());
+    cache.pow.conservativeResize(n, 5);
+    cache.ratio.conservativeResize(n, 5);
+    cache.stamp.resize(static_cast<size_t>(n), 0);
+  }
+  // Columns to sum again: changed ones, and those with a row whose mass changed (column
+  // r holds row j exactly when column j holds row r).
+  std::vector<char> again(static_cast<size_t>(n), 0);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (cache.mass[i] == m[i]) continue;  // NaN: never computed
+    cache.mass[i] = m[i];
+    for (int p = 0; p < 5; ++p) cache.pow(i, p) = std::pow(m[i], -kPowers[p]);
+    again[i] = 1;
+    for (int j : rows_[i]) again[j] = 1;
+  }
+  std::array<double, 5> worst{};
+  std::array<Id, 5> worst_dof{};
+  for (Eigen::Index j = 0; j < n; ++j) {
+    if (again[j] || cache.stamp[j] != version_[j]) {
+      std::array<double, 5> s{};
+      const auto& rows = rows_[j];
+      const auto& values = values_[j];
+      for (size_t k = 0; k < rows.size(); ++k) {
+        const double a = std::abs(values[k]);
+        for (int p = 0; p < 5; ++p) s[p] += a * cache.pow(rows[k], p);
+      }
+      for (int p = 0; p < 5; ++p) cache.ratio(j, p) = s[p] / (m[j] * cache.pow(j, p));
+      cache.stamp[j] = version_[j];
+    }
+    for (int p = 0; p < 5; ++p)
+      if (cache.ratio(j, p) > worst[p]) worst[p] = cache.ratio(j, p), worst_dof[p] = static_cast<Id>(j);
+  }
+  FrequencyBound best{-1, -1};
+  for (int p = 0; p < 5; ++p)
+    if (best.omega < 0 || std::sqrt(worst[p]) < best.omega) best = {std::sqrt(worst[p]), worst_dof[p]};
+  return best;
+}
+
+}  // namespace nmmkit::coupling

@@ -1,0 +1,61 @@
+#pragma once
+// The elements' stiffness K (kel0) by columns, for the explicit scheme's bounds only: the
+// Gershgorin row sums Σ_j |K_ij| that mass scaling reads and the scaled bound of
+// critical_step.hpp. The explicit scheme needs no global matrix for anything else, and a
+// fracture event changes the stiffness of a few elements only, so instead of a new global
+// pattern and a full assembly per event (a third of a fracturing tunnel run), each update
+// recomputes the columns of the elements whose dofs, weight gradients, area or D changed.
+//
+// Every column is computed from scratch, K_ij summed over the elements in element order
+// and |K_ij| over the rows in ascending order, exactly as the assembled matrix of
+// SystemMatrices would give them: the same bits as gershgorin_bound and row_sums, however
+// many updates made the columns.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "coupling/critical_step.hpp"
+#include "coupling/element_forces.hpp"
+#include "coupling/model.hpp"
+
+namespace nmmkit::coupling {
+
+class ElementRows {
+ public:
+  /// Brings the columns up to date with the model's elements (ef packed for them):
+  /// the columns of every element that is new or changed since the last update.
+  void update(const Model& m, const ElementForces& ef);
+  /// Drops every column (the next update computes them all).
+  void clear();
+
+  /// Σ_j |K_ij| per dof (N/m): row_sums of the assembled kel0.
+  const Eigen::VectorXd& row_sums() const { return sums_; }
+  /// Gershgorin's bound for the masses m (kg per dof), as gershgorin_bound of the
+  /// assembled kel0. `cache` keeps the mass powers and each column's scaled sums: only
+  /// the columns that changed, or whose rows' masses did, are summed again.
+  FrequencyBound gershgorin(const Eigen::VectorXd& m, MassPowers& cache) const;
+
+ private:
+  /// Column j from the elements on dof j (ef's slots, in element order).
+  void compute_column(const Model& m, const ElementForces& ef, Id j);
+
+  // What each element's stiffness was computed from (a change marks its columns).
+  struct Snapshot {
+    std::array<Id, 6> dofs;
+    Eigen::Matrix<double, 3, 2> grad;
+    double area = 0;
+    Eigen::Matrix3d D;
+  };
+  std::vector<Snapshot> snap_;
+  std::vector<std::vector<int>> rows_;       // column j: its rows, ascending
+  std::vector<std::vector<double>> values_;  // ... and K_ij
+  Eigen::VectorXd sums_;
+  std::vector<std::uint64_t> version_;  // column j's: a new number each time it is computed
+  std::uint64_t counter_ = 0;
+  // Scratch of compute_column, all zero / -1 between calls.
+  std::vector<double> acc_;
+  std::vector<char> mark_;
+  std::vector<int> touched_;
+};
+
+}  // namespace nmmkit::coupling

@@ -1,0 +1,144 @@
+// The explicit scheme's bounds without a global matrix (coupling/element_rows.hpp): the
+// Gershgorin row sums and the scaled bound from the elements' stiffness column by column
+// equal, bit for bit, those of the assembled kel0 (SystemMatrices + row_sums /
+// gershgorin_bound), on a model with two materials, a joint and a PNMM zone, before and
+// after splitting it along a crack inclined at 27° (new covers and elements at the end,
+// changed ones in the middle), and however the columns were reached: updated
+// incrementally through the split or computed afresh. Bit equality is the claim (the
+// same sums in the same order), so the comparisons are exact.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "coupling/critical_step.hpp"
+#include "coupling/element_forces.hpp"
+#include "coupling/element_rows.hpp"
+#include "coupling/fracture.hpp"
+#include "coupling/model.hpp"
+#include "coupling/system_matrices.hpp"
+#include "io/deck.hpp"
+
+namespace nmmkit::testing {
+namespace {
+
+struct Assembled {
+  Eigen::VectorXd rows;
+  coupling::FrequencyBound bound;
+};
+
+/// Row sums and bound through the global pattern, as the stepper made them before.
+Assembled assembled(const coupling::Model& m, const Eigen::VectorXd& mass) {
+  coupling::SystemMatrices sys;
+  sys.set_pattern(m, {}, false);
+  sys.assemble_stiffness(m, [](nmm::SparseAssembler&) {});
+  return {coupling::row_sums(sys, sys.kel0), coupling::gershgorin_bound(sys, sys.kel0, mass)};
+}
+
+Eigen::VectorXd lumped_mass(const coupling::Model& m) {
+  coupling::SystemMatrices sys;
+  sys.ensure_lumped_mass(m);
+  return sys.mlump;
+}
+
+/// Exact equality, entry by entry (NaN nowhere expected).
+void expect_same(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const char* what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  Eigen::Index differ = 0;
+  for (Eigen::Index i = 0; i < a.size(); ++i) differ += a[i] != b[i];
+  EXPECT_EQ(differ, 0) << what << ": entries that differ in their bits";
+}
+
+TEST(ElementRows, EqualTheAssembledBoundsThroughASplit) {
+  auto scene = std::make_unique<coupling::Scene>(
+      io::load_deck(std::string(NMMKIT_SOURCE_DIR) + "/tests/pnmm_model/decks/plate.lua", {}, {}));
+  auto model = coupling::build_model(*scene, {});
+  coupling::Model& m = *model;
+
+  coupling::ElementForces ef;
+  ef.setup(m);
+  coupling::ElementRows rows;
+  rows.update(m, ef);
+  coupling::MassPowers cache;
+  Eigen::VectorXd mass = lumped_mass(m);
+  // A mass scaled on a few dofs, as mass scaling does: the scaled bound is then
+  // limited elsewhere than the plain one.
+  for (Eigen::Index i = 0; i < mass.size(); i += 97) mass[i] *= 3.7;
+  {
+    const Assembled ref = assembled(m, mass);
+    expect_same(rows.row_sums(), ref.rows, "row sums before the split");
+    const coupling::FrequencyBound b = rows.gershgorin(mass, cache);
+    EXPECT_EQ(b.omega, ref.bound.omega);
+    EXPECT_EQ(b.dof, ref.bound.dof);
+  }
+
+  // Split along a line through (2.1, 1.9) at 27°: every link whose particles lie on
+  // either side of it, inside the PNMM square.
+  auto& z = m.pnmm;
+  const Vec2 o(2.1, 1.9), n(-std::sin(27 * M_PI / 180), std::cos(27 * M_PI / 180));
+  std::vector<Id> broken;
+  for (Id l = 0; l < z.links.size(); ++l) {
+    const double sa = (z.particles.centroid[z.links.a[l]] - o).dot(n);
+    const double sb = (z.particles.centroid[z.links.b[l]] - o).dot(n);
+    if (sa * sb < 0) {
+      z.links.state[l] = pnmm::LinkState::Tension;
+      broken.push_back(l);
+    }
+  }
+  ASSERT_GT(broken.size(), 20u);
+  const Id dofs0 = m.n_dofs(), elements0 = m.n_elements();
+  const coupling::FractureChange change = coupling::apply_fracture(m, broken);
+  ASSERT_GT(m.n_dofs(), dofs0);
+  ASSERT_GT(m.n_elements(), elements0);
+  ASSERT_GT(change.new_covers.size(), 0u);
+
+  ef.setup(m);
+  rows.update(m, ef);  // only the columns the split touched
+  mass = lumped_mass(m);
+  for (Eigen::Index i = 0; i < mass.size(); i += 97) mass[i] *= 3.7;
+  const Assembled ref = assembled(m, mass);
+  expect_same(rows.row_sums(), ref.rows, "row sums after the split, updated");
+  const coupling::FrequencyBound b = rows.gershgorin(mass, cache);  // the cache of before
+  EXPECT_EQ(b.omega, ref.bound.omega);
+  EXPECT_EQ(b.dof, ref.bound.dof);
+
+  // Afresh: a new ElementRows and a new cache give the same.
+  coupling::ElementRows fresh;
+  fresh.update(m, ef);
+  expect_same(fresh.row_sums(), ref.rows, "row sums after the split, afresh");
+  coupling::MassPowers cache2;
+  EXPECT_EQ(fresh.gershgorin(mass, cache2).omega, ref.bound.omega);
+
+  // Masses changed one dof at a time, as mass scaling and splits change them: the cache
+  // must sum again every column with that dof among its rows (its neighbours: a lighter
+  // cover raises their scaled sums for p > 0), not only the dof's own. Each change is
+  // checked against a fresh cache.
+  std::uint64_t state = 12345;
+  auto next = [&] { return (state = state * 6364136223846793005ULL + 1442695040888963407ULL) >> 33; };
+  int moved_bound = 0;
+  for (int it = 0; it < 60; ++it) {
+    const auto i = static_cast<Eigen::Index>(next() % static_cast<std::uint64_t>(mass.size()));
+    const double before = rows.gershgorin(mass, cache).omega;
+    mass[i] *= it % 3 == 0 ? 40.0 : 1e-3;
+    coupling::MassPowers clean;
+    const coupling::FrequencyBound want = fresh.gershgorin(mass, clean);
+    const coupling::FrequencyBound got = rows.gershgorin(mass, cache);
+    EXPECT_EQ(got.omega, want.omega) << "after changing the mass of dof " << i;
+    EXPECT_EQ(got.dof, want.dof) << "after changing the mass of dof " << i;
+    moved_bound += want.omega != before;
+  }
+  // Some changes did move the bound (5 of the 60 here: the scaled bound is set far from
+  // most single covers). Without the neighbours' resum (the cache summing only the
+  // changed dof's own column) the equalities above fail.
+  EXPECT_GE(moved_bound, 3);
+
+  // The plain lumped mass too (critical_time_step's bound), through the same cache.
+  const Eigen::VectorXd plain = lumped_mass(m);
+  EXPECT_EQ(rows.gershgorin(plain, cache).omega, assembled(m, plain).bound.omega);
+}
+
+}  // namespace
+}  // namespace nmmkit::testing
