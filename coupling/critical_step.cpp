@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -144,22 +145,44 @@ CriticalStep critical_step(const Model& m, const FrequencyBound& bound, double d
   return c;
 }
 
+namespace {
+
+/// The CST rule h / c_p of element e's triangle (s), h its smallest altitude; nullopt
+/// where the material has no wave speed.
+std::optional<double> element_mesh_step(const Model& m, Id e) {
+  const auto& mesh = m.cut.mesh;
+  const auto& tri = mesh.triangles[m.space->triangle(e)];
+  const Vec2 &p0 = mesh.nodes[tri[0]], &p1 = mesh.nodes[tri[1]], &p2 = mesh.nodes[tri[2]];
+  const Vec2 a = p1 - p0, b = p2 - p0;
+  const double area2 = std::abs(a.x() * b.y() - a.y() * b.x());
+  const double longest = std::max({(p1 - p0).norm(), (p2 - p1).norm(), (p0 - p2).norm()});
+  const double cp = p_wave_speed(*m.element_material[e], m.scene->plane);
+  if (!(cp > 0)) return std::nullopt;
+  return area2 / longest / cp;
+}
+
+}  // namespace
+
+double MeshStepCache::percentile(const Model& m) {
+  const Id ne = m.n_elements();
+  if (ne < counted_) sorted_.clear(), counted_ = 0;  // another model
+  const auto old = static_cast<std::ptrdiff_t>(sorted_.size());
+  for (Id e = counted_; e < ne; ++e)
+    if (const auto s = element_mesh_step(m, e)) sorted_.push_back(*s);
+  counted_ = ne;
+  std::sort(sorted_.begin() + old, sorted_.end());
+  std::inplace_merge(sorted_.begin(), sorted_.begin() + old, sorted_.end());
+  // nth_element's k-th smallest of mesh_step, k = n / 100: the same value.
+  return sorted_.empty() ? 1e300 : sorted_[sorted_.size() / 100];
+}
+
 std::pair<double, double> mesh_step(const Model& m) {
-  const auto& space = *m.space;
   // For comparison: the usual CST rule h_min / c_p with h_min the smallest altitude.
   double h_min = 1e300;
-  const auto& mesh = m.cut.mesh;
   std::vector<double> steps;
   steps.reserve(static_cast<size_t>(m.n_elements()));
-  for (Id e = 0; e < m.n_elements(); ++e) {
-    const auto& tri = mesh.triangles[space.triangle(e)];
-    const Vec2 &p0 = mesh.nodes[tri[0]], &p1 = mesh.nodes[tri[1]], &p2 = mesh.nodes[tri[2]];
-    const Vec2 a = p1 - p0, b = p2 - p0;
-    const double area2 = std::abs(a.x() * b.y() - a.y() * b.x());
-    const double longest = std::max({(p1 - p0).norm(), (p2 - p1).norm(), (p0 - p2).norm()});
-    const double cp = p_wave_speed(*m.element_material[e], m.scene->plane);
-    if (cp > 0) steps.push_back(area2 / longest / cp), h_min = std::min(h_min, steps.back());
-  }
+  for (Id e = 0; e < m.n_elements(); ++e)
+    if (const auto s = element_mesh_step(m, e)) steps.push_back(*s), h_min = std::min(h_min, *s);
   double h_1 = h_min;
   if (!steps.empty()) {
     const auto k = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 100);

@@ -85,6 +85,18 @@ MassScaling scale_small_covers(const Eigen::VectorXd& mass, const Eigen::VectorX
 /// the smallest, and the 1st percentile (CriticalStep::h_over_cp, h_over_cp_1).
 std::pair<double, double> mesh_step(const Model& m);
 
+/// mesh_step's 1st percentile kept up to date as fracture adds elements (each on its
+/// parent's triangle, with its material; none is ever removed or changed): each call
+/// sorts in the new elements' steps only. The same value as mesh_step(m).second.
+class MeshStepCache {
+ public:
+  double percentile(const Model& m);
+
+ private:
+  std::vector<double> sorted_;  // the steps of elements [0, counted_) that have one, ascending
+  Id counted_ = 0;
+};
+
 /// Δt_crit for the bound with Rayleigh stiffness damping β (s), the element adding most
 /// to the limiting dof's row, and the CST rule h_min / c_p for comparison.
 CriticalStep critical_step(const Model& m, const FrequencyBound& bound, double damping_beta);

@@ -7,9 +7,12 @@ namespace nmmkit::coupling {
 
 void ElementForces::setup(const Model& m) {
   const Id ne = m.n_elements();
+  const auto old_ne = static_cast<Id>(tracking_ ? pack_.size() : 0);
+  if (tracking_) old_pack_.swap(pack_), old_dofs_.swap(dofs_), old_D_.swap(D_);
   dofs_.resize(ne);
   pack_.resize(ne);
   D_.clear();
+  nmm_d_.clear();
   for (Id e = 0; e < ne; ++e) {
     dofs_[e] = m.space->dofs(e);
     Pack& p = pack_[e];
@@ -24,11 +27,26 @@ void ElementForces::setup(const Model& m) {
     // NMM elements share the few distinct material matrices; a PNMM element has its
     // own particle mean D̄ (Weibull makes each different), so no search for those.
     if (m.element_method[e] == 0)
-      for (size_t i = 0; i < D_.size() && p.d < 0; ++i)
-        if (D_[i] == m.element_D[e]) p.d = static_cast<int>(i);
+      for (size_t i = 0; i < nmm_d_.size() && p.d < 0; ++i)
+        if (D_[nmm_d_[i]] == m.element_D[e]) p.d = nmm_d_[i];
     if (p.d < 0) {
       p.d = static_cast<int>(D_.size());
       D_.push_back(m.element_D[e]);
+      if (m.element_method[e] == 0) nmm_d_.push_back(p.d);
+    }
+    if (tracking_) {
+      // K_e = t A Bᵀ D B: the same inputs, the same bits.
+      bool same = e < old_ne && dofs_[e] == old_dofs_[e];
+      if (same) {
+        const Pack& q = old_pack_[e];
+        for (int k = 0; k < 6 && same; ++k) same = p.g[k] == q.g[k];
+        same = same && p.tA == q.tA && D_[p.d] == old_D_[q.d];
+      }
+      if (!same) {
+        Change c{e, {-1, -1, -1, -1, -1, -1}};
+        if (e < old_ne) c.old_dofs = old_dofs_[e];
+        changes_.push_back(c);
+      }
     }
   }
   // dof → slots, in element order (a counting sort).

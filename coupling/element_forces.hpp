@@ -11,6 +11,7 @@
 // so the result is the same bits for any number of threads.
 #include <Eigen/Core>
 #include <array>
+#include <utility>
 #include <vector>
 
 #include "coupling/model.hpp"
@@ -33,6 +34,20 @@ class ElementForces {
   void internal_force(const Model& m, Eigen::VectorXd& f) const;
 
   const std::array<Id, 6>& dofs(Id e) const { return dofs_[e]; }
+
+  /// An element whose stiffness inputs (dofs, weight gradients, t·A, D) changed in a
+  /// setup, or a new one, with the dofs it had before (all −1 for a new one).
+  struct Change {
+    Id element;
+    std::array<Id, 6> old_dofs;
+  };
+  /// Record changes from the next setup on (ElementRows reads them), or stop and forget.
+  void track_changes(bool on) {
+    tracking_ = on;
+    changes_.clear();
+  }
+  /// The changes of the setups since the last call (those before tracking began aside).
+  std::vector<Change> take_changes() { return std::exchange(changes_, {}); }
   /// The slots 6 e + k of the elements on dof d (k: d's place in e's dofs), in element order.
   const int* slots_begin(Id d) const { return dof_slots_.data() + dof_start_[d]; }
   const int* slots_end(Id d) const { return dof_slots_.data() + dof_start_[d + 1]; }
@@ -49,6 +64,13 @@ class ElementForces {
   std::vector<Pack> pack_;
   std::vector<std::array<Id, 6>> dofs_;
   std::vector<Eigen::Matrix3d> D_;  // the distinct material matrices
+  std::vector<int> nmm_d_;          // the D_ entries of NMM elements (searched by the next ones)
+  // The packing of the setup before (tracking_: compared with, then reused as storage).
+  std::vector<Pack> old_pack_;
+  std::vector<std::array<Id, 6>> old_dofs_;
+  std::vector<Eigen::Matrix3d> old_D_;
+  bool tracking_ = false;
+  std::vector<Change> changes_;
   mutable std::vector<double> slot_force_;  // 6 per element: its force entries, N
   std::vector<int> dof_start_, dof_slots_;  // dof d sums slot_force_[dof_slots_[dof_start_[d] ..]]
   // The damped elements (Pack::pnmm) alone, and their dofs with their slots in element

@@ -10,16 +10,16 @@
 namespace nmmkit::coupling {
 
 void ElementRows::clear() {
-  snap_.clear();
   rows_.clear();
   values_.clear();
   sums_.resize(0);
   version_.clear();  // counter_ goes on: a cache's stamps never match a column made anew
 }
 
-void ElementRows::update(const Model& m, const ElementForces& ef) {
-  const Id n = m.n_dofs(), ne = m.n_elements();
+void ElementRows::update(const Model& m, ElementForces& ef) {
+  const Id n = m.n_dofs();
   const auto old_n = static_cast<Id>(rows_.size());
+  const std::vector<ElementForces::Change> changes = ef.take_changes();
   rows_.resize(static_cast<size_t>(n));
   values_.resize(static_cast<size_t>(n));
   sums_.conservativeResize(n);
@@ -29,22 +29,11 @@ void ElementRows::update(const Model& m, const ElementForces& ef) {
   // Columns to compute: the new dofs, and every dof an element that changed had or has.
   std::vector<char> dirty(static_cast<size_t>(n), 0);
   for (Id j = old_n; j < n; ++j) dirty[j] = 1;
-  const auto old_ne = static_cast<Id>(snap_.size());
-  snap_.resize(static_cast<size_t>(ne));
-  for (Id e = 0; e < ne; ++e) {
-    const auto& dofs = ef.dofs(e);
-    const auto& grad = m.space->weight_gradients(e);
-    const double area = m.space->area(e);
-    const Eigen::Matrix3d& D = m.element_D[e];
-    Snapshot& was = snap_[e];
-    if (e < old_ne && was.dofs == dofs && was.area == area && was.grad == grad && was.D == D) continue;
-    if (e < old_ne)
-      for (Id d : was.dofs)
-        if (d >= 0) dirty[d] = 1;
-    for (Id d : dofs)
-      if (d >= 0) dirty[d] = 1;
-    was = {dofs, grad, area, D};
-  }
+  if (old_n > 0)
+    for (const auto& c : changes)
+      for (const std::array<Id, 6>& dofs : {c.old_dofs, ef.dofs(c.element)})
+        for (Id d : dofs)
+          if (d >= 0) dirty[d] = 1;
   for (Id j = 0; j < n; ++j)
     if (dirty[j]) compute_column(m, ef, j);
 }

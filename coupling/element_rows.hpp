@@ -4,7 +4,8 @@
 // critical_step.hpp. The explicit scheme needs no global matrix for anything else, and a
 // fracture event changes the stiffness of a few elements only, so instead of a new global
 // pattern and a full assembly per event (a third of a fracturing tunnel run), each update
-// recomputes the columns of the elements whose dofs, weight gradients, area or D changed.
+// recomputes the columns of the elements whose dofs, weight gradients, area or D changed
+// (ElementForces::setup finds them as it packs the elements: track_changes).
 //
 // Every column is computed from scratch, K_ij summed over the elements in element order
 // and |K_ij| over the rows in ascending order, exactly as the assembled matrix of
@@ -22,9 +23,10 @@ namespace nmmkit::coupling {
 
 class ElementRows {
  public:
-  /// Brings the columns up to date with the model's elements (ef packed for them):
-  /// the columns of every element that is new or changed since the last update.
-  void update(const Model& m, const ElementForces& ef);
+  /// Brings the columns up to date with the model's elements (ef packed for them, and
+  /// tracking its changes since the columns were made): the first update computes every
+  /// column, later ones those of the elements ef reports changed or new.
+  void update(const Model& m, ElementForces& ef);
   /// Drops every column (the next update computes them all).
   void clear();
 
@@ -39,14 +41,6 @@ class ElementRows {
   /// Column j from the elements on dof j (ef's slots, in element order).
   void compute_column(const Model& m, const ElementForces& ef, Id j);
 
-  // What each element's stiffness was computed from (a change marks its columns).
-  struct Snapshot {
-    std::array<Id, 6> dofs;
-    Eigen::Matrix<double, 3, 2> grad;
-    double area = 0;
-    Eigen::Matrix3d D;
-  };
-  std::vector<Snapshot> snap_;
   std::vector<std::vector<int>> rows_;       // column j: its rows, ascending
   std::vector<std::vector<double>> values_;  // ... and K_ij
   Eigen::VectorXd sums_;

@@ -47,15 +47,19 @@ void Stepper::enter_explicit_mode(bool on, bool pattern) {
   const bool free = on && !pattern;
   if (explicit_mode_ == on && pattern_free_ == free) return;
   explicit_mode_ = on;
-  pattern_free_ = free;
-  if (!free) rows_.clear();
+  set_pattern_free(free);
   setup_system();  // the pattern with or without the particle pairs, or none
+}
+
+void Stepper::set_pattern_free(bool free) {
+  pattern_free_ = free;
+  rows_.clear();  // made anew from the next packing on
+  elements_.track_changes(free);
 }
 
 void Stepper::ensure_pattern() {
   if (!pattern_free_) return;
-  pattern_free_ = false;
-  rows_.clear();
+  set_pattern_free(false);
   setup_system();
 }
 
@@ -82,7 +86,7 @@ void Stepper::explicit_masses(double max_added_mass) {
   // The contacts of the last step count too: a sliver fragment in contact would
   // otherwise set the step through its contact springs alone.
   const Eigen::VectorXd rows = element_row_sums() + piece_rows_ + contact_rows_;
-  const double plain_step = mesh_step(m_).second;  // h / c_p of the uncut mesh (1st percentile)
+  const double plain_step = mesh_steps_.percentile(m_);  // h / c_p of the uncut mesh (1st percentile)
   scaling_ = scale_small_covers(sys_.mlump, rows, kMassScalingTarget * plain_step, max_added_mass);
   mexp_ = scaling_.mass;
   const FrequencyBound b = element_bound(mexp_, pattern_free_ ? &row_powers_ : &mass_powers_);
@@ -305,7 +309,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   const int solves0 = explicit_.stats().solves;
   if (!resume) report.min_explicit_substep = h;
 
-  ProgressMeter meter(log_, "explicit", n);
+  ProgressMeter meter(log_, "explicit", n, run_.step);
   for (long s = run_.step + 1; s <= n; ++s) {
     const double t_end = t0 + static_cast<double>(s) * dt;
     // Sub-steps in ticks of Δ / 2^kMaxSubstepLevels, so the grid is met exactly.

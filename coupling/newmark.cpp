@@ -158,7 +158,7 @@ StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {
   int& cut = run_.cut;
   int& settled_run = run_.settled_run;
   if (!resume) report.min_substep = dt;
-  ProgressMeter meter(log_, "newmark", n);
+  ProgressMeter meter(log_, "newmark", n, run_.step);
   // Makes the system for the step in use. The contact dashpot keeps β_c = Δt in
   // sub-steps: a model property of the stage, so a cut step damps the fragments as its
   // uncut neighbours do (β_c = h let a tension bar's fragments ring 4 % above σt).

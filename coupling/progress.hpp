@@ -14,21 +14,31 @@ class ProgressMeter {
  public:
   using Clock = std::chrono::steady_clock;
 
-  ProgressMeter(const Logger& log, std::string label, long steps, double interval_s = 1.0)
-      : log_(log), label_(std::move(label)), steps_(steps), interval_(interval_s) {}
+  /// `first_step`: the steps already done (a stage continued from a checkpoint).
+  ProgressMeter(const Logger& log, std::string label, long steps, long first_step = 0, double interval_s = 1.0)
+      : log_(log), label_(std::move(label)), steps_(steps), interval_(interval_s), last_step_(first_step) {}
 
   /// True when a line should be printed now (a logger exists and the interval passed).
   bool due() const { return log_ && seconds(last_) >= interval_; }
 
   /// Prints "label step k/n (p%)  t = ..  dt = ..  open-close ..  energy ..  elapsed ..
-  /// remaining ..". The remaining time is the elapsed time per step times the steps left.
+  /// remaining ..". The remaining time is the recent wall time per step times the steps
+  /// left: the rate between lines, smoothed over the last few (weight ½ each). A fracture
+  /// run slows by ten times or more once its burst begins, and the average since the
+  /// start then promised minutes for what took an hour (the tunnel's production size).
   /// With converted >= 0 (a zone.adaptive waits or converted), the elements converted in
   /// all and since the last line come after the energy.
   void report(long step, double t, double dt, int open_close, double energy, long converted = -1) {
-    last_ = Clock::now();
+    const Clock::time_point now = Clock::now();
+    if (step > last_step_) {
+      const double per_step = std::chrono::duration<double>(now - last_).count() / static_cast<double>(step - last_step_);
+      per_step_ = per_step_ > 0 ? 0.5 * (per_step_ + per_step) : per_step;
+      last_step_ = step;
+    }
+    last_ = now;
     if (!log_) return;
     const double elapsed = seconds(start_);
-    const double remaining = step > 0 ? elapsed / static_cast<double>(step) * static_cast<double>(steps_ - step) : 0;
+    const double remaining = per_step_ * static_cast<double>(steps_ - step);
     char conv[96] = "";
     if (converted >= 0) {
       std::snprintf(conv, sizeof conv, "converted %ld elements (+%ld)  ", converted, converted - last_converted_);
@@ -52,6 +62,8 @@ class ProgressMeter {
   long steps_;
   double interval_;
   long last_converted_ = 0;
+  long last_step_;         // the step of the last line (or the first step)
+  double per_step_ = 0;    // s of wall time per step, recent
   Clock::time_point start_ = Clock::now(), last_ = Clock::now();
 };
 

@@ -332,6 +332,7 @@ class Stepper {
   MassScaling scaling_;
   MassPowers mass_powers_;         // of mexp_, kept across fracture events (over the pattern)
   MassPowers row_powers_;          // ... with rows_
+  MeshStepCache mesh_steps_;       // the mass scaling's target step
   nmm::ExplicitTotals explicit_totals_;  // of the last force evaluation
   // The explicit stage's energy budget as it runs (the history quantities external_work,
   // energy_error, ...); zero outside explicit stages.
@@ -349,6 +350,8 @@ class Stepper {
   void enter_explicit_mode(bool on, bool pattern = true);
   /// The global pattern back where a stage needs it (a static stage after an explicit one).
   void ensure_pattern();
+  /// pattern_free_, with rows_ dropped and the element pass tracking its changes for them.
+  void set_pattern_free(bool free);
   /// The elements' Gershgorin row sums (of kel0) and bound for masses m.
   Eigen::VectorXd element_row_sums();
   FrequencyBound element_bound(const Eigen::VectorXd& m, MassPowers* cache);

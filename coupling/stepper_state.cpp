@@ -91,7 +91,8 @@ void Stepper::save_state(ArchiveWriter& out) const {
 
 void Stepper::load_state(ArchiveReader& in) {
   in.section("stepper");
-  in.get(explicit_mode_), in.get(pattern_free_);
+  in.get(explicit_mode_);
+  set_pattern_free(in.take<bool>());
   pieces_.load(in);
   if (pieces_.size() != m_.interfaces.size())
     throw std::runtime_error("checkpoint does not fit this model: " + std::to_string(pieces_.size()) +

@@ -4,7 +4,8 @@
 // gershgorin_bound), on a model with two materials, a joint and a PNMM zone, before and
 // after splitting it along a crack inclined at 27° (new covers and elements at the end,
 // changed ones in the middle), and however the columns were reached: updated
-// incrementally through the split or computed afresh. Bit equality is the claim (the
+// incrementally through the split or computed afresh. And the mesh's step that mass
+// scaling aims at, kept up to date through the split, equals the one computed anew. Bit equality is the claim (the
 // same sums in the same order), so the comparisons are exact.
 #include <gtest/gtest.h>
 
@@ -59,6 +60,7 @@ TEST(ElementRows, EqualTheAssembledBoundsThroughASplit) {
   coupling::Model& m = *model;
 
   coupling::ElementForces ef;
+  ef.track_changes(true);  // as the stepper does without a pattern
   ef.setup(m);
   coupling::ElementRows rows;
   rows.update(m, ef);
@@ -67,6 +69,8 @@ TEST(ElementRows, EqualTheAssembledBoundsThroughASplit) {
   // A mass scaled on a few dofs, as mass scaling does: the scaled bound is then
   // limited elsewhere than the plain one.
   for (Eigen::Index i = 0; i < mass.size(); i += 97) mass[i] *= 3.7;
+  coupling::MeshStepCache mesh_steps;
+  EXPECT_EQ(mesh_steps.percentile(m), coupling::mesh_step(m).second);
   {
     const Assembled ref = assembled(m, mass);
     expect_same(rows.row_sums(), ref.rows, "row sums before the split");
@@ -97,6 +101,8 @@ TEST(ElementRows, EqualTheAssembledBoundsThroughASplit) {
 
   ef.setup(m);
   rows.update(m, ef);  // only the columns the split touched
+  // The mass scaling's target step: the split elements' steps sorted in.
+  EXPECT_EQ(mesh_steps.percentile(m), coupling::mesh_step(m).second);
   mass = lumped_mass(m);
   for (Eigen::Index i = 0; i < mass.size(); i += 97) mass[i] *= 3.7;
   const Assembled ref = assembled(m, mass);
