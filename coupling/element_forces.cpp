@@ -57,8 +57,13 @@ void ElementForces::setup(const Model& m) {
   for (Id d = 0; d < n; ++d) dof_start_[d + 1] += dof_start_[d];
   dof_slots_.resize(6 * static_cast<size_t>(ne));
   std::vector<int> fill(dof_start_.begin(), dof_start_.end() - 1);
+  slot_position_.resize(6 * static_cast<size_t>(ne));
   for (Id e = 0; e < ne; ++e)
-    for (int k = 0; k < 6; ++k) dof_slots_[fill[dofs_[e][k]]++] = 6 * e + k;
+    for (int k = 0; k < 6; ++k) {
+      const int q = fill[dofs_[e][k]]++;
+      dof_slots_[q] = 6 * e + k;
+      slot_position_[6 * e + k] = q;
+    }
   slot_force_.assign(6 * static_cast<size_t>(ne), 0.0);
   damped_.clear();
   for (Id e = 0; e < ne; ++e)
@@ -68,7 +73,7 @@ void ElementForces::setup(const Model& m) {
   damped_slots_.clear();
   for (Id d = 0; d < n; ++d) {
     for (int q = dof_start_[d]; q < dof_start_[d + 1]; ++q)
-      if (pack_[dof_slots_[q] / 6].pnmm) damped_slots_.push_back(dof_slots_[q]);
+      if (pack_[dof_slots_[q] / 6].pnmm) damped_slots_.push_back(q);
     if (static_cast<int>(damped_slots_.size()) == damped_start_.back()) continue;
     damped_dofs_.push_back(d);
     damped_start_.push_back(static_cast<int>(damped_slots_.size()));
@@ -94,11 +99,11 @@ void ElementForces::apply_increment(Model& m, const Eigen::VectorXd& dd, Eigen::
     Eigen::Vector3d& sigma = m.stress[e];
     sigma += D_[p.d] * Eigen::Vector3d(exx, eyy, gxy);
     const double sxx = p.tA * sigma[0], syy = p.tA * sigma[1], sxy = p.tA * sigma[2];
-    double* f = slots + 6 * static_cast<size_t>(e);
+    const int* at = slot_position_.data() + 6 * static_cast<size_t>(e);
     for (int k = 0; k < 3; ++k) {
       const double gx = p.g[2 * k], gy = p.g[2 * k + 1];
-      f[2 * k] = gx * sxx + gy * sxy;
-      f[2 * k + 1] = gy * syy + gx * sxy;
+      slots[at[2 * k]] = gx * sxx + gy * sxy;
+      slots[at[2 * k + 1]] = gy * syy + gx * sxy;
     }
   }
   gather(1, f_int, false);
@@ -111,7 +116,7 @@ void ElementForces::gather(double scale, Eigen::VectorXd& out_vec, bool add) con
 #pragma omp parallel for schedule(static) if (n >= parallel_min())
   for (Id d = 0; d < n; ++d) {
     double sum = 0;
-    for (int q = dof_start_[d]; q < dof_start_[d + 1]; ++q) sum += slots[dof_slots_[q]];
+    for (int q = dof_start_[d]; q < dof_start_[d + 1]; ++q) sum += slots[q];
     out[d] = add ? out[d] + scale * sum : scale * sum;
   }
 }
@@ -124,7 +129,7 @@ void ElementForces::subtract_pnmm_viscous_force(const Eigen::VectorXd& v, double
   for (Id i = 0; i < nd; ++i) {
     const Id e = damped_[i];
     const Pack& p = pack_[e];
-    double* f = slots + 6 * static_cast<size_t>(e);
+    const int* at = slot_position_.data() + 6 * static_cast<size_t>(e);
     const Id* dofs = dofs_[e].data();
     double exx = 0, eyy = 0, gxy = 0;  // ε̇
     for (int k = 0; k < 3; ++k) {
@@ -136,12 +141,12 @@ void ElementForces::subtract_pnmm_viscous_force(const Eigen::VectorXd& v, double
     const Eigen::Vector3d s = (beta * p.tA) * (D_[p.d] * Eigen::Vector3d(exx, eyy, gxy));
     for (int k = 0; k < 3; ++k) {
       const double gx = p.g[2 * k], gy = p.g[2 * k + 1];
-      f[2 * k] = gx * s[0] + gy * s[2];
-      f[2 * k + 1] = gy * s[1] + gx * s[2];
+      slots[at[2 * k]] = gx * s[0] + gy * s[2];
+      slots[at[2 * k + 1]] = gy * s[1] + gx * s[2];
     }
   }
   // R_d −= Σ of d's damped slots, in element order (as gather: the same bits for any
-  // thread count; the undamped elements' slots held zeros, which added nothing).
+  // thread count; the undamped elements' slots, left out, would add exact zeros).
   double* out = R.data();
   const auto n = static_cast<Id>(damped_dofs_.size());
 #pragma omp parallel for schedule(static) if (n >= parallel_min())

@@ -71,14 +71,19 @@ class ElementForces {
   std::vector<Eigen::Matrix3d> old_D_;
   bool tracking_ = false;
   std::vector<Change> changes_;
-  mutable std::vector<double> slot_force_;  // 6 per element: its force entries, N
-  std::vector<int> dof_start_, dof_slots_;  // dof d sums slot_force_[dof_slots_[dof_start_[d] ..]]
+  // 6 per element: its force entries (N), stored by dof: dof d's are slot_force_[
+  // dof_start_[d] .. dof_start_[d + 1]), in element order, so the gather streams through
+  // them; element e's entry k is at slot_position_[6 e + k]. (Stored by element, the
+  // gather's scattered reads took as long as the element pass itself.)
+  mutable std::vector<double> slot_force_;
+  std::vector<int> dof_start_, dof_slots_;  // dof_slots_[q] = 6 e + k of position q
+  std::vector<int> slot_position_;
   // The damped elements (Pack::pnmm) alone, and their dofs with their slots in element
   // order: the fracture damping's pass costs the near field, not the whole model (a
   // gather over every dof of the far field took 6 % of the default tunnel's run).
   std::vector<Id> damped_;
   std::vector<Id> damped_dofs_;
-  std::vector<int> damped_start_, damped_slots_;
+  std::vector<int> damped_start_, damped_slots_;  // positions in slot_force_
 };
 
 }  // namespace nmmkit::coupling
