@@ -20,6 +20,7 @@ void ElementForces::setup(const Model& m) {
     for (int k = 0; k < 3; ++k) p.g[2 * k] = g(k, 0), p.g[2 * k + 1] = g(k, 1);
     p.tA = m.scene->thickness * m.space->area(e);
     p.d = -1;
+    p.method = m.element_method[e];
     // Damped as PNMM: the PNMM elements and those waiting in an adaptive zone, so that a
     // conversion does not change the damping (coupling/adaptive.hpp: it changes nothing).
     const auto& waiting = m.pnmm.adaptive.zone;
@@ -35,12 +36,13 @@ void ElementForces::setup(const Model& m) {
       if (m.element_method[e] == 0) nmm_d_.push_back(p.d);
     }
     if (tracking_) {
-      // K_e = t A Bᵀ D B: the same inputs, the same bits.
+      // K_e = t A Bᵀ D B: the same inputs, the same bits. The lumped mass follows the
+      // area (a split element's particles), the method and the dofs too.
       bool same = e < old_ne && dofs_[e] == old_dofs_[e];
       if (same) {
         const Pack& q = old_pack_[e];
         for (int k = 0; k < 6 && same; ++k) same = p.g[k] == q.g[k];
-        same = same && p.tA == q.tA && D_[p.d] == old_D_[q.d];
+        same = same && p.tA == q.tA && p.method == q.method && D_[p.d] == old_D_[q.d];
       }
       if (!same) {
         Change c{e, {-1, -1, -1, -1, -1, -1}};

@@ -35,8 +35,8 @@ class ElementForces {
 
   const std::array<Id, 6>& dofs(Id e) const { return dofs_[e]; }
 
-  /// An element whose stiffness inputs (dofs, weight gradients, t·A, D) changed in a
-  /// setup, or a new one, with the dofs it had before (all −1 for a new one).
+  /// An element whose stiffness or mass inputs (dofs, weight gradients, t·A, D, method)
+  /// changed in a setup, or a new one, with the dofs it had before (all −1 for a new one).
   struct Change {
     Id element;
     std::array<Id, 6> old_dofs;
@@ -58,6 +58,7 @@ class ElementForces {
     double tA;    // thickness × area, m³
     int d;        // index into D_
     bool pnmm;    // a PNMM element, or one waiting to become one: damped by fracture_damping
+    int method;   // Model::element_method (its lumped mass is a particle sum when 1)
   };
   /// out[d] = Σ of dof d's slots, in element order (the same bits for any thread count).
   void gather(double scale, Eigen::VectorXd& out, bool add) const;

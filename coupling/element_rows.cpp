@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "nmm/element_integrals.hpp"
+#include "pnmm/particle_integrals.hpp"
 
 namespace nmmkit::coupling {
 
@@ -13,6 +14,7 @@ void ElementRows::clear() {
   rows_.clear();
   values_.clear();
   sums_.resize(0);
+  mass_.resize(0);
   version_.clear();  // counter_ goes on: a cache's stamps never match a column made anew
 }
 
@@ -23,6 +25,7 @@ void ElementRows::update(const Model& m, ElementForces& ef) {
   rows_.resize(static_cast<size_t>(n));
   values_.resize(static_cast<size_t>(n));
   sums_.conservativeResize(n);
+  mass_.conservativeResize(n);
   version_.resize(static_cast<size_t>(n), 0);
   acc_.resize(static_cast<size_t>(n), 0.0);
   mark_.resize(static_cast<size_t>(n), 0);
@@ -40,10 +43,16 @@ void ElementRows::update(const Model& m, ElementForces& ef) {
 
 void ElementRows::compute_column(const Model& m, const ElementForces& ef, Id j) {
   const double thick = m.scene->thickness;
+  const auto& z = m.pnmm;
   touched_.clear();
+  double mass = 0;
   for (const int* q = ef.slots_begin(j); q != ef.slots_end(j); ++q) {
     const Id e = *q / 6;
     const int jl = *q % 6;
+    // m_j += m^e(jl), elements in order: ensure_lumped_mass's scatter.
+    mass += m.element_method[e] == 1
+                ? pnmm::particle_lumped_mass(*m.space, e, z.topology.element_particles[e], z.particles, z.rho, thick)[jl]
+                : nmm::lumped_mass(*m.space, e, m.element_material[e]->rho, thick)[jl];
     // K_ij += K^e(i, jl), elements in order: the assembler's sum for each entry.
     const nmm::Matrix6d Ke = nmm::stiffness(*m.space, e, m.element_D[e], thick);
     const auto& dofs = ef.dofs(e);
@@ -68,6 +77,7 @@ void ElementRows::compute_column(const Model& m, const ElementForces& ef, Id j) 
     mark_[r] = 0;
   }
   sums_[j] = s;
+  mass_[j] = mass;
   version_[j] = ++counter_;
 }
 

@@ -1,5 +1,6 @@
 #pragma once
-// The elements' stiffness K (kel0) by columns, for the explicit scheme's bounds only: the
+// The elements' stiffness K (kel0) by columns, for the explicit scheme's bounds only (and
+// the lumped mass, dof by dof alike): the
 // Gershgorin row sums Σ_j |K_ij| that mass scaling reads and the scaled bound of
 // critical_step.hpp. The explicit scheme needs no global matrix for anything else, and a
 // fracture event changes the stiffness of a few elements only, so instead of a new global
@@ -32,6 +33,9 @@ class ElementRows {
 
   /// Σ_j |K_ij| per dof (N/m): row_sums of the assembled kel0.
   const Eigen::VectorXd& row_sums() const { return sums_; }
+  /// The lumped mass per dof (kg): SystemMatrices::ensure_lumped_mass's, each dof summed
+  /// over its elements in element order.
+  const Eigen::VectorXd& lumped_mass() const { return mass_; }
   /// Gershgorin's bound for the masses m (kg per dof), as gershgorin_bound of the
   /// assembled kel0. `cache` keeps the mass powers and each column's scaled sums: only
   /// the columns that changed, or whose rows' masses did, are summed again.
@@ -43,7 +47,7 @@ class ElementRows {
 
   std::vector<std::vector<int>> rows_;       // column j: its rows, ascending
   std::vector<std::vector<double>> values_;  // ... and K_ij
-  Eigen::VectorXd sums_;
+  Eigen::VectorXd sums_, mass_;
   std::vector<std::uint64_t> version_;  // column j's: a new number each time it is computed
   std::uint64_t counter_ = 0;
   // Scratch of compute_column, all zero / -1 between calls.

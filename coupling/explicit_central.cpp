@@ -63,6 +63,13 @@ void Stepper::ensure_pattern() {
   setup_system();
 }
 
+void Stepper::ensure_lumped_mass() {
+  if (!pattern_free_ || sys_.has_mlump) return sys_.ensure_lumped_mass(m_);
+  rows_.update(m_, elements_);
+  sys_.mlump = rows_.lumped_mass();
+  sys_.has_mlump = true;
+}
+
 Eigen::VectorXd Stepper::element_row_sums() {
   if (!pattern_free_) return row_sums(sys_, sys_.kel0);
   rows_.update(m_, elements_);
@@ -78,7 +85,7 @@ FrequencyBound Stepper::element_bound(const Eigen::VectorXd& m, MassPowers* cach
 
 void Stepper::explicit_masses(double max_added_mass) {
   ensure_assembled();
-  sys_.ensure_lumped_mass(m_);
+  ensure_lumped_mass();
   const Id n = m_.n_dofs();
   piece_rows_.setZero(n);
   pieces_.add_rows(m_, piece_rows_);

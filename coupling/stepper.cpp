@@ -54,7 +54,7 @@ void Stepper::ensure_assembled() {
 void Stepper::ensure_matrices(bool lumped) {
   ensure_assembled();
   if (lumped)
-    sys_.ensure_lumped_mass(m_);
+    ensure_lumped_mass();
   else
     sys_.ensure_consistent_mass(m_);
   sys_.ensure_dashpots(m_);
@@ -291,7 +291,7 @@ void Stepper::reset_displacement() {
 
 CriticalStep Stepper::critical_time_step(double damping_beta, double max_added_mass) {
   ensure_assembled();
-  sys_.ensure_lumped_mass(m_);
+  ensure_lumped_mass();
   if (max_added_mass <= 0 && !has_interfaces()) {
     // kel is kel0 here: no interface terms.
     if (!frequency_) frequency_ = pattern_free_ ? element_bound(sys_.mlump, nullptr)

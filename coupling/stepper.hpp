@@ -352,6 +352,8 @@ class Stepper {
   void ensure_pattern();
   /// pattern_free_, with rows_ dropped and the element pass tracking its changes for them.
   void set_pattern_free(bool free);
+  /// sys_.mlump for the current elements (without a pattern from rows_, updated).
+  void ensure_lumped_mass();
   /// The elements' Gershgorin row sums (of kel0) and bound for masses m.
   Eigen::VectorXd element_row_sums();
   FrequencyBound element_bound(const Eigen::VectorXd& m, MassPowers* cache);

@@ -1,5 +1,5 @@
 // The explicit scheme's bounds without a global matrix (coupling/element_rows.hpp): the
-// Gershgorin row sums and the scaled bound from the elements' stiffness column by column
+// lumped mass, the Gershgorin row sums and the scaled bound from the elements dof by dof
 // equal, bit for bit, those of the assembled kel0 (SystemMatrices + row_sums /
 // gershgorin_bound), on a model with two materials, a joint and a PNMM zone, before and
 // after splitting it along a crack inclined at 27° (new covers and elements at the end,
@@ -71,6 +71,7 @@ TEST(ElementRows, EqualTheAssembledBoundsThroughASplit) {
   for (Eigen::Index i = 0; i < mass.size(); i += 97) mass[i] *= 3.7;
   coupling::MeshStepCache mesh_steps;
   EXPECT_EQ(mesh_steps.percentile(m), coupling::mesh_step(m).second);
+  expect_same(rows.lumped_mass(), lumped_mass(m), "lumped mass before the split");
   {
     const Assembled ref = assembled(m, mass);
     expect_same(rows.row_sums(), ref.rows, "row sums before the split");
@@ -104,6 +105,7 @@ TEST(ElementRows, EqualTheAssembledBoundsThroughASplit) {
   // The mass scaling's target step: the split elements' steps sorted in.
   EXPECT_EQ(mesh_steps.percentile(m), coupling::mesh_step(m).second);
   mass = lumped_mass(m);
+  expect_same(rows.lumped_mass(), mass, "lumped mass after the split, updated");
   for (Eigen::Index i = 0; i < mass.size(); i += 97) mass[i] *= 3.7;
   const Assembled ref = assembled(m, mass);
   expect_same(rows.row_sums(), ref.rows, "row sums after the split, updated");
