@@ -119,7 +119,7 @@ void Stepper::explicit_interface_forces(double t, Eigen::VectorXd& R) {
   explicit_totals_ = {};
   contact_rows_.setZero();
   if (!has_interfaces()) return;
-  const Eigen::VectorXd& d = total();
+  const Eigen::VectorXd& d = force_displacement();
   const double zeta = m_.scene->contact.damping;
   pieces_.explicit_forces(m_, d, m_.velocity, zeta, R, explicit_totals_);
   const long capped = contacts_.explicit_forces(m_, d, m_.velocity, t, zeta, mexp_, kContactCap * omega_el2_, R,
@@ -134,6 +134,13 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   const double alpha = stage.damping_alpha, beta_r = stage.damping_beta;
   const double zeta = has_interfaces() || has_pnmm() ? m_.scene->contact.damping : 0.0;
   enter_explicit_mode(true, beta_r != 0);  // β K v needs the stiffness over the pattern
+  // For this stage only (a throw included): fracture copies the parents' offsets to new
+  // covers, so a zero offset stays zero; it is checked again after each event anyway.
+  offset_zero_ = reset_offset_.isZero(0);
+  struct OffsetGuard {
+    bool& flag;
+    ~OffsetGuard() { flag = false; }
+  } offset_guard{offset_zero_};
   contact_damping_ = 0;  // Newmark's β_c K; the explicit contacts have their own dashpots
   last_mass_lumped_ = true;
   Eigen::VectorXd& d_v = m_.velocity;
@@ -400,6 +407,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
       if (has_pnmm()) {
         tc = Clock::now();
         if (fracture_after_step(h)) {
+          offset_zero_ = reset_offset_.isZero(0);
           explicit_masses(stage.max_added_mass);
           update_internal_force();  // the split elements' stresses (work vectors were remade)
           // The loads and the fixity pull at this instant on the new covers: the next

@@ -310,7 +310,7 @@ CriticalStep Stepper::critical_time_step(double damping_beta, double max_added_m
 
 bool Stepper::find_contacts(double t) {
   if (!has_pnmm()) return false;
-  const ContactSet::Found found = contacts_.find(m_, total(), t);
+  const ContactSet::Found found = contacts_.find(m_, force_displacement(), t);
   if (explicit_mode_) return false;  // no pair in the pattern, no contact stiffness in K
   // Wall contacts add to element dof sets, so only pairs change the pattern; but the
   // stiffness values change with the set of points (not when the same points and states

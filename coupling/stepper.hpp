@@ -308,6 +308,11 @@ class Stepper {
   void add_support_rate_damping(double beta, double t0, double t1, Eigen::VectorXd& R) const;
   /// The total displacement into dtot_ (and a reference to it).
   const Eigen::VectorXd& total() const;
+  /// The total displacement for the explicit step's contact and interface forces: the
+  /// displacement itself while reset_offset_ is zero (offset_zero_), which saves two
+  /// passes over every dof per sub-step (d + 0 is d).
+  const Eigen::VectorXd& force_displacement() const { return offset_zero_ ? m_.displacement : total(); }
+  bool offset_zero_ = false;  // set by explicit_central for its stage
 
   StageReport newmark(const Stage& stage, const StepObserver& observe);
   void newmark_start(const Stage& stage, bool lumped, bool damped, StageReport& report);
