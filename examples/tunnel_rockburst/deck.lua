@@ -8,8 +8,8 @@
 -- Cases (Li & Zhao's PNMM rockburst study): -D case=a (PH/PV = 20/10 MPa, the default),
 -- b (10/1) or c (20/2); or -D PH=<Pa> -D PV=<Pa> (compression positive).
 -- Resolution: -D size=small (run.sh: particles 0.1 m), default (0.05 m), fine (0.025 m),
--- production (0.025 m particles in a ring of 3.4 a, about 340 000 of them, in a 100 m x
--- 100 m far field: covers 0.125 m within 15 m of the tunnel, graded to 0.25 m beyond).
+-- production (0.025 m particles in a ring of 3.4 a, about 330 000 of them, in a 100 m x
+-- 100 m far field: covers 0.125 m within 15 m of the tunnel, graded to 0.2 m beyond).
 -- Other parameters: -D P0=<pulse peak> (Pa), -D T=<pulse duration> (s), -D ring=<near
 -- field outer radius / a>, -D L=<half width of the model> (m), -D hp=<particle size> (m),
 -- -D h=<far-field cover size> (m), -D time=<dynamic stage duration> (s), -D dt=<time step>
@@ -33,9 +33,10 @@ local hp = param.hp or sizes[size]               -- near-field particle size, m
 local a = 1.0                                    -- tunnel radius, m
 local ring = param.ring or (production and 3.4 or 2.0)  -- near field: a <= r <= ring * a
 local L = param.L or (production and 50.0 or 10.0)     -- model half width: boundaries 4.5 D from the wall
-local h = param.h or (production and 0.25 or 0.125)    -- far-field cover size, m: 15 per pulse wavelength
+local h = param.h or (production and 0.2 or 0.125)     -- far-field cover size, m: 15 per pulse wavelength
 -- Production: 0.125 m covers within r_mid = 15 m (15 per wavelength where the pulse meets
--- the tunnel); beyond, 0.25 m (7.6 per wavelength: it reaches the tunnel about 2 % late).
+-- the tunnel); beyond, 0.2 m (9.5 per wavelength over the 35 m the pulse crosses: its peak
+-- arrives 0.7 % low; 0.25 m covers, 7.6 per wavelength, took 5.7 % off it).
 local r_mid = param.r_mid or (production and 15.0 or nil)
 
 -- Granite (Beishan-like): E = 50 GPa, nu = 0.25, rho = 2650 kg/m³: c_p = 4.77 km/s.
