@@ -13,23 +13,39 @@
 
 namespace nmmkit::coupling {
 
+std::vector<Eigen::Index> refresh_mass_powers(MassPowers& cache, const Eigen::VectorXd& m) {
+  constexpr std::array<double, 5> kPowers{0.0, 0.25, 0.5, 0.75, 1.0};
+  const Eigen::Index n = m.size(), old = cache.mass.size();
+  if (old != n) {  // fracture adds dofs at the end: the others keep what they had
+    cache.mass.conservativeResize(n);
+    if (n > old) cache.mass.tail(n - old).setConstant(std::numeric_limits<double>::quiet_NaN());  // not yet
+    cache.pow.conservativeResize(n, 5);
+  }
+  std::vector<Eigen::Index> changed;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (cache.mass[i] == m[i]) continue;  // NaN never equals
+    cache.mass[i] = m[i];
+    for (int p = 0; p < 5; ++p) cache.pow(i, p) = std::pow(m[i], -kPowers[p]);  // m_i^(−p)
+    changed.push_back(i);
+  }
+  return changed;
+}
+
+FrequencyBound least_bound(const std::array<double, 5>& worst, const std::array<Id, 5>& worst_dof) {
+  FrequencyBound best{-1, -1};
+  for (int p = 0; p < 5; ++p)
+    if (best.omega < 0 || std::sqrt(worst[p]) < best.omega) best = {std::sqrt(worst[p]), worst_dof[p]};
+  return best;
+}
+
 FrequencyBound gershgorin_bound(const SystemMatrices& sys, const Eigen::VectorXd& k, const Eigen::VectorXd& m,
                                 MassPowers* cache) {
-  constexpr std::array<double, 5> kPowers{0.0, 0.25, 0.5, 0.75, 1.0};
   const int* outer = sys.A.outerIndexPtr();
   const int* inner = sys.A.innerIndexPtr();
   const Eigen::Index n = sys.A.cols();
   MassPowers local;
   MassPowers& mp = cache ? *cache : local;
-  if (mp.mass.size() != m.size()) {
-    mp.mass.setConstant(m.size(), std::numeric_limits<double>::quiet_NaN());  // NaN: not yet computed
-    mp.pow.resize(m.size(), 5);
-  }
-  for (Eigen::Index i = 0; i < m.size(); ++i) {
-    if (mp.mass[i] == m[i]) continue;
-    mp.mass[i] = m[i];
-    for (int p = 0; p < 5; ++p) mp.pow(i, p) = std::pow(m[i], -kPowers[p]);  // m_j^(−p)
-  }
+  refresh_mass_powers(mp, m);
   // The five scalings in one pass over the pattern; each sums its row in the same order
   // as a pass of its own would.
   std::array<double, 5> worst{};
@@ -47,10 +63,7 @@ FrequencyBound gershgorin_bound(const SystemMatrices& sys, const Eigen::VectorXd
       if (r > worst[p]) worst[p] = r, worst_dof[p] = static_cast<Id>(j);
     }
   }
-  FrequencyBound best{-1, -1};
-  for (int p = 0; p < 5; ++p)
-    if (best.omega < 0 || std::sqrt(worst[p]) < best.omega) best = {std::sqrt(worst[p]), worst_dof[p]};
-  return best;
+  return least_bound(worst, worst_dof);
 }
 
 Eigen::VectorXd row_sums(const SystemMatrices& sys, const Eigen::VectorXd& k) {

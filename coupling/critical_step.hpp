@@ -9,6 +9,7 @@
 // piece (small m_i). Each is a rigorous bound, so their minimum is one too: the step is
 // safe as it stands (measured 1.0–1.15 times below the true limit on the tests' models).
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -44,6 +45,13 @@ struct MassPowers {
   Eigen::Matrix<double, Eigen::Dynamic, 5, Eigen::RowMajor> ratio;
   std::vector<std::uint64_t> stamp;
 };
+
+/// m_i^(−p) in `cache` for the masses m where they changed (dofs added at the end are
+/// new); returns those dofs, ascending.
+std::vector<Eigen::Index> refresh_mass_powers(MassPowers& cache, const Eigen::VectorXd& m);
+/// The bound from each scaling's largest row ratio (ω² bound) and its dof: the least of
+/// the five, the first on ties.
+FrequencyBound least_bound(const std::array<double, 5>& worst, const std::array<Id, 5>& worst_dof);
 
 /// Gershgorin's bound for the stiffness values k (over sys.A's pattern) and the lumped
 /// mass m (per dof, kg); with `cache`, the mass powers are reused where m is unchanged

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
 
 #include "nmm/element_integrals.hpp"
 #include "pnmm/particle_integrals.hpp"
@@ -82,23 +81,13 @@ void ElementRows::compute_column(const Model& m, const ElementForces& ef, Id j) 
 }
 
 FrequencyBound ElementRows::gershgorin(const Eigen::VectorXd& m, MassPowers& cache) const {
-  constexpr std::array<double, 5> kPowers{0.0, 0.25, 0.5, 0.75, 1.0};
   const auto n = static_cast<Eigen::Index>(rows_.size());
-  const Eigen::Index old = cache.mass.size();
-  if (old != n) {  // fracture adds dofs at the end: the others keep what they had
-    cache.mass.conservativeResize(n);
-    if (n > old) cache.mass.tail(n - old).setConstant(std::numeric_limits<double>::quiet_NaN());
-    cache.pow.conservativeResize(n, 5);
-    cache.ratio.conservativeResize(n, 5);
-    cache.stamp.resize(static_cast<size_t>(n), 0);
-  }
+  cache.ratio.conservativeResize(n, 5);
+  cache.stamp.resize(static_cast<size_t>(n), 0);
   // Columns to sum again: changed ones, and those with a row whose mass changed (column
   // r holds row j exactly when column j holds row r).
   std::vector<char> again(static_cast<size_t>(n), 0);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    if (cache.mass[i] == m[i]) continue;  // NaN: never computed
-    cache.mass[i] = m[i];
-    for (int p = 0; p < 5; ++p) cache.pow(i, p) = std::pow(m[i], -kPowers[p]);
+  for (const Eigen::Index i : refresh_mass_powers(cache, m)) {
     again[i] = 1;
     for (int j : rows_[i]) again[j] = 1;
   }
@@ -119,10 +108,7 @@ FrequencyBound ElementRows::gershgorin(const Eigen::VectorXd& m, MassPowers& cac
     for (int p = 0; p < 5; ++p)
       if (cache.ratio(j, p) > worst[p]) worst[p] = cache.ratio(j, p), worst_dof[p] = static_cast<Id>(j);
   }
-  FrequencyBound best{-1, -1};
-  for (int p = 0; p < 5; ++p)
-    if (best.omega < 0 || std::sqrt(worst[p]) < best.omega) best = {std::sqrt(worst[p]), worst_dof[p]};
-  return best;
+  return least_bound(worst, worst_dof);
 }
 
 }  // namespace nmmkit::coupling

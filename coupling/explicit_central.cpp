@@ -96,7 +96,7 @@ void Stepper::explicit_masses(double max_added_mass) {
   const double plain_step = mesh_steps_.percentile(m_);  // h / c_p of the uncut mesh (1st percentile)
   scaling_ = scale_small_covers(sys_.mlump, rows, kMassScalingTarget * plain_step, max_added_mass);
   mexp_ = scaling_.mass;
-  const FrequencyBound b = element_bound(mexp_, pattern_free_ ? &row_powers_ : &mass_powers_);
+  const FrequencyBound b = element_bound(mexp_, &mass_powers_);
   omega_el2_ = b.omega * b.omega;
   contacts_.masses_changed();
   // Cracks of split PNMM elements on light fragments: their penalties capped as the

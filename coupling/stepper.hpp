@@ -335,8 +335,9 @@ class Stepper {
   Eigen::VectorXd contact_rows_;   // ... of the contacts of the current step, N/m
   double omega_el2_ = -1;          // (rad/s)², from kel0 and mexp_
   MassScaling scaling_;
-  MassPowers mass_powers_;         // of mexp_, kept across fracture events (over the pattern)
-  MassPowers row_powers_;          // ... with rows_
+  // Of mexp_, kept across fracture events. One cache serves both modes: a switch remakes
+  // rows_, whose new column versions make every cached ratio stale.
+  MassPowers mass_powers_;
   MeshStepCache mesh_steps_;       // the mass scaling's target step
   nmm::ExplicitTotals explicit_totals_;  // of the last force evaluation
   // The explicit stage's energy budget as it runs (the history quantities external_work,
