@@ -265,7 +265,7 @@ void ContactSet::make_explicit_cache(const Model& m, double damping, const Eigen
 
 long ContactSet::explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen::VectorXd& v, double t,
                                  double damping, const Eigen::VectorXd& mass, double omega2_cap, Eigen::VectorXd& R,
-                                 Eigen::VectorXd& rows, nmm::ExplicitTotals& totals) {
+                                 Eigen::VectorXd* rows, nmm::ExplicitTotals& totals) {
   auto& z = m.pnmm;
   std::fill(z.wall_force.begin(), z.wall_force.end(), Vec2(0, 0));
   const long np = static_cast<long>(points_.size());
@@ -274,7 +274,7 @@ long ContactSet::explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen
   if (!cache_valid_ || cache_.size() != points_.size() || cache_rows_.size() != mass.size() ||
       damping != cache_damping_)
     make_explicit_cache(m, damping, mass, omega2_cap);
-  rows += cache_rows_;
+  if (rows) *rows += cache_rows_;
   work_.resize(static_cast<size_t>(np));
   // Each point's force in parallel (each writes only its own work_ entry and state); the
   // forces and energies are summed after in point order, so the sums do not depend on the

@@ -87,7 +87,7 @@ class ContactSet {
   /// t, the committed states updated at once (pnmm::explicit_contact_force) with a normal
   /// dashpot of `damping` × the critical one (kn · area on the lighter particle). Also the
   /// walls' forces (PnmmState::wall_force), the energies into totals, and each contact's
-  /// Gershgorin row bound into rows (N/m per dof).
+  /// Gershgorin row bound into *rows (N/m per dof; left out when null).
   /// With `mass` (kg per dof, the explicit lumped mass) and omega2_cap > 0, the points'
   /// penalties are scaled down where the contacts' Gershgorin rows would give a dof
   /// row_i / m_i > omega2_cap: each point by the least s_i = omega2_cap m_i / row_i of its
@@ -95,7 +95,7 @@ class ContactSet {
   /// fracture) then cannot set the step far below the elastic one; heavy bodies keep
   /// the deck's kn. Returns the number of points capped.
   long explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen::VectorXd& v, double t, double damping,
-                       const Eigen::VectorXd& mass, double omega2_cap, Eigen::VectorXd& R, Eigen::VectorXd& rows,
+                       const Eigen::VectorXd& mass, double omega2_cap, Eigen::VectorXd& R, Eigen::VectorXd* rows,
                        nmm::ExplicitTotals& totals);
 
   /// Checkpoints: the points, their states and the search's memory (the Verlet list, the

@@ -82,24 +82,68 @@ void ElementForces::setup(const Model& m) {
   }
 }
 
+inline void ElementForces::element_pass(Model& m, Id e, const double* x) const {
+  const Pack& p = pack_[e];
+  const Id* dofs = dofs_[e].data();
+  double exx = 0, eyy = 0, gxy = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double u = x[dofs[2 * k]], v = x[dofs[2 * k + 1]];
+    exx += p.g[2 * k] * u;
+    eyy += p.g[2 * k + 1] * v;
+    gxy += p.g[2 * k + 1] * u + p.g[2 * k] * v;
+  }
+  Eigen::Vector3d& sigma = m.stress[e];
+  sigma += D_[p.d] * Eigen::Vector3d(exx, eyy, gxy);
+  const double sxx = p.tA * sigma[0], syy = p.tA * sigma[1], sxy = p.tA * sigma[2];
+  const int* at = slot_position_.data() + 6 * static_cast<size_t>(e);
+  double* slots = slot_force_.data();
+  for (int k = 0; k < 3; ++k) {
+    const double gx = p.g[2 * k], gy = p.g[2 * k + 1];
+    slots[at[2 * k]] = gx * sxx + gy * sxy;
+    slots[at[2 * k + 1]] = gy * syy + gx * sxy;
+  }
+}
+
 void ElementForces::apply_increment(Model& m, const Eigen::VectorXd& dd, Eigen::VectorXd& f_int) const {
   m.displacement += dd;
   const double* x = dd.data();
-  double* slots = slot_force_.data();
   const auto ne = static_cast<Id>(pack_.size());
 #pragma omp parallel for schedule(static) if (ne >= parallel_min())
-  for (Id e = 0; e < ne; ++e) {
+  for (Id e = 0; e < ne; ++e) element_pass(m, e, x);
+  gather(1, f_int, false);
+}
+
+void ElementForces::apply_split_increment(Model& m, const Eigen::VectorXd& dd, const Eigen::VectorXd& dd_rest,
+                                          const std::vector<char>& active, Eigen::VectorXd& f_int) const {
+  m.displacement += dd;
+  const double* x = dd.data();
+  const double* x_rest = dd_rest.data();
+  const auto ne = static_cast<Id>(pack_.size());
+#pragma omp parallel for schedule(static) if (ne >= parallel_min())
+  for (Id e = 0; e < ne; ++e) element_pass(m, e, active[e] ? x : x_rest);
+  gather(1, f_int, false);
+}
+
+void ElementForces::update_elements(Model& m, const Eigen::VectorXd& dd, const std::vector<Id>& elements) const {
+  const double* x = dd.data();
+  const auto ne = static_cast<long>(elements.size());
+#pragma omp parallel for schedule(static) if (ne >= parallel_min())
+  for (long i = 0; i < ne; ++i) element_pass(m, elements[i], x);
+}
+
+void ElementForces::refresh_elements(const Model& m, const std::vector<Id>& elements) const {
+  for (Id e : elements) refresh_element(m, e);
+}
+
+void ElementForces::refresh_range(const Model& m, Id first, Id last) const {
+  for (Id e = first; e < last; ++e) refresh_element(m, e);
+}
+
+inline void ElementForces::refresh_element(const Model& m, Id e) const {
+  double* slots = slot_force_.data();
+  {
     const Pack& p = pack_[e];
-    const Id* dofs = dofs_[e].data();
-    double exx = 0, eyy = 0, gxy = 0;
-    for (int k = 0; k < 3; ++k) {
-      const double u = x[dofs[2 * k]], v = x[dofs[2 * k + 1]];
-      exx += p.g[2 * k] * u;
-      eyy += p.g[2 * k + 1] * v;
-      gxy += p.g[2 * k + 1] * u + p.g[2 * k] * v;
-    }
-    Eigen::Vector3d& sigma = m.stress[e];
-    sigma += D_[p.d] * Eigen::Vector3d(exx, eyy, gxy);
+    const Eigen::Vector3d& sigma = m.stress[e];
     const double sxx = p.tA * sigma[0], syy = p.tA * sigma[1], sxy = p.tA * sigma[2];
     const int* at = slot_position_.data() + 6 * static_cast<size_t>(e);
     for (int k = 0; k < 3; ++k) {
@@ -108,7 +152,26 @@ void ElementForces::apply_increment(Model& m, const Eigen::VectorXd& dd, Eigen::
       slots[at[2 * k + 1]] = gy * syy + gx * sxy;
     }
   }
-  gather(1, f_int, false);
+}
+
+void ElementForces::gather_active(const std::vector<Id>& dofs, const std::vector<char>& active,
+                                  Eigen::VectorXd& out) const {
+  const double* slots = slot_force_.data();
+  for (Id d : dofs) {
+    double sum = 0;
+    for (int q = dof_start_[d]; q < dof_start_[d + 1]; ++q)
+      if (active[dof_slots_[q] / 6]) sum += slots[q];
+    out[d] = sum;
+  }
+}
+
+void ElementForces::gather_dofs(const std::vector<Id>& dofs, Eigen::VectorXd& out) const {
+  const double* slots = slot_force_.data();
+  for (Id d : dofs) {
+    double sum = 0;
+    for (int q = dof_start_[d]; q < dof_start_[d + 1]; ++q) sum += slots[q];
+    out[d] = sum;
+  }
 }
 
 void ElementForces::gather(double scale, Eigen::VectorXd& out_vec, bool add) const {
@@ -123,30 +186,32 @@ void ElementForces::gather(double scale, Eigen::VectorXd& out_vec, bool add) con
   }
 }
 
+inline void ElementForces::viscous_pass(Id e, const double* x, double beta) const {
+  const Pack& p = pack_[e];
+  const int* at = slot_position_.data() + 6 * static_cast<size_t>(e);
+  const Id* dofs = dofs_[e].data();
+  double exx = 0, eyy = 0, gxy = 0;  // ε̇
+  for (int k = 0; k < 3; ++k) {
+    const double u = x[dofs[2 * k]], w = x[dofs[2 * k + 1]];
+    exx += p.g[2 * k] * u;
+    eyy += p.g[2 * k + 1] * w;
+    gxy += p.g[2 * k + 1] * u + p.g[2 * k] * w;
+  }
+  const Eigen::Vector3d s = (beta * p.tA) * (D_[p.d] * Eigen::Vector3d(exx, eyy, gxy));
+  double* slots = slot_force_.data();
+  for (int k = 0; k < 3; ++k) {
+    const double gx = p.g[2 * k], gy = p.g[2 * k + 1];
+    slots[at[2 * k]] = gx * s[0] + gy * s[2];
+    slots[at[2 * k + 1]] = gy * s[1] + gx * s[2];
+  }
+}
+
 void ElementForces::subtract_pnmm_viscous_force(const Eigen::VectorXd& v, double beta, Eigen::VectorXd& R) const {
   const double* x = v.data();
-  double* slots = slot_force_.data();
+  const double* slots = slot_force_.data();
   const auto nd = static_cast<Id>(damped_.size());
 #pragma omp parallel for schedule(static) if (nd >= parallel_min())
-  for (Id i = 0; i < nd; ++i) {
-    const Id e = damped_[i];
-    const Pack& p = pack_[e];
-    const int* at = slot_position_.data() + 6 * static_cast<size_t>(e);
-    const Id* dofs = dofs_[e].data();
-    double exx = 0, eyy = 0, gxy = 0;  // ε̇
-    for (int k = 0; k < 3; ++k) {
-      const double u = x[dofs[2 * k]], w = x[dofs[2 * k + 1]];
-      exx += p.g[2 * k] * u;
-      eyy += p.g[2 * k + 1] * w;
-      gxy += p.g[2 * k + 1] * u + p.g[2 * k] * w;
-    }
-    const Eigen::Vector3d s = (beta * p.tA) * (D_[p.d] * Eigen::Vector3d(exx, eyy, gxy));
-    for (int k = 0; k < 3; ++k) {
-      const double gx = p.g[2 * k], gy = p.g[2 * k + 1];
-      slots[at[2 * k]] = gx * s[0] + gy * s[2];
-      slots[at[2 * k + 1]] = gy * s[1] + gx * s[2];
-    }
-  }
+  for (Id i = 0; i < nd; ++i) viscous_pass(damped_[i], x, beta);
   // R_d −= Σ of d's damped slots, in element order (as gather: the same bits for any
   // thread count; the undamped elements' slots, left out, would add exact zeros).
   double* out = R.data();
@@ -159,11 +224,29 @@ void ElementForces::subtract_pnmm_viscous_force(const Eigen::VectorXd& v, double
   }
 }
 
+void ElementForces::subtract_pnmm_viscous_force_on(const Eigen::VectorXd& v, double beta,
+                                                   const std::vector<Id>& elements, const std::vector<Id>& dofs,
+                                                   Eigen::VectorXd& R) const {
+  const double* x = v.data();
+  const double* slots = slot_force_.data();
+  for (Id e : elements) viscous_pass(e, x, beta);
+  for (Id d : dofs) {
+    double sum = 0;
+    for (int q = dof_start_[d]; q < dof_start_[d + 1]; ++q)
+      if (pack_[dof_slots_[q] / 6].pnmm) sum += slots[q];
+    R[d] -= sum;
+  }
+}
+
 void ElementForces::internal_force(const Model& m, Eigen::VectorXd& f_int) const {
-  const double thick = m.scene->thickness;
-  f_int.setZero();
-  for (size_t e = 0; e < pack_.size(); ++e)
-    nmm::scatter_add(f_int, dofs_[e], -nmm::initial_stress_force(*m.space, static_cast<Id>(e), m.stress[e], thick));
+  // The step's own kernel (slots from the stress, then the gather): the same force the
+  // element pass gives, in a fraction of the generic integration's time (it took 4 % of
+  // the default tunnel's run, once per fracture event).
+  const auto ne = static_cast<Id>(pack_.size());
+  const int chunk = 4096;
+#pragma omp parallel for schedule(static) if (ne >= parallel_min())
+  for (Id first = 0; first < ne; first += chunk) refresh_range(m, first, std::min<Id>(ne, first + chunk));
+  gather(1, f_int, false);
 }
 
 }  // namespace nmmkit::coupling

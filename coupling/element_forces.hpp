@@ -26,6 +26,28 @@ class ElementForces {
   /// d += dd, σ_e += D_e B_e dd_e for every element, and f = ∫ Bᵀ σ dA·t of the new
   /// stress (N), in one pass; no allocation.
   void apply_increment(Model& m, const Eigen::VectorXd& dd, Eigen::VectorXd& f) const;
+  /// The closing pass of a subcycled step (coupling/fine_region.hpp): d += dd, σ_e +=
+  /// D_e B_e (active[e] ? dd : dd_rest)_e, and f of the new stress over every dof. The
+  /// active elements took the fine sub-steps (their dofs' last increment is dd); the rest
+  /// move by the whole coarse step's dd_rest, which equals dd on their dofs but for the
+  /// coarse dofs of active elements (those drifted in the fine sub-steps already).
+  void apply_split_increment(Model& m, const Eigen::VectorXd& dd, const Eigen::VectorXd& dd_rest,
+                             const std::vector<char>& active, Eigen::VectorXd& f) const;
+  /// σ_e += D_e B_e dd_e and the force slots of the listed elements only (m.displacement
+  /// is the caller's); no allocation.
+  void update_elements(Model& m, const Eigen::VectorXd& dd, const std::vector<Id>& elements) const;
+  /// out[d] = f_d for the listed dofs, every element on them among those updated last.
+  void gather_dofs(const std::vector<Id>& dofs, Eigen::VectorXd& out) const;
+  /// out[d] = Σ over the elements e on d with active[e] of their force on d (N).
+  void gather_active(const std::vector<Id>& dofs, const std::vector<char>& active, Eigen::VectorXd& out) const;
+  /// The listed elements' force slots from their current stress (after a viscous pass
+  /// overwrote them); no allocation.
+  void refresh_elements(const Model& m, const std::vector<Id>& elements) const;
+  /// R_d −= β ∫ Bᵀ D B v dA·t for the listed dofs, summed over their damped elements
+  /// (`elements` must hold every damped element on them; their slots are overwritten).
+  void subtract_pnmm_viscous_force_on(const Eigen::VectorXd& v, double beta, const std::vector<Id>& elements,
+                                      const std::vector<Id>& dofs, Eigen::VectorXd& R) const;
+  bool damped(Id e) const { return pack_[e].pnmm; }
   /// R −= β ∫ Bᵀ D B v dA·t over the PNMM elements and those waiting in zone.adaptive
   /// ranges (N): Kelvin–Voigt damping of the fracture zone (the stress β D ε̇ damps, it
   /// does not load the links); no allocation.
@@ -62,6 +84,13 @@ class ElementForces {
   };
   /// out[d] = Σ of dof d's slots, in element order (the same bits for any thread count).
   void gather(double scale, Eigen::VectorXd& out, bool add) const;
+  /// σ_e += D_e B_e x_e and e's force slots (N).
+  void element_pass(Model& m, Id e, const double* x) const;
+  /// e's slots from its stress (N).
+  void refresh_element(const Model& m, Id e) const;
+  void refresh_range(const Model& m, Id first, Id last) const;
+  /// e's slots = β t A Bᵀ D B v_e (N).
+  void viscous_pass(Id e, const double* v, double beta) const;
   std::vector<Pack> pack_;
   std::vector<std::array<Id, 6>> dofs_;
   std::vector<Eigen::Matrix3d> D_;  // the distinct material matrices

@@ -92,7 +92,8 @@ void Stepper::explicit_masses(double max_added_mass) {
   if (contact_rows_.size() != n) contact_rows_.setZero(n);
   // The contacts of the last step count too: a sliver fragment in contact would
   // otherwise set the step through its contact springs alone.
-  const Eigen::VectorXd rows = element_row_sums() + piece_rows_ + contact_rows_;
+  element_rows_ = element_row_sums();
+  const Eigen::VectorXd rows = element_rows_ + piece_rows_ + contact_rows_;
   const double plain_step = mesh_steps_.percentile(m_);  // h / c_p of the uncut mesh (1st percentile)
   scaling_ = scale_small_covers(sys_.mlump, rows, kMassScalingTarget * plain_step, max_added_mass);
   mexp_ = scaling_.mass;
@@ -123,7 +124,7 @@ void Stepper::explicit_interface_forces(double t, Eigen::VectorXd& R) {
   const double zeta = m_.scene->contact.damping;
   pieces_.explicit_forces(m_, d, m_.velocity, zeta, R, explicit_totals_);
   const long capped = contacts_.explicit_forces(m_, d, m_.velocity, t, zeta, mexp_, kContactCap * omega_el2_, R,
-                                               contact_rows_, explicit_totals_);
+                                               &contact_rows_, explicit_totals_);
   max_capped_contacts_ = std::max(max_capped_contacts_, capped);
 }
 
@@ -175,12 +176,12 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   // the mode, at most β_f ω_el² / (2ω); and 2/ω (√(1+ξ²) − ξ) with ξ = c/ω falls with ω,
   // so the highest mode sets the step. Contacts' and cracks' modes have their dashpots' ζ.
   // (Taking β_f ω / 2 there cut the Brazilian disc's steps after its split by 1.5.)
-  auto critical = [&] {
-    const double w2 = explicit_omega2();
+  auto critical_of = [&](double w2) {
     const double omega = std::sqrt(w2);
     const double xi = beta_r * omega / 2 + beta_f * std::min(w2, omega_el2_) / (2 * omega);
     return stable_step(w2, w2 > omega_el2_ ? std::max(xi, zeta) : xi);
   };
+  auto critical = [&] { return critical_of(explicit_omega2()); };
   if (!resume) {
     const double crit0 = critical();
     report.critical_dt = crit0;
@@ -240,6 +241,8 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   }
   setup_dynamic(stage, h, &report);
   const bool damped = alpha != 0 || beta_r != 0 || beta_f != 0 || sys_.has_cdash;
+  // Subcycling needs the fine dofs' A* to be their mass alone: no Rayleigh damping.
+  const bool subcycling = stage.subcycle && alpha == 0 && beta_r == 0;
   // R −= C v with C = α M + β (K_el + K_pen) + β_f K_pnmm (the viscous boundaries'
   // C_dashpot apart; the contact dashpots are in the contact forces); β K_pen on the
   // springs' stretch rate v − ū̇, ū̇ over [ta, tb] (add_support_rate_damping).
@@ -296,14 +299,22 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   // `count` the step's dissipation, the moving walls' work and the contacts' friction and
   // dashpot work enter the budget; without (the same instant again, after a fracture)
   // the walls' force is only the start of the next step's work.
+  // Subcycled (dof_step set): each dof's dissipation over its own step, and the contacts'
+  // and walls' work over the fine step (their dofs are all fine: fine_region.hpp).
+  const Eigen::VectorXd* dof_step = nullptr;
+  double h_contacts = 0;
   auto forces_at = [&](double t, const Eigen::VectorXd& v_lag, bool count) {
+    const double hc = dof_step ? h_contacts : h;
     residual(t, R_, false);
     explicit_interface_forces(t, R_);
     forward_springs(t, v_lag, R_);
     if (damped) {
       tmp_ = R_;
       damping_force(v_lag, t - h, t + h, R_);  // ū̇(t): A* puts β K_pen at v_{n+1}
-      if (count) E.damping += (tmp_ - R_).dot(v_lag) * h;  // C v½ · v½ h
+      if (count && dof_step)
+        E.damping += ((tmp_ - R_).array() * v_lag.array() * dof_step->array()).sum();
+      else if (count)
+        E.damping += (tmp_ - R_).dot(v_lag) * h;  // C v½ · v½ h
       if (sys_.has_cdash) {  // the viscous boundaries: what they radiate out
         tmp_ = R_;
         sparse_add(sys_.Cdash, v_lag, R_, -1);
@@ -312,12 +323,12 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
     }
     // Moving walls work on the model through their contacts: ½ (F_n + F_{n+1}) · v_W h.
     for (size_t w = 0; w < m_.pnmm.walls.size(); ++w) {
-      if (count) E.external += 0.5 * (wall_prev[w] + m_.pnmm.wall_force[w]).dot(m_.pnmm.walls[w].velocity) * h;
+      if (count) E.external += 0.5 * (wall_prev[w] + m_.pnmm.wall_force[w]).dot(m_.pnmm.walls[w].velocity) * hc;
       wall_prev[w] = m_.pnmm.wall_force[w];
     }
     if (count) {
       E.friction += explicit_totals_.friction_work;
-      E.contact_dashpots += explicit_totals_.dashpot_power * h;
+      E.contact_dashpots += explicit_totals_.dashpot_power * hc;
     }
   };
   const int solves0 = explicit_.stats().solves;
@@ -345,19 +356,118 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
       } else {
         while (level > want && pos % (ticks >> (level - 1)) == 0) --level;
       }
-      const long len = ticks >> level;
-      const double step = dt / static_cast<double>(1L << level);
+      // Subcycling: the coarse step is the elements' own (ω_el, the coarsest level that
+      // fits the grid here); the contacts' finer level `level` only on the fine region.
+      int coarse = level;
+      if (subcycling && level > 0) {
+        int aligned = 0;  // the coarsest level whose step starts here
+        while (aligned < level && pos % (ticks >> aligned) != 0) ++aligned;
+        if (aligned < level) {
+          if (!fine_region_.has_coarse_only() ||
+              (hold_in_mask_ && m_.excavation_hold && m_.excavation_hold->factor(m_.time) == 0))
+            mark_coarse_only();
+          // Each dof's own level: its Gershgorin row (elements, pieces, contacts) over its mass.
+          const Id nd = m_.n_dofs();
+          dof_level_.resize(static_cast<size_t>(nd));
+          for (Id i = 0; i < nd; ++i)
+            dof_level_[i] = std::min(
+                level, level_for(critical_of((element_rows_[i] + piece_rows_[i] + contact_rows_[i]) / mexp_[i])));
+          coarse = fine_region_.select(m_, elements_, contacts_, dof_level_, level, aligned, dt);
+        }
+      }
+      const bool sub = coarse < level;
+      long len = ticks >> coarse;
+      const double step = dt / static_cast<double>(1L << coarse);
       if (step != h) {
         h = step;
         setup_dynamic(stage, h, &report);
       }
-      const double t1 = pos + len == ticks
-                            ? t_end
-                            : t0 + (static_cast<double>(s - 1) + static_cast<double>(pos + len) / ticks) * dt;
-      d_v.noalias() += (h / 2) * d_a;  // v_{n+½}
+      const double hf = dt / static_cast<double>(1L << level);  // = h unless subcycled
+      const long fine_len = ticks >> level;
+      auto time_at = [&](long p) {
+        return p == ticks ? t_end : t0 + (static_cast<double>(s - 1) + static_cast<double>(p) / ticks) * dt;
+      };
+      double t1 = time_at(pos + len);
+      long n_taken = 1;             // sub-steps of this step (hf each when subcycled)
+      double halo_correction = 0;   // s²: the halo's displacement correction per unit a_n (an early end)
+      if (sub) {
+        // v_{n+½} on every dof at its own step; the fine region's sub-steps, each one's
+        // drift, then (but for the last) its link watch and forces; the closing sub-step
+        // with the coarse dofs' whole step below.
+        d_v.array() += 0.5 * fine_region_.step().array() * d_a.array();
+        // The halo's force from the active elements at t_n (their slots may hold the
+        // fracture damping's forces of the last step).
+        if (halo_acc_.size() != m_.n_dofs()) halo_acc_.setZero(m_.n_dofs()), halo_f0_.setZero(m_.n_dofs());
+        elements_.refresh_elements(m_, fine_region_.active_elements());
+        elements_.gather_active(fine_region_.halo_dofs(), fine_region_.active_mark(), halo_f0_);
+        for (Id c : fine_region_.halo_dofs()) halo_acc_[c] = 0;
+        if (has_pnmm()) fine_links_.select(m_, fine_region_.active_elements());
+        const long n_fine = 1L << (level - coarse);
+        for (;; ++n_taken) {
+          fine_drift(hf);
+          if (n_taken == n_fine) break;
+          if (has_pnmm()) {
+            if (fine_links_.any_fails(m_, offset_zero_ ? m_.displacement : dtot_, hf)) break;  // fracture: end here
+            fine_links_.commit(m_);
+          }
+          fine_forces(time_at(pos + n_taken * fine_len), hf, beta_f, f_ext, wall_prev, E);
+        }
+        if (n_taken < n_fine) {
+          // The coarse step ends at sub-step n_taken, Hc = n_taken hf: the coarse dofs'
+          // v_{n+½} becomes v_n + Hc/2 a_n, and the halo, drifted at the v_{n+½} of H,
+          // moves back by Hc (H − Hc)/2 a_n.
+          const double Hc = hf * static_cast<double>(n_taken);
+          ++report.subcycle_early_ends;
+          const std::vector<Id>& fine = fine_region_.fine_dofs();
+          for (Id i = 0, k = 0; i < m_.n_dofs(); ++i) {
+            if (k < static_cast<Id>(fine.size()) && fine[k] == i) {
+              ++k;
+              continue;
+            }
+            d_v[i] -= 0.5 * (h - Hc) * d_a[i];
+          }
+          halo_correction = -0.5 * Hc * (h - Hc);
+          len = n_taken * fine_len;
+          t1 = time_at(pos + len);
+          h = Hc;
+          setup_dynamic(stage, h, &report);
+          fine_region_.set_coarse_step(Hc);
+        }
+        ++report.subcycled_steps;
+        report.max_fine_dofs = std::max(report.max_fine_dofs, static_cast<long>(fine_region_.fine_dofs().size()));
+        report.max_active_elements =
+            std::max(report.max_active_elements, static_cast<long>(fine_region_.active_elements().size()));
+      } else {
+        d_v.noalias() += (h / 2) * d_a;  // v_{n+½}
+      }
       dd_.noalias() = h * d_v;
       fint_prev = fint_;
-      apply_increment(dd_);
+      if (sub) {
+        // The active elements' dofs have moved (the halo but for an early end's
+        // correction); the rest move by the whole coarse step H v_{n+½} (dd_rest_).
+        dd_rest_ = dd_;
+        for (Id d : fine_region_.drift_dofs()) dd_[d] = 0;
+        if (halo_correction != 0)
+          for (Id c : fine_region_.halo_dofs()) dd_[c] = halo_correction * d_a[c];
+        elements_.apply_split_increment(m_, dd_, dd_rest_, fine_region_.active_mark(), fint_);
+        fint_valid_ = true;
+        // The halo's impulse from the active elements, δ_c = T_fine − T_coarse of their
+        // force over the step (trapezoids over the fine and the coarse step): the fine
+        // dofs took T_fine of the same elements, so with it momentum is conserved across
+        // the region's edge (the coarse ends alone would sample the fine dofs' ringing).
+        // Applied to v_c after the closing kick.
+        elements_.gather_active(fine_region_.halo_dofs(), fine_region_.active_mark(), sub_f_);
+        for (Id c : fine_region_.halo_dofs()) {
+          halo_acc_[c] -= 0.5 * (h - hf) * (halo_f0_[c] + sub_f_[c]);
+          E.internal += dd_rest_[c] / h * halo_acc_[c];  // v½ δ_c: the stresses' work on c
+        }
+        // The work of each dof over its own step: the coarse ones' whole step, the fine
+        // ones' last sub-step (the others are in E already).
+        for (Id d : fine_region_.drift_dofs()) dd_[d] = dd_rest_[d];
+        for (Id d : fine_region_.fine_dofs()) dd_[d] = sub_dd_[d];
+      } else {
+        apply_increment(dd_);
+      }
       E.internal += 0.5 * dd_.dot(fint_prev + fint_);
       f_ext_prev.swap(f_ext);
       external_force(t1, f_ext);
@@ -376,7 +486,10 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
       report.update_s += seconds_since(tc);
       tc = Clock::now();
       if (has_pnmm()) find_contacts(t1);
+      dof_step = sub ? &fine_region_.step() : nullptr;
+      h_contacts = hf;
       forces_at(t1, d_v, true);
+      dof_step = nullptr;
       report.rhs_s += seconds_since(tc);
       tc = Clock::now();
       explicit_.solve(R_, d_a);
@@ -394,10 +507,15 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
         sparse_add(sys_.Cdash, d_a, tmp_, h / 2);
         E.radiated += tmp_.dot(d_v) * h;
       }
-      d_v.noalias() += (h / 2) * d_a;
+      if (sub) {
+        d_v.array() += 0.5 * fine_region_.step().array() * d_a.array();
+        for (Id c : fine_region_.halo_dofs()) d_v[c] -= halo_acc_[c] / mexp_[c];
+      } else
+        d_v.noalias() += (h / 2) * d_a;
       report.solve_s += seconds_since(tc);
-      ++report.explicit_substeps;
-      report.min_explicit_substep = std::min(report.min_explicit_substep, h);
+      report.explicit_substeps += n_taken;
+      ++report.coarse_steps;
+      report.min_explicit_substep = std::min(report.min_explicit_substep, hf);
       // Links are checked once the step is complete, at D_{n+1} with v_{n+1}: a fracture
       // changes the force field from this instant on, and the freed pieces' stiffer field
       // is first kicked by the next sub-step, at the finer step it asks for. Checked
@@ -406,7 +524,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
       // (tests/extremes: every link breaking at once made 2.4 kJ out of 1.4 kJ released).
       if (has_pnmm()) {
         tc = Clock::now();
-        if (fracture_after_step(h)) {
+        if (sub ? fracture_after_step(h, &fine_region_.active_mark(), hf) : fracture_after_step(h)) {
           offset_zero_ = reset_offset_.isZero(0);
           explicit_masses(stage.max_added_mass);
           update_internal_force();  // the split elements' stresses (work vectors were remade)
@@ -422,6 +540,8 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
           }
           // a_{n+1} of the new topology; its damping lags at v_{n+½}, as in the step.
           v_half_ = d_v - (h / 2) * d_a;
+          if (sub)  // the fine dofs' half kick was h_f / 2 (new covers, appended, take their parents' h / 2)
+            for (Id d : fine_region_.fine_dofs()) v_half_[d] = d_v[d] - (hf / 2) * d_a[d];
           const int finer = level_for(critical());
           if (finer > level) level = finer, h = dt / static_cast<double>(1L << level);
           setup_dynamic(stage, h, &report);
@@ -459,6 +579,85 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   report.wall_s += seconds_since(t_stage);
   run_.active = false;
   return report;
+}
+
+void Stepper::mark_coarse_only() {
+  std::vector<char> mask(static_cast<size_t>(m_.n_dofs()), 0);
+  // The boundary system's dofs (ExplicitSystem): fixity springs and viscous dashpots.
+  for (Eigen::Index j = 0; j < sys_.Kpen.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(sys_.Kpen, j); it; ++it) mask[it.row()] = mask[it.col()] = 1;
+  std::vector<Eigen::Triplet<double>> dashpots;
+  add_dashpot_triplets(m_, 1, dashpots);
+  for (const auto& t : dashpots) mask[t.row()] = mask[t.col()] = 1;
+  force_->mark_time_dependent(mask);
+  hold_in_mask_ = m_.excavation_hold && m_.excavation_hold->factor(m_.time) > 0;
+  if (hold_in_mask_) {
+    const Eigen::VectorXd& hold = m_.excavation_hold->force;
+    for (Eigen::Index d = 0; d < hold.size(); ++d)
+      if (hold[d] != 0) mask[d] = 1;
+  }
+  fine_region_.set_coarse_only(std::move(mask));
+}
+
+void Stepper::fine_drift(double h) {
+  const Id n = m_.n_dofs();
+  if (sub_dd_.size() != n) sub_dd_.setZero(n), sub_r_.setZero(n), sub_f_.setZero(n), halo_f_.setZero(n);
+  Eigen::VectorXd& d = m_.displacement;
+  const Eigen::VectorXd& v = m_.velocity;
+  // The fine dofs at v_{n+½} of this sub-step, the coarse ones of the active elements at
+  // their v_{n+½} of the coarse step (linear in time).
+  for (Id i : fine_region_.drift_dofs()) {
+    sub_dd_[i] = h * v[i];
+    d[i] += sub_dd_[i];
+  }
+  // The interfaces and the link watch read the active elements' dofs only; the others'
+  // total displacement is as the last total() left it (they have not moved since).
+  if (!offset_zero_)
+    for (Id i : fine_region_.drift_dofs()) dtot_[i] = d[i] + reset_offset_[i];
+  elements_.update_elements(m_, sub_dd_, fine_region_.active_elements());
+}
+
+void Stepper::fine_forces(double t1, double h, double beta_f, const Eigen::VectorXd& f_ext,
+                          std::vector<Vec2>& wall_prev, StageReport::Energy& E) {
+  const std::vector<Id>& fine = fine_region_.fine_dofs();
+  Eigen::VectorXd& v = m_.velocity;
+  Eigen::VectorXd& a = m_.acceleration;
+  elements_.gather_dofs(fine, sub_f_);
+  elements_.gather_active(fine_region_.halo_dofs(), fine_region_.active_mark(), halo_f_);
+  for (Id c : fine_region_.halo_dofs()) halo_acc_[c] += h * halo_f_[c];  // Σ h f_a,c(t_j)
+  for (Id i : fine) {
+    E.internal += 0.5 * sub_dd_[i] * (fint_[i] + sub_f_[i]);
+    E.external += sub_dd_[i] * f_ext[i];  // constant on F (fine_region.hpp)
+    fint_[i] = sub_f_[i];
+    sub_r_[i] = m_.locked_penalty_force[i] + f_ext[i] - fint_[i];
+  }
+  m_.time = t1;
+  contact_time_ = t1;
+  // Joints, cracks and contacts: their dofs are all in F, so they write into F alone.
+  nmm::ExplicitTotals totals;
+  const Eigen::VectorXd& dc = offset_zero_ ? m_.displacement : dtot_;
+  const double zeta = m_.scene->contact.damping;
+  pieces_.explicit_forces(m_, dc, v, zeta, sub_r_, totals);
+  const long capped =
+      contacts_.explicit_forces(m_, dc, v, t1, zeta, mexp_, kContactCap * omega_el2_, sub_r_, nullptr, totals);
+  max_capped_contacts_ = std::max(max_capped_contacts_, capped);
+  E.friction += totals.friction_work;
+  E.contact_dashpots += totals.dashpot_power * h;
+  for (size_t w = 0; w < m_.pnmm.walls.size(); ++w) {
+    E.external += 0.5 * (wall_prev[w] + m_.pnmm.wall_force[w]).dot(m_.pnmm.walls[w].velocity) * h;
+    wall_prev[w] = m_.pnmm.wall_force[w];
+  }
+  if (beta_f != 0) {
+    for (Id i : fine) sub_f_[i] = sub_r_[i];
+    elements_.subtract_pnmm_viscous_force_on(v, beta_f, fine_region_.damped_active(), fine, sub_r_);
+    for (Id i : fine) E.damping += (sub_f_[i] - sub_r_[i]) * v[i] * h;
+  }
+  // a_F, and v_F += h a_F: this sub-step's closing half kick and the next one's opening.
+  for (Id i : fine) {
+    a[i] = sub_r_[i] / mexp_[i];
+    v[i] += h * a[i];
+    sub_r_[i] = 0;
+  }
 }
 
 }  // namespace nmmkit::coupling

@@ -1,52 +1,116 @@
 #include "coupling/explicit_system.hpp"
 
+#include <algorithm>
+
 #include "nmm/boundary_integrals.hpp"
 
 namespace nmmkit::coupling {
 
+namespace {
+
+void add_stats(nmm::SolverStats& sum, const nmm::SolverStats& s) {
+  sum.analyses += s.analyses;
+  sum.factorizations += s.factorizations;
+  sum.solves += s.solves;
+  sum.analyse_s += s.analyse_s;
+  sum.factorize_s += s.factorize_s;
+  sum.solve_s += s.solve_s;
+}
+
+}  // namespace
+
+nmm::SolverStats ExplicitSystem::stats() const {
+  nmm::SolverStats sum = retired_;
+  for (const auto& e : cache_) add_stats(sum, e.solver.stats());
+  return sum;
+}
+
 bool ExplicitSystem::setup(const Model& m, const SystemMatrices& sys, const Eigen::VectorXd& mass,
                            const StepSettings& key) {
-  if (key_ && *key_ == key) return false;
-  const double dt = key.dt, alpha = key.alpha, beta_r = key.beta_r;
   const Id n = m.n_dofs();
-  inv_diag_ = ((1 + alpha * dt / 2) * mass).cwiseInverse();
+  if (mass_changed_) inv_mass_ = mass.cwiseInverse(), mass_changed_ = false;
+  long found = -1;
+  for (size_t i = 0; i < cache_.size(); ++i)
+    if (cache_[i].key == key) found = static_cast<long>(i);
+  if (found >= 0 && !cache_[found].stale) {
+    current_ = found;
+    cache_[found].used = ++clock_;
+    return false;
+  }
+  // The boundary system: springs at the predicted d_{n+2}, β K at v_{n+1}, dashpots at
+  // v_{n+1}, and the mass of its dofs.
+  const double dt = key.dt, alpha = key.alpha, beta_r = key.beta_r;
   std::vector<Eigen::Triplet<double>> trip;
-  const double ck = dt * dt + dt / 2 * beta_r;  // springs at the predicted d_{n+2}, β K at v_{n+1}
+  const double ck = dt * dt + dt / 2 * beta_r;
   for (Eigen::Index j = 0; j < sys.Kpen.outerSize(); ++j)
     for (Eigen::SparseMatrix<double>::InnerIterator it(sys.Kpen, j); it; ++it)
       trip.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), ck * it.value());
   add_dashpot_triplets(m, dt / 2, trip);
-  std::vector<Id> local(n, -1);
-  coupled_.clear();
+  std::vector<Id> local(n, -1), coupled;
   for (const auto& t : trip)
     for (Id d : {static_cast<Id>(t.row()), static_cast<Id>(t.col())})
       if (local[d] < 0) {
-        local[d] = static_cast<Id>(coupled_.size());
-        coupled_.push_back(d);
+        local[d] = static_cast<Id>(coupled.size());
+        coupled.push_back(d);
       }
   for (auto& t : trip) t = Eigen::Triplet<double>(local[t.row()], local[t.col()], t.value());
-  for (size_t l = 0; l < coupled_.size(); ++l) {
-    const Id d = coupled_[l];
+  for (size_t l = 0; l < coupled.size(); ++l) {
+    const Id d = coupled[l];
     trip.emplace_back(static_cast<int>(l), static_cast<int>(l), (1 + alpha * dt / 2) * mass[d]);
   }
-  xb_.setZero(static_cast<Eigen::Index>(coupled_.size()));
-  if (!coupled_.empty()) {
-    const auto nb = static_cast<Eigen::Index>(coupled_.size());
-    Eigen::SparseMatrix<double> B(nb, nb);
-    B.setFromTriplets(trip.begin(), trip.end());
-    B.makeCompressed();
-    solver_.factorize(B);
+  const auto nb = static_cast<Eigen::Index>(coupled.size());
+  Eigen::SparseMatrix<double> B(nb, nb);
+  B.setFromTriplets(trip.begin(), trip.end());
+  B.makeCompressed();
+  // 1 / ((1 + α dt/2) m): without α one vector for every step size (an n-vector per
+  // cached step would cost 16 n doubles).
+  auto diagonal = [&](Entry& e) {
+    if (alpha != 0) e.inv_diag = ((1 + alpha * dt / 2) * mass).cwiseInverse();
+  };
+  if (found >= 0) {
+    // A fracture event changed the mass or the pattern: the same boundary system (the
+    // usual case: fracture is far from the boundaries) keeps its factor.
+    Entry& e = cache_[found];
+    const bool same = e.coupled == coupled && e.B.nonZeros() == B.nonZeros() &&
+                      std::equal(e.B.outerIndexPtr(), e.B.outerIndexPtr() + nb + 1, B.outerIndexPtr()) &&
+                      std::equal(e.B.innerIndexPtr(), e.B.innerIndexPtr() + B.nonZeros(), B.innerIndexPtr()) &&
+                      std::equal(e.B.valuePtr(), e.B.valuePtr() + B.nonZeros(), B.valuePtr());
+    current_ = found;
+    e.used = ++clock_;
+    e.stale = false;
+    diagonal(e);
+    if (same) return false;
+    e.coupled = std::move(coupled);
+    e.B = std::move(B);
+    if (nb > 0) e.solver.factorize(e.B);
+    return true;
   }
-  key_ = key;
+  if (cache_.size() >= kCached) {  // the least recently used goes
+    auto lru = std::min_element(cache_.begin(), cache_.end(),
+                                [](const Entry& a, const Entry& b) { return a.used < b.used; });
+    add_stats(retired_, lru->solver.stats());
+    cache_.erase(lru);
+  }
+  Entry& e = cache_.emplace_back();
+  e.key = key;
+  e.solver = nmm::LinearSolver(params_);
+  e.coupled = std::move(coupled);
+  e.B = std::move(B);
+  e.used = ++clock_;
+  diagonal(e);
+  current_ = static_cast<long>(cache_.size()) - 1;
+  if (nb > 0) e.solver.factorize(e.B);
   return true;
 }
 
 void ExplicitSystem::solve(const Eigen::VectorXd& r, Eigen::VectorXd& a) {
-  a.array() = r.array() * inv_diag_.array();
-  if (coupled_.empty()) return;
-  for (size_t l = 0; l < coupled_.size(); ++l) xb_[static_cast<Eigen::Index>(l)] = r[coupled_[l]];
-  solver_.solve_in_place(xb_);
-  for (size_t l = 0; l < coupled_.size(); ++l) a[coupled_[l]] = xb_[static_cast<Eigen::Index>(l)];
+  Entry& en = cache_[current_];
+  a.array() = r.array() * (en.key.alpha == 0 ? inv_mass_ : en.inv_diag).array();
+  if (en.coupled.empty()) return;
+  xb_.resize(static_cast<Eigen::Index>(en.coupled.size()));
+  for (size_t l = 0; l < en.coupled.size(); ++l) xb_[static_cast<Eigen::Index>(l)] = r[en.coupled[l]];
+  en.solver.solve_in_place(xb_);
+  for (size_t l = 0; l < en.coupled.size(); ++l) a[en.coupled[l]] = xb_[static_cast<Eigen::Index>(l)];
 }
 
 }  // namespace nmmkit::coupling

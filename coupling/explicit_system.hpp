@@ -14,6 +14,7 @@
 // A* is diagonal except on the few dofs those terms couple, which form one small system
 // factorised once per step size.
 #include <Eigen/Core>
+#include <Eigen/Sparse>
 #include <optional>
 #include <vector>
 
@@ -26,25 +27,48 @@ namespace nmmkit::coupling {
 
 class ExplicitSystem {
  public:
-  explicit ExplicitSystem(nmm::SolverParams solver = {}) : solver_(solver) {}
+  explicit ExplicitSystem(nmm::SolverParams solver = {}) : params_(solver) {}
 
   /// Makes A* for the lumped mass (kg per dof) and the settings unless it is made for
-  /// them already (returns false then). Needs sys's Kpen.
+  /// them already (returns false then: the current one, or one of the last kCached
+  /// made for this mass and pattern). Needs sys's Kpen.
   bool setup(const Model& m, const SystemMatrices& sys, const Eigen::VectorXd& mass, const StepSettings& settings);
   /// a = A*⁻¹ r (diagonal, plus the small boundary system); no allocation.
   void solve(const Eigen::VectorXd& r, Eigen::VectorXd& a);
-  /// Forget A* (the pattern or the mass changed).
-  void invalidate() { key_.reset(); }
+  /// The pattern or the mass changed: each A* is checked again at its next setup (and
+  /// keeps its factor where its boundary system is the same).
+  void invalidate() {
+    for (auto& e : cache_) e.stale = true;
+    current_ = -1;
+    mass_changed_ = true;
+  }
 
-  const nmm::SolverStats& stats() const { return solver_.stats(); }
+  /// Summed over every A* made.
+  nmm::SolverStats stats() const;
   /// The dofs of the boundary system.
-  size_t n_coupled() const { return coupled_.size(); }
+  size_t n_coupled() const { return current_ < 0 ? 0 : cache_[current_].coupled.size(); }
 
  private:
-  nmm::LinearSolver solver_;
-  std::optional<StepSettings> key_;
-  std::vector<Id> coupled_;
-  Eigen::VectorXd inv_diag_, xb_;
+  // A step size's A*: a subcycled stage comes back to a few of them (the coarse step, the
+  // fine one, and the steps cut short where a link fails: j h_f for j < m), so each one
+  // is factorised once, not at every switch (the default tunnel's burst: 986 times).
+  static constexpr size_t kCached = 16;
+  struct Entry {
+    StepSettings key;
+    nmm::LinearSolver solver;
+    Eigen::SparseMatrix<double> B;  // the boundary system factorised
+    bool stale = false;             // made before the last invalidate()
+    std::vector<Id> coupled;
+    Eigen::VectorXd inv_diag;  // with Rayleigh α only (else inv_mass_)
+    long used = 0;
+  };
+  nmm::SolverParams params_;
+  std::vector<Entry> cache_;
+  long current_ = -1, clock_ = 0;
+  nmm::SolverStats retired_;  // of the entries dropped
+  Eigen::VectorXd inv_mass_;  // 1 / m of the mass the cache is made for
+  bool mass_changed_ = true;
+  Eigen::VectorXd xb_;
 };
 
 }  // namespace nmmkit::coupling

@@ -199,4 +199,16 @@ double ExternalForce::pull_energy(double t) const {
   return e;
 }
 
+void ExternalForce::mark_time_dependent(std::vector<char>& mask) const {
+  for (const auto* list : {&time_conditions_, &pulls_})
+    for (const auto& c : *list)
+      for (const auto& term : c.terms) mask[term.dof] = 1;
+  for (const auto* load : position_loads_)
+    for (const auto& piece : load->pieces)
+      for (Id d : m_.space->dofs(piece.element)) mask[d] = 1;
+  for (const auto* p : position_penalties_)
+    for (const auto& piece : p->pieces)
+      for (Id d : m_.space->dofs(piece.element)) mask[d] = 1;
+}
+
 }  // namespace nmmkit::coupling

@@ -35,6 +35,9 @@ class ExternalForce {
   double pull_energy(double t) const;
   /// Whether any bc.displacement pulls (a non-zero ū).
   bool has_pull() const { return !pulls_.empty() || !position_penalties_.empty(); }
+  /// mask[d] = 1 for the dofs whose force may change with time: those of load.body, the
+  /// boundary loads and the pulls (gravity, constant, is left out).
+  void mark_time_dependent(std::vector<char>& mask) const;
 
  private:
   /// F[dof] += Σ_c coef[c] v_c(t).

@@ -48,7 +48,8 @@ nmm::InterfacePiece crack_piece(const Model& m, Id l) {
 
 }  // namespace
 
-void update_particles(Model& m, const Eigen::VectorXd& d_total, double dt) {
+void update_particles(Model& m, const Eigen::VectorXd& d_total, double dt_all, const std::vector<char>* fine,
+                      double fine_dt) {
   PnmmState& z = m.pnmm;
   const auto& topo = z.topology;
   // Each element updates its own particles: no two iterations share an entry.
@@ -57,6 +58,7 @@ void update_particles(Model& m, const Eigen::VectorXd& d_total, double dt) {
     const auto& ids = topo.element_particles[e];
     if (ids.empty()) continue;
     const Eigen::Vector3d eps = m.space->strain(e, d_total);
+    const double dt = fine && (*fine)[e] ? fine_dt : dt_all;
     for (Id p : ids) {
       const Eigen::Vector3d de = eps - z.strain[p];
       z.stress[p] += z.D[p] * de;

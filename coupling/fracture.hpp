@@ -18,8 +18,11 @@
 namespace nmmkit::coupling {
 
 /// Step 1. d_total is the displacement since the model was built (m); dt the step (s),
-/// 0 for a static stage (rates 0: no rate effect).
-void update_particles(Model& m, const Eigen::VectorXd& d_total, double dt);
+/// 0 for a static stage (rates 0: no rate effect). With `fine` (by element), the
+/// particles of the elements it marks were last updated fine_dt ago (a subcycled step's
+/// fine region, coupling/fine_links.hpp), so their rate is over fine_dt.
+void update_particles(Model& m, const Eigen::VectorXd& d_total, double dt, const std::vector<char>* fine = nullptr,
+                      double fine_dt = 0);
 
 /// Step 2. Returns the links that failed now (ids, ascending); their state and time are
 /// set. (Where they touch a cover shared with an NMM element, the crack has reached the

@@ -185,6 +185,10 @@ struct Stage {
   // damping β D ε̇ on the PNMM elements (β = 2 ξ / ω_max): undamped, the ringing behind a
   // sudden load breaks links where no strength is reached; 0: none.
   double fracture_damping = 0.15;
+  // Explicit: contacts and cracks on light fragments take their fine sub-steps alone
+  // while the rest of the model keeps the coarse step (coupling/fine_region.hpp); false:
+  // one step for every dof.
+  bool subcycle = true;
   std::string mass = "consistent";
   // Rayleigh damping C = alpha M + beta K (alpha in 1/s, beta in s); 0 = none.
   double damping_alpha = 0, damping_beta = 0;

@@ -40,6 +40,7 @@ void Stepper::setup_system() {
   effective_.reset();
   explicit_.invalidate();
   frequency_.reset();
+  fine_region_.clear();  // the coarse-only dofs are found again for the new system
 }
 
 // ---------------------------------------------------------------------------------------
@@ -319,10 +320,10 @@ bool Stepper::find_contacts(double t) {
   return found.pattern_changed;
 }
 
-bool Stepper::fracture_after_step(double dt) {
+bool Stepper::fracture_after_step(double dt, const std::vector<char>* fine, double fine_dt) {
   if (!has_pnmm()) return false;
   const Eigen::VectorXd& d_total = total();
-  update_particles(m_, d_total, dt);
+  update_particles(m_, d_total, dt, fine, fine_dt);
   // zone.adaptive: elements near failure become PNMM before their links are checked, so
   // a link is never checked on a stress the element's particles did not carry.
   auto& adaptive = m_.pnmm.adaptive;

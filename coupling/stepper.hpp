@@ -46,6 +46,8 @@
 #include "coupling/element_rows.hpp"
 #include "coupling/explicit_system.hpp"
 #include "coupling/external_force.hpp"
+#include "coupling/fine_links.hpp"
+#include "coupling/fine_region.hpp"
 #include "coupling/model.hpp"
 #include "coupling/piece_states.hpp"
 #include "coupling/step_settings.hpp"
@@ -79,6 +81,11 @@ struct StageReport {
   long scaled_dofs = 0;
   double fracture_damping_beta = 0;  // s: β_f of the PNMM elements' damping (0: none)
   long capped_contacts = 0;          // most contact points at once with their penalty capped
+  // Subcycling (coupling/fine_region.hpp): the coarse steps whose fine region took m fine
+  // sub-steps alone, and the most fine dofs and active elements at once.
+  long subcycled_steps = 0, max_fine_dofs = 0, max_active_elements = 0;
+  long subcycle_early_ends = 0;  // subcycled steps ended at a fine sub-step where a link failed
+  long coarse_steps = 0;         // explicit steps of all kinds (a subcycled one counts once)
   // Explicit: the energy budget of the stage (J). Stored: kinetic, internal (the work of
   // the stresses, the initial stress included), contact and joint springs, fixity springs;
   // taken out: friction, contact dashpots, viscous boundaries and Rayleigh damping; put in:
@@ -154,7 +161,7 @@ class Stepper {
   /// for benchmarks that time bare solves with the same factor.
   nmm::LinearSolver& solver() { return solver_; }
   /// The small system of the explicit scheme's implicit boundary terms (0 when unused).
-  const nmm::SolverStats& boundary_solver_stats() const { return explicit_.stats(); }
+  nmm::SolverStats boundary_solver_stats() const { return explicit_.stats(); }
   double assemble_seconds() const { return sys_.assemble_s; }
   /// The committed open / stick / slide states of the joint interfaces, one per
   /// Model::interfaces piece (empty without joints).
@@ -351,6 +358,28 @@ class Stepper {
   void explicit_interface_forces(double t, Eigen::VectorXd& R);
   /// The bound on ω² with the current contacts (rad²/s²).
   double explicit_omega2() const;
+  // Subcycling (coupling/fine_region.hpp): the fine region of the coarse step under way
+  // and the fine sub-steps' scratch (the increment, the forces; zero outside F).
+  FineRegion fine_region_;
+  FineLinks fine_links_;
+  bool hold_in_mask_ = false;  // the coarse-only mask holds an excavation's hold
+  Eigen::VectorXd sub_dd_, sub_r_, sub_f_, dd_rest_;
+  // The halo's force from the active elements at the coarse step's start, at the fine
+  // sub-steps (scratch), and its fine-step impulse (then its correction δ_c), N and N·s.
+  Eigen::VectorXd halo_f0_, halo_f_, halo_acc_;
+  Eigen::VectorXd element_rows_;  // the elements' Gershgorin rows (N/m) of the last explicit_masses
+  std::vector<int> dof_level_;    // the sub-step level each dof's own row asks for
+  /// The coarse-only dofs (fine_region.hpp) for the current system.
+  void mark_coarse_only();
+  /// A fine sub-step of length h on the fine region: the drift of the active elements'
+  /// dofs (fine ones at their own v_{n+½}, the halo at the coarse step's) and their
+  /// stresses; then, but for the closing sub-step, fine_forces at its end t1: the forces
+  /// on F (constant loads f_ext, elements, interfaces, fracture damping), a_F, and v_F
+  /// += h a_F (this sub-step's closing and the next one's opening half kick), with the
+  /// budget's terms into E.
+  void fine_drift(double h);
+  void fine_forces(double t1, double h, double beta_f, const Eigen::VectorXd& f_ext, std::vector<Vec2>& wall_prev,
+                   StageReport::Energy& E);
   /// The explicit scheme's pattern: none (`pattern` false) unless a product with the
   /// stiffness needs it (Rayleigh β K).
   void enter_explicit_mode(bool on, bool pattern = true);
@@ -401,8 +430,9 @@ class Stepper {
   /// change (a new set of particle pairs).
   bool find_contacts(double t);
   /// Particle update, link checks and topology change after a step of length dt (0:
-  /// static) at the model time; returns true if the system was rebuilt.
-  bool fracture_after_step(double dt);
+  /// static) at the model time; returns true if the system was rebuilt. `fine` marks
+  /// the elements whose particles were last updated fine_dt ago (update_particles).
+  bool fracture_after_step(double dt, const std::vector<char>* fine = nullptr, double fine_dt = 0);
 };
 
 }  // namespace nmmkit::coupling

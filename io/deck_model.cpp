@@ -49,12 +49,12 @@ const char* const kSolveUsage =
 int model_solve(lua_State* L, Builder& b) {
   check_arg_count(L, 1, 1, kSolveUsage);
   TableArg t(L, 1, "argument 1", {"static", "time", "dt", "scheme", "beta", "gamma", "mass", "damping",
-                                          "max_added_mass", "fracture_damping"});
+                                          "max_added_mass", "fracture_damping", "subcycle"});
   Stage stage;
   stage.line = b.line;
   if (t.boolean_or("static", false)) {
     for (const char* key :
-         {"time", "dt", "scheme", "beta", "gamma", "mass", "damping", "max_added_mass", "fracture_damping"})
+         {"time", "dt", "scheme", "beta", "gamma", "mass", "damping", "max_added_mass", "fracture_damping", "subcycle"})
       if (t.has(key))
         fail(
             fmt::format("a static stage takes no '{}': remove it, or drop static = true for "
@@ -113,6 +113,10 @@ int model_solve(lua_State* L, Builder& b) {
                        stage.fracture_damping));
     if (newmark && t.has("fracture_damping"))
       fail("fracture_damping belongs to the explicit scheme (Newmark damps with gamma > 0.5): remove it, or use "
+           "scheme = \"explicit\"");
+    stage.subcycle = t.boolean_or("subcycle", stage.subcycle);
+    if (newmark && stage.scheme_given && t.has("subcycle"))
+      fail("subcycle belongs to the explicit scheme (Newmark takes one step for every dof): remove it, or use "
            "scheme = \"explicit\"");
     if (t.has("damping")) {  // Rayleigh: C = alpha M + beta K
       const int at = t.push("damping");

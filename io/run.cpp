@@ -499,6 +499,12 @@ RunSummary run(const RunOptions& options, const Logger& log) {
       info(fmt::format("dynamic stage (line {}): contacts needed sub-steps: {} in all for {} steps, the smallest "
                        "{:.3g} s",
                        stage.line, r.explicit_substeps, r.steps, r.min_explicit_substep));
+    if (r.scheme == "explicit" && r.subcycled_steps > 0)
+      info(fmt::format("dynamic stage (line {}): subcycled: {} of {} steps took their fine sub-steps on the light "
+                       "pieces' dofs alone (at most {} dofs, {} elements), {} of them ended early where a link failed "
+                       "(model.solve subcycle = false: one step for all)",
+                       stage.line, r.subcycled_steps, r.coarse_steps, r.max_fine_dofs, r.max_active_elements,
+                       r.subcycle_early_ends));
     if (r.scheme == "explicit") {
       const auto& e = r.budget;
       // The error in % of the largest energy the budget moves (the work against an
@@ -538,6 +544,13 @@ RunSummary run(const RunOptions& options, const Logger& log) {
           .set("added_mass_fraction", r.added_mass)
           .set("mass_scaled_dofs", r.scaled_dofs)
           .set("capped_contact_points", r.capped_contacts)
+          .set("subcycling", Json::object()
+                                 .set("enabled", stage.subcycle)
+                                 .set("subcycled_steps", r.subcycled_steps)
+                                 .set("steps", r.coarse_steps)
+                                 .set("early_ends", r.subcycle_early_ends)
+                                 .set("max_fine_dofs", r.max_fine_dofs)
+                                 .set("max_active_elements", r.max_active_elements))
           .set("fracture_damping", Json::object()
                                        .set("ratio", r.fracture_damping_beta > 0 ? stage.fracture_damping : 0.0)
                                        .set("beta_s", r.fracture_damping_beta))

@@ -280,6 +280,9 @@ void write_xml(const fs::path& path, const vtkNew<Data>& data) {
   writer->SetDataModeToAppended();
   writer->EncodeAppendedDataOff();   // raw bytes: base64 would add a third to the size
   writer->SetCompressorTypeToZLib();
+  // Level 1 of 9: the default 5 took 18 % of the default tunnel's run (nine frames of
+  // 130 000 elements) for files about a tenth smaller.
+  writer->SetCompressionLevel(1);
   writer->SetHeaderTypeToUInt64();   // arrays beyond 4 GiB stay addressable
   if (writer->Write() != 1) {
     std::error_code ignored;

@@ -82,7 +82,8 @@ output.vtk{ every = param.every or 10 }
 -- -D scheme=explicit the library's explicit scheme runs instead (histories every dt,
 -- sub-steps as the contacts need); it is correct but not yet fast here (README).
 if explicit then
-  model.solve{ time = param.time or 1.76e-3, dt = param.dt or 5e-6 }  -- no scheme: explicit, dt the grid
+  model.solve{ time = param.time or 1.76e-3, dt = param.dt or 5e-6,  -- no scheme: explicit, dt the grid
+               subcycle = (param.subcycle or 1) == 1 }
 else
   model.solve{ time = param.time or 1.76e-3, dt = param.dt or 5e-6,
                scheme = "newmark", gamma = 0.6, beta = 0.3025 }

@@ -53,7 +53,7 @@ output.vtk{ every = param.every or 10 }
 -- output grid cut into stable sub-steps.
 -- The run ends after the reflected pulse has crossed the spall zone (1.7 L / c).
 if param.scheme == "explicit" then
-  model.solve{ time = param.time or 1.7 * L / c, dt = param.dt or hp / c }
+  model.solve{ time = param.time or 1.7 * L / c, dt = param.dt or hp / c, subcycle = (param.subcycle or 1) == 1 }
 else
   model.solve{ time = param.time or 1.7 * L / c, dt = param.dt or hp / c,
                scheme = "newmark", gamma = 0.6, beta = 0.3025 }

@@ -132,5 +132,6 @@ if param.scheme == "newmark" then
 else
   -- The explicit step from the critical one ("auto": 0.9 of it at the stage start, cut into
   -- sub-steps where fragments and contacts need them): a history row every step.
-  model.solve{ time = time, dt = param.dt or "auto", scheme = "explicit", fracture_damping = param.fracture_damping }
+  model.solve{ time = time, dt = param.dt or "auto", scheme = "explicit", fracture_damping = param.fracture_damping,
+                subcycle = (param.subcycle or 1) == 1 }
 end

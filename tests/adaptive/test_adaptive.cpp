@@ -227,8 +227,14 @@ TEST(Adaptive, WallsPushOnTheSameParticlesAsWithTheZoneDrawnInAdvance) {
   // sums, a rounding difference, and the contacts' normal dashpots, which act on closed
   // points only, switch on or off at a platen point whose gap is zero to rounding: the
   // switch turns a rounding difference into a 1e-8 one. Without
-  // them (-D contact_damping=0) the runs stay equal to 1e-10 throughout (measured 2e-14).
-  // With them the bound after the first conversion (1e-6) guards against growth.
+  // them (-D contact_damping=0) and with one step for every dof (-D subcycle=0) the runs
+  // stay equal to 1e-10 throughout (measured 2e-14). Subcycled, they differ by the
+  // subcycling's own error (3.5e-9 of the range): its fine region holds the dofs of every
+  // contact point within the search margin, and the drawn disc's particles near the
+  // platens have such (open) points before the adaptive disc's elements there convert,
+  // so the two runs integrate a few dofs at different steps for a while. With dashpots
+  // and subcycling (the defaults) the bound after the first conversion (1e-6) guards
+  // against growth.
   const std::string disc = std::string(NMMKIT_SOURCE_DIR) + "/examples/brazilian_disc/deck.lua";
   struct Run {
     std::vector<double> force;
@@ -238,7 +244,7 @@ TEST(Adaptive, WallsPushOnTheSameParticlesAsWithTheZoneDrawnInAdvance) {
   auto run_disc = [&](const char* adaptive, const char* contact_damping = nullptr) {
     Run r;
     Params params = {{"adaptive", adaptive}, {"scheme", "explicit"}, {"time", "2e-4"}};
-    if (contact_damping) params["contact_damping"] = contact_damping;
+    if (contact_damping) params["contact_damping"] = contact_damping, params["subcycle"] = "0";
     auto s = run_deck_stages(disc, params, true,
                              [&r](const Solved& s) {
                                for (const auto& p : s.model->probes)

@@ -205,6 +205,79 @@ TEST(ExplicitContact, EnergyBudgetHistoriesCloseEveryStep) {
   EXPECT_EQ(probe("external_work"), r.reports[0].budget.external);
 }
 
+// Subcycling (coupling/fine_region.hpp): the blocks 0.06 m apart, beyond the contact
+// search's margin (half a particle, 0.025 m), so the stage's step is the elements' own;
+// the left one at 10 m/s. When they close, the contacts ask for finer steps and take
+// them on their elements' dofs alone. With damping off, the step must still conserve
+// momentum to rounding (the fine dofs and the halo take the same fine-step impulse of
+// the active elements: bound 1e-12); and it must be the collision of one step for all:
+// each block's momentum after it within 1 % of the incoming one (measured: 7e-4), and
+// the kinetic and strain energy after it within 1 % of the initial one of one step for
+// all (measured 0.16 %; both runs keep 91 % of it at this speed, and their energy
+// budgets close with 8.8 % missing: the penalty contacts of the capped points at
+// 10 m/s, not the subcycling; at 1 m/s, above, 0.13 %),
+// while most of the steps were subcycled (a run that never subcycles fails the first
+// check).
+TEST(ExplicitContact, SubcycledCollisionConservesMomentumAndMatchesOneStepForAll) {
+  struct Result {
+    Vec2 P0, left, right;
+    double max_dev = 0, e0 = -1, e1 = 0;
+    coupling::StageReport report;
+  };
+  auto run = [&](const char* subcycle) {
+    DeckRun r = build("tests/pnmm_contact/decks/collide.lua", {{"scheme", "explicit"}, {"damping", "0"}, {"fd", "0"},
+                                                               {"gap", "0.06"}, {"time", "0.02"},
+                                                               {"subcycle", subcycle}});
+    coupling::Model& m = *r.model;
+    auto& z = m.pnmm;
+    for (Id p = 0; p < z.particles.size(); ++p) {
+      if (z.particles.centroid[p].x() > 1.0) continue;
+      const auto dofs = m.space->dofs(z.particles.element[p]);
+      for (int k = 0; k < 3; ++k) m.velocity[dofs[2 * k]] = 10.0, m.velocity[dofs[2 * k + 1]] = 0;
+    }
+    // The momentum of the particles left (x < 1) and right of the gap.
+    auto momentum = [&](bool left) {
+      Vec2 P(0, 0);
+      for (Id e = 0; e < m.n_elements(); ++e) {
+        const auto& ids = z.topology.element_particles[e];
+        if (ids.empty() || (z.particles.centroid[ids.front()].x() < 1.0) != left) continue;
+        const auto mass = pnmm::particle_lumped_mass(*m.space, e, ids, z.particles, z.rho, m.scene->thickness);
+        const auto v = m.space->gather(e, m.velocity);
+        for (int k = 0; k < 3; ++k) P += mass[2 * k] * v.segment<2>(2 * k);
+      }
+      return P;
+    };
+    Result out;
+    out.P0 = momentum(true) + momentum(false);
+    for (const auto& stage : r.scene->stages)
+      r.reports.push_back(r.stepper->dynamic_stage(stage, [&](const coupling::StepInfo&) {
+        if (out.e0 < 0) out.e0 = r.stepper->kinetic_energy() + r.stepper->strain_energy();
+        out.max_dev = std::max(out.max_dev, (momentum(true) + momentum(false) - out.P0).norm());
+      }));
+    out.e1 = r.stepper->kinetic_energy() + r.stepper->strain_energy();
+    out.left = momentum(true);
+    out.right = momentum(false);
+    out.report = r.reports.at(0);
+    return out;
+  };
+  const Result sub = run("1"), one = run("0");
+  const double P0 = sub.P0.norm();
+  std::printf("subcycled collision: %ld of %ld steps subcycled (%ld fine dofs at most); |dP|max/P0 = %.3g (one step: "
+              "%.3g); energy %+.3f %% (%+.3f %%; friction %.4g J of %.4g); left block's momentum after %.6g vs "
+              "%.6g, right %.6g vs %.6g\n",
+              sub.report.subcycled_steps, sub.report.coarse_steps, sub.report.max_fine_dofs, sub.max_dev / P0,
+              one.max_dev / P0, 100 * (sub.e1 / sub.e0 - 1), 100 * (one.e1 / one.e0 - 1), one.report.budget.friction,
+              one.e0, sub.left.x(), one.left.x(),
+              sub.right.x(), one.right.x());
+  EXPECT_GT(sub.report.subcycled_steps, sub.report.coarse_steps / 4);
+  EXPECT_EQ(one.report.subcycled_steps, 0);
+  EXPECT_LT(sub.max_dev, 1e-12 * P0);
+  EXPECT_NEAR(sub.e1 / sub.e0, one.e1 / one.e0, 0.01);
+  EXPECT_LT((sub.left - one.left).norm(), 0.01 * P0);
+  EXPECT_LT((sub.right - one.right).norm(), 0.01 * P0);
+  EXPECT_GT(sub.right.x(), 0.5 * P0);  // the collision happened: the right block took most of it
+}
+
 // Burst measures (coupling/fragments.hpp): of the two blocks of decks/collide.lua (equal,
 // all PNMM) the heavier is the rock mass and the other the fragment; given a rigid
 // velocity (1, 0.5) m/s on its covers, it reports the mass ρ A t of its 0.99 m x 0.5 m

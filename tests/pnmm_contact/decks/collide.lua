@@ -5,7 +5,10 @@
 local h = param.hp or 0.05
 model.new{ title = "head-on collision", plane = "strain" }
 geom.domain{ polygon = {{0, 0}, {2.0, 0}, {2.0, 0.5}, {0, 0.5}}, edges = {"bottom", "right", "top", "left"} }
-geom.hole{ polygon = {{0.99, -0.1}, {1.01, -0.1}, {1.01, 0.6}, {0.99, 0.6}}, name = "gap" }
+-- param.gap: the strip's width (m, default 0.02: the blocks within the contact search's
+-- margin from the start; wider, the contacts appear during the run).
+local g = (param.gap or 0.02) / 2
+geom.hole{ polygon = {{1 - g, -0.1}, {1 + g, -0.1}, {1 + g, 0.6}, {1 - g, 0.6}}, name = "gap" }
 -- param.gaps = 2: a second strip at x = 1.6 m cuts the right block in two (three blocks).
 if (param.gaps or 1) == 2 then
   geom.hole{ polygon = {{1.59, -0.1}, {1.61, -0.1}, {1.61, 0.6}, {1.59, 0.6}}, name = "gap2" }
@@ -16,16 +19,17 @@ material.assign(range.all(), "rock")
 zone.method("pnmm", range.all(), { particle_size = h })
 history.add("vx_left", "velocity_x", {0.5, 0.25})
 history.add("vx_right", "velocity_x", {1.5, 0.25})
-history.add("ux_left_face", "displacement_x", {0.985, 0.25})
-history.add("ux_right_face", "displacement_x", {1.015, 0.25})
+history.add("ux_left_face", "displacement_x", {1 - g - 0.005, 0.25})
+history.add("ux_right_face", "displacement_x", {1 + g + 0.005, 0.25})
 history.add("Ek", "kinetic_energy")
 -- param.scheme: "newmark" (the default here) or "explicit" (dt = "auto" unless param.dt);
 -- param.damping: contact.params damping of the explicit scheme's dashpots;
--- param.fd: the explicit scheme's fracture_damping of the PNMM elements.
+-- param.fd: the explicit scheme's fracture_damping of the PNMM elements; param.subcycle = 0:
+-- one step for every dof.
 if param.damping then contact.params{ damping = param.damping } end
 if param.scheme == "explicit" then
   model.solve{ time = param.time or 0.02, dt = param.dt or "auto", scheme = "explicit",
-               fracture_damping = param.fd }
+               fracture_damping = param.fd, subcycle = (param.subcycle or 1) == 1 }
 else
   model.solve{ time = param.time or 0.02, dt = param.dt or 1e-4, scheme = "newmark" }
 end

@@ -1,0 +1,78 @@
+#include "coupling/fine_region.hpp"
+
+#include <algorithm>
+
+namespace nmmkit::coupling {
+
+int FineRegion::select(const Model& m, const ElementForces& elements, const ContactSet& contacts,
+                       std::vector<int>& dof_level, int fine, int min_coarse, double dt_grid) {
+  const Id n = m.n_dofs(), ne = m.n_elements();
+  fine_.clear();
+  if (min_coarse >= fine || static_cast<Id>(coarse_only_.size()) != n) return fine;
+  auto raise = [&](Id e) {
+    for (Id d : elements.dofs(e)) dof_level[d] = fine;
+  };
+  for (const auto& c : contacts.points()) {
+    raise(c.element_a);
+    if (c.element_b >= 0) raise(c.element_b);
+  }
+  for (const auto& p : m.interfaces) raise(p.element_a), raise(p.element_b);
+  // The cost of each coarse level k: 2^k n + (2^fine − 2^k) · 2 |F_k|, |F_k| the dofs
+  // above k; a coarse-only dof must not be above it.
+  std::vector<long> count(static_cast<size_t>(fine) + 1, 0);
+  int lowest = min_coarse;
+  for (Id i = 0; i < n; ++i) {
+    ++count[dof_level[i]];
+    if (coarse_only_[i]) lowest = std::max(lowest, dof_level[i]);
+  }
+  int coarse = fine;
+  double best = static_cast<double>(1L << fine) * static_cast<double>(n);
+  long above = 0;  // dofs above level k
+  for (int k = fine - 1; k >= 0; --k) {
+    above += count[k + 1];
+    if (k < lowest) break;
+    const double cost = static_cast<double>(1L << k) * static_cast<double>(n) +
+                        2.0 * static_cast<double>((1L << fine) - (1L << k)) * static_cast<double>(above);
+    if (cost < best) best = cost, coarse = k;
+  }
+  if (coarse == fine) return fine;
+  for (Id i = 0; i < n; ++i)
+    if (dof_level[i] > coarse) fine_.push_back(i);
+
+  // The active elements: every element on a fine dof (found through its force slots).
+  is_active_.assign(static_cast<size_t>(ne), 0);
+  active_.clear();
+  for (Id d : fine_)
+    for (const int* q = elements.slots_begin(d); q != elements.slots_end(d); ++q) {
+      const Id e = *q / 6;
+      if (!is_active_[e]) is_active_[e] = 1, active_.push_back(e);
+    }
+  std::sort(active_.begin(), active_.end());
+  damped_active_.clear();
+  for (Id e : active_)
+    if (elements.damped(e)) damped_active_.push_back(e);
+  in_drift_.assign(static_cast<size_t>(n), 0);
+  drift_.clear();
+  for (Id e : active_)
+    for (Id d : elements.dofs(e))
+      if (!in_drift_[d]) in_drift_[d] = 1, drift_.push_back(d);
+  std::sort(drift_.begin(), drift_.end());
+  halo_.clear();
+  for (Id d : drift_) {
+    if (dof_level[d] > coarse) continue;
+    if (coarse_only_[d]) return fine_.clear(), fine;  // the halo's kick correction needs A* diagonal there
+    halo_.push_back(d);
+  }
+  const double H = dt_grid / static_cast<double>(1L << coarse), h = dt_grid / static_cast<double>(1L << fine);
+  step_.setConstant(n, H);
+  for (Id d : fine_) step_[d] = h;
+  return coarse;
+}
+
+void FineRegion::set_coarse_step(double Hc) {
+  const double h = fine_.empty() ? Hc : step_[fine_.front()];
+  step_.setConstant(step_.size(), Hc);
+  for (Id d : fine_) step_[d] = h;
+}
+
+}  // namespace nmmkit::coupling
