@@ -58,7 +58,8 @@ void ElementForces::setup(const Model& m) {
     for (Id d : dofs) ++dof_start_[static_cast<size_t>(d) + 1];
   for (Id d = 0; d < n; ++d) dof_start_[d + 1] += dof_start_[d];
   dof_slots_.resize(6 * static_cast<size_t>(ne));
-  std::vector<int> fill(dof_start_.begin(), dof_start_.end() - 1);
+  fill_.assign(dof_start_.begin(), dof_start_.end() - 1);
+  std::vector<int>& fill = fill_;
   slot_position_.resize(6 * static_cast<size_t>(ne));
   for (Id e = 0; e < ne; ++e)
     for (int k = 0; k < 6; ++k) {
@@ -66,16 +67,22 @@ void ElementForces::setup(const Model& m) {
       dof_slots_[q] = 6 * e + k;
       slot_position_[6 * e + k] = q;
     }
-  slot_force_.assign(6 * static_cast<size_t>(ne), 0.0);
+  // Every pass writes its slots before it reads them: no zeroing needed.
+  slot_force_.resize(6 * static_cast<size_t>(ne));
   damped_.clear();
   for (Id e = 0; e < ne; ++e)
     if (pack_[e].pnmm) damped_.push_back(e);
+  // The damped slots, marked from their elements and read back in slot order (dof by dof,
+  // element order within): a scan of every slot's element was a quarter of this setup.
+  damped_slot_.assign(slot_force_.size(), 0);
+  for (Id e : damped_)
+    for (int k = 0; k < 6; ++k) damped_slot_[slot_position_[6 * static_cast<size_t>(e) + k]] = 1;
   damped_dofs_.clear();
   damped_start_.assign(1, 0);
   damped_slots_.clear();
   for (Id d = 0; d < n; ++d) {
     for (int q = dof_start_[d]; q < dof_start_[d + 1]; ++q)
-      if (pack_[dof_slots_[q] / 6].pnmm) damped_slots_.push_back(q);
+      if (damped_slot_[q]) damped_slots_.push_back(q);
     if (static_cast<int>(damped_slots_.size()) == damped_start_.back()) continue;
     damped_dofs_.push_back(d);
     damped_start_.push_back(static_cast<int>(damped_slots_.size()));

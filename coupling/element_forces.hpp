@@ -114,6 +114,8 @@ class ElementForces {
   std::vector<Id> damped_;
   std::vector<Id> damped_dofs_;
   std::vector<int> damped_start_, damped_slots_;  // positions in slot_force_
+  std::vector<char> damped_slot_;                 // setup's scratch: 1 for a damped slot
+  std::vector<int> fill_;                         // setup's scratch: the next slot of each dof
 };
 
 }  // namespace nmmkit::coupling

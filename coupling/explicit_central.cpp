@@ -359,25 +359,32 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
       // Subcycling: the coarse step is the elements' own (ω_el, the coarsest level that
       // fits the grid here); the contacts' finer level `level` only on the fine region.
       int coarse = level;
+      long n_fine = 1;  // fine sub-steps of this step (1: not subcycled)
       if (subcycling && level > 0) {
-        int aligned = 0;  // the coarsest level whose step starts here
-        while (aligned < level && pos % (ticks >> aligned) != 0) ++aligned;
-        if (aligned < level) {
-          if (!fine_region_.has_coarse_only() ||
-              (hold_in_mask_ && m_.excavation_hold && m_.excavation_hold->factor(m_.time) == 0))
-            mark_coarse_only();
-          // Each dof's own level: its Gershgorin row (elements, pieces, contacts) over its mass.
-          const Id nd = m_.n_dofs();
-          dof_level_.resize(static_cast<size_t>(nd));
-          for (Id i = 0; i < nd; ++i)
-            dof_level_[i] = std::min(
-                level, level_for(critical_of((element_rows_[i] + piece_rows_[i] + contact_rows_[i]) / mexp_[i])));
-          coarse = fine_region_.select(m_, elements_, contacts_, dof_level_, level, aligned, dt);
+        if (!fine_region_.has_coarse_only() ||
+            (hold_in_mask_ && m_.excavation_hold && m_.excavation_hold->factor(m_.time) == 0))
+          mark_coarse_only();
+        // Each dof's own level: its Gershgorin row (elements, pieces, contacts) over its mass.
+        const Id nd = m_.n_dofs();
+        dof_level_.resize(static_cast<size_t>(nd));
+        for (Id i = 0; i < nd; ++i)
+          dof_level_[i] = std::min(
+              level, level_for(critical_of((element_rows_[i] + piece_rows_[i] + contact_rows_[i]) / mexp_[i])));
+        coarse = fine_region_.select(m_, elements_, contacts_, dof_level_, level, dt);
+        // A whole coarse step, or (after one that ended early) what is left of it: the
+        // coarse dofs take Hc = n_fine h_f, and the next step is on the coarse grid again.
+        if (coarse < level) {
+          const long coarse_len = ticks >> coarse, fine_len = ticks >> level;
+          n_fine = (coarse_len - pos % coarse_len) / fine_len;
+          if (n_fine > 1 && n_fine < (1L << (level - coarse)))
+            fine_region_.set_coarse_step(dt / static_cast<double>(1L << level) * static_cast<double>(n_fine));
         }
+        if (n_fine < 2) coarse = level, n_fine = 1;
       }
-      const bool sub = coarse < level;
-      long len = ticks >> coarse;
-      const double step = dt / static_cast<double>(1L << coarse);
+      const bool sub = n_fine > 1;
+      long len = sub ? n_fine * (ticks >> level) : ticks >> coarse;
+      const double step = sub ? dt / static_cast<double>(1L << level) * static_cast<double>(n_fine)
+                              : dt / static_cast<double>(1L << coarse);
       if (step != h) {
         h = step;
         setup_dynamic(stage, h, &report);
@@ -402,7 +409,6 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
         elements_.gather_active(fine_region_.halo_dofs(), fine_region_.active_mark(), halo_f0_);
         for (Id c : fine_region_.halo_dofs()) halo_acc_[c] = 0;
         if (has_pnmm()) fine_links_.select(m_, fine_region_.active_elements());
-        const long n_fine = 1L << (level - coarse);
         for (;; ++n_taken) {
           fine_drift(hf);
           if (n_taken == n_fine) break;
@@ -586,9 +592,9 @@ void Stepper::mark_coarse_only() {
   // The boundary system's dofs (ExplicitSystem): fixity springs and viscous dashpots.
   for (Eigen::Index j = 0; j < sys_.Kpen.outerSize(); ++j)
     for (Eigen::SparseMatrix<double>::InnerIterator it(sys_.Kpen, j); it; ++it) mask[it.row()] = mask[it.col()] = 1;
-  std::vector<Eigen::Triplet<double>> dashpots;
-  add_dashpot_triplets(m_, 1, dashpots);
-  for (const auto& t : dashpots) mask[t.row()] = mask[t.col()] = 1;
+  sys_.ensure_dashpots(m_);
+  for (Eigen::Index j = 0; sys_.has_cdash && j < sys_.Cdash.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(sys_.Cdash, j); it; ++it) mask[it.row()] = mask[it.col()] = 1;
   force_->mark_time_dependent(mask);
   hold_in_mask_ = m_.excavation_hold && m_.excavation_hold->factor(m_.time) > 0;
   if (hold_in_mask_) {

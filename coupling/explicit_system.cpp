@@ -45,7 +45,15 @@ bool ExplicitSystem::setup(const Model& m, const SystemMatrices& sys, const Eige
   for (Eigen::Index j = 0; j < sys.Kpen.outerSize(); ++j)
     for (Eigen::SparseMatrix<double>::InnerIterator it(sys.Kpen, j); it; ++it)
       trip.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), ck * it.value());
-  add_dashpot_triplets(m, dt / 2, trip);
+  // The dashpots at v_{n+1}: C_dashpot as assembled (integrating the pieces again at
+  // each check after a fracture event took 2.5 % of the default tunnel's run).
+  if (sys.has_cdash) {
+    for (Eigen::Index j = 0; j < sys.Cdash.outerSize(); ++j)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(sys.Cdash, j); it; ++it)
+        trip.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), dt / 2 * it.value());
+  } else {
+    add_dashpot_triplets(m, dt / 2, trip);
+  }
   std::vector<Id> local(n, -1), coupled;
   for (const auto& t : trip)
     for (Id d : {static_cast<Id>(t.row()), static_cast<Id>(t.col())})

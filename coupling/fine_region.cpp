@@ -5,10 +5,10 @@
 namespace nmmkit::coupling {
 
 int FineRegion::select(const Model& m, const ElementForces& elements, const ContactSet& contacts,
-                       std::vector<int>& dof_level, int fine, int min_coarse, double dt_grid) {
+                       std::vector<int>& dof_level, int fine, double dt_grid) {
   const Id n = m.n_dofs(), ne = m.n_elements();
   fine_.clear();
-  if (min_coarse >= fine || static_cast<Id>(coarse_only_.size()) != n) return fine;
+  if (fine == 0 || static_cast<Id>(coarse_only_.size()) != n) return fine;
   auto raise = [&](Id e) {
     for (Id d : elements.dofs(e)) dof_level[d] = fine;
   };
@@ -20,7 +20,7 @@ int FineRegion::select(const Model& m, const ElementForces& elements, const Cont
   // The cost of each coarse level k: 2^k n + (2^fine − 2^k) · 2 |F_k|, |F_k| the dofs
   // above k; a coarse-only dof must not be above it.
   std::vector<long> count(static_cast<size_t>(fine) + 1, 0);
-  int lowest = min_coarse;
+  int lowest = 0;
   for (Id i = 0; i < n; ++i) {
     ++count[dof_level[i]];
     if (coarse_only_[i]) lowest = std::max(lowest, dof_level[i]);

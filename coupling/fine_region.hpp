@@ -44,11 +44,11 @@ class FineRegion {
 
   /// Chooses the coarse level of a step whose finest level is `fine` and selects its
   /// fine region: dof_level[i] is the level dof i's own row asks for (≤ fine); the
-  /// dofs of contact points and interface pieces are raised to `fine`. Levels below
-  /// min_coarse do not fit the grid here. Returns the coarse level, `fine` when the step
-  /// is not subcycled (no level pays, or a fine dof is coarse-only).
+  /// dofs of contact points and interface pieces are raised to `fine`. Returns the
+  /// coarse level, `fine` when the step is not subcycled (no level pays, or a fine dof
+  /// is coarse-only).
   int select(const Model& m, const ElementForces& elements, const ContactSet& contacts, std::vector<int>& dof_level,
-             int fine, int min_coarse, double dt_grid);
+             int fine, double dt_grid);
 
   const std::vector<Id>& fine_dofs() const { return fine_; }
   /// Every dof of an active element (F and the coarse dofs beside it): drifted each sub-step.
@@ -62,7 +62,8 @@ class FineRegion {
   const std::vector<char>& active_mark() const { return is_active_; }
   /// The step of each dof: h on F, H elsewhere (s).
   const Eigen::VectorXd& step() const { return step_; }
-  /// A coarse step that ends early (at a fine sub-step where a link fails): Hc elsewhere.
+  /// A coarse step shorter than the coarse level's (one that ends where a link fails, or
+  /// the rest of one after it): Hc off F.
   void set_coarse_step(double Hc);
 
  private:
