@@ -117,7 +117,7 @@ ContactSet::Found ContactSet::find(Model& m, const Eigen::VectorXd& d_total, dou
   }
   trial_ = committed_;
   found.points_changed = !same;
-  if (pairs_remade || !same) cache_valid_ = false;
+  if (pairs_remade || !same) cache_valid_ = false, ++version_;
   return found;
 }
 
@@ -128,6 +128,7 @@ void ContactSet::follow_split(const Model& m, const std::vector<pnmm::TopologyCh
   // walls for one step, and a cracking disc gained 8e6 J in 5 µs.)
   const auto& element_of = m.pnmm.particles.element;
   cache_valid_ = false;
+  ++version_;
   for (auto& c : points_) {
     c.element_a = element_of[c.particle_a];
     if (c.element_b >= 0) c.element_b = element_of[c.particle_b];
@@ -333,6 +334,7 @@ void ContactSet::load(ArchiveReader& in) {
   // of the points, the topology and the masses alone).
   free_valid_ = false;
   cache_valid_ = false;
+  ++version_;
 }
 
 }  // namespace nmmkit::coupling

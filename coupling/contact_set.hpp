@@ -10,6 +10,7 @@
 // ordered pairs first (by particles), then walls.
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <map>
 #include <utility>
 #include <vector>
@@ -40,6 +41,9 @@ class ContactSet {
   std::vector<pnmm::ContactState>& trial() { return trial_; }
   const nmm::InterfaceLaw& law() const { return law_; }
   bool empty() const { return points_.empty(); }
+  /// Changes whenever the points or their elements may have changed (a find that found
+  /// others, a split, links or masses changed).
+  std::uint64_t version() const { return version_; }
   size_t size() const { return points_.size(); }
 
   struct Found {
@@ -53,12 +57,12 @@ class ContactSet {
   void follow_split(const Model& m, const std::vector<pnmm::TopologyChange::NewCover>& new_covers);
 
   /// Links broke: the free edges (wall contact candidates) are found again.
-  void links_changed() { free_valid_ = false, cache_valid_ = false; }
+  void links_changed() { free_valid_ = false, cache_valid_ = false, ++version_; }
   /// Particles were added (an adaptive zone converted elements): the candidate pairs are
   /// searched again.
   void particles_added() { links_changed(), pairs_searched_ = false; }
   /// The explicit masses (or the cap) changed: the capped laws are found again.
-  void masses_changed() { cache_valid_ = false; }
+  void masses_changed() { cache_valid_ = false, ++version_; }
 
   void commit() { committed_ = trial_; }
   void reset_trial() { trial_ = committed_; }
@@ -127,6 +131,7 @@ class ContactSet {
   long cache_capped_ = 0;
   double cache_damping_ = -1;
   bool cache_valid_ = false;
+  std::uint64_t version_ = 0;
   struct PointWork {  // one point's step (scratch, reused)
     nmm::Vector12d force;
     nmm::ExplicitPoint point;

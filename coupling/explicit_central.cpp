@@ -93,6 +93,7 @@ void Stepper::explicit_masses(double max_added_mass) {
   // The contacts of the last step count too: a sliver fragment in contact would
   // otherwise set the step through its contact springs alone.
   element_rows_ = element_row_sums();
+  element_level_.clear();  // subcycling's levels follow the rows and masses
   const Eigen::VectorXd rows = element_rows_ + piece_rows_ + contact_rows_;
   const double plain_step = mesh_steps_.percentile(m_);  // h / c_p of the uncut mesh (1st percentile)
   scaling_ = scale_small_covers(sys_.mlump, rows, kMassScalingTarget * plain_step, max_added_mass);
@@ -364,12 +365,16 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
         if (!fine_region_.has_coarse_only() ||
             (hold_in_mask_ && m_.excavation_hold && m_.excavation_hold->factor(m_.time) == 0))
           mark_coarse_only();
-        // Each dof's own level: its Gershgorin row (elements, pieces, contacts) over its mass.
+        // Each dof's own level: its elements' Gershgorin row over its mass (kept from one
+        // step to the next while the masses and rows are; the dofs of contacts and pieces
+        // are all fine, their springs' rows aside).
         const Id nd = m_.n_dofs();
+        if (static_cast<Id>(element_level_.size()) != nd) {
+          element_level_.resize(static_cast<size_t>(nd));
+          for (Id i = 0; i < nd; ++i) element_level_[i] = level_for(critical_of(element_rows_[i] / mexp_[i]));
+        }
         dof_level_.resize(static_cast<size_t>(nd));
-        for (Id i = 0; i < nd; ++i)
-          dof_level_[i] = std::min(
-              level, level_for(critical_of((element_rows_[i] + piece_rows_[i] + contact_rows_[i]) / mexp_[i])));
+        for (Id i = 0; i < nd; ++i) dof_level_[i] = std::min(level, element_level_[i]);
         coarse = fine_region_.select(m_, elements_, contacts_, dof_level_, level, dt);
         // A whole coarse step, or (after one that ended early) what is left of it: the
         // coarse dofs take Hc = n_fine h_f, and the next step is on the coarse grid again.

@@ -3,22 +3,46 @@
 #include <algorithm>
 
 namespace nmmkit::coupling {
+namespace {
+
+// A fine sub-step's cost per fine dof against a whole step's per dof: the active
+// elements around F (the halo's too), scattered gathers, the link watch. At 2 the
+// all-PNMM Brazilian disc subcycled with a fifth of its dofs fine and ran 12 % slower
+// than one step for all; the tunnel's fine region is 2 % of its dofs.
+constexpr double kFineCost = 4.0;
+// Each subcycled step's own passes (this selection, the link watch's), per dof against
+// a whole step's: the disc subcycled at 2 fine sub-steps per coarse one gained nothing.
+constexpr double kSelectCost = 1.0;
+
+}  // namespace
 
 int FineRegion::select(const Model& m, const ElementForces& elements, const ContactSet& contacts,
                        std::vector<int>& dof_level, int fine, double dt_grid) {
   const Id n = m.n_dofs(), ne = m.n_elements();
   fine_.clear();
   if (fine == 0 || static_cast<Id>(coarse_only_.size()) != n) return fine;
-  auto raise = [&](Id e) {
-    for (Id d : elements.dofs(e)) dof_level[d] = fine;
-  };
-  for (const auto& c : contacts.points()) {
-    raise(c.element_a);
-    if (c.element_b >= 0) raise(c.element_b);
+  // The elements of the contact points and pieces, each once (a fragment's element
+  // carries many points), found again only when the points or the model changed: a
+  // pass over 46 000 points at each of the Brazilian disc's 33 000 steps cost 15 % of
+  // its run.
+  const RaisedKey key{contacts.version(), m.interfaces.size(), ne, n};
+  if (!(key == raised_key_)) {
+    raised_key_ = key;
+    raised_.clear();
+    is_active_.assign(static_cast<size_t>(ne), 0);
+    auto raise = [&](Id e) {
+      if (!is_active_[e]) is_active_[e] = 1, raised_.push_back(e);
+    };
+    for (const auto& c : contacts.points()) {
+      raise(c.element_a);
+      if (c.element_b >= 0) raise(c.element_b);
+    }
+    for (const auto& p : m.interfaces) raise(p.element_a), raise(p.element_b);
   }
-  for (const auto& p : m.interfaces) raise(p.element_a), raise(p.element_b);
-  // The cost of each coarse level k: 2^k n + (2^fine − 2^k) · 2 |F_k|, |F_k| the dofs
-  // above k; a coarse-only dof must not be above it.
+  for (Id e : raised_)
+    for (Id d : elements.dofs(e)) dof_level[d] = fine;
+  // The cost of each coarse level k: 2^k (1 + s) n + (2^fine − 2^k) · c |F_k|, |F_k| the
+  // dofs above k, c = kFineCost, s = kSelectCost; a coarse-only dof must not be above it.
   std::vector<long> count(static_cast<size_t>(fine) + 1, 0);
   int lowest = 0;
   for (Id i = 0; i < n; ++i) {
@@ -31,8 +55,8 @@ int FineRegion::select(const Model& m, const ElementForces& elements, const Cont
   for (int k = fine - 1; k >= 0; --k) {
     above += count[k + 1];
     if (k < lowest) break;
-    const double cost = static_cast<double>(1L << k) * static_cast<double>(n) +
-                        2.0 * static_cast<double>((1L << fine) - (1L << k)) * static_cast<double>(above);
+    const double cost = static_cast<double>(1L << k) * (1 + kSelectCost) * static_cast<double>(n) +
+                        kFineCost * static_cast<double>((1L << fine) - (1L << k)) * static_cast<double>(above);
     if (cost < best) best = cost, coarse = k;
   }
   if (coarse == fine) return fine;

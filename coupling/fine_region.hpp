@@ -21,10 +21,12 @@
 // max_{i∈C} Σ_j |K_ij| / m_i (Gershgorin), which the coarse level respects; for F,
 // λmax(K_FF, M_FF) ≤ λmax(K, M) (Cauchy interlacing), which the fine level respects as
 // the one step for all did. The coarse level is the one of least estimated cost,
-//   2^k n + (2^fine − 2^k) · 2 |F_k|   (per grid step, in dof passes),
-// the factor 2 for the fine sub-step's scattered passes.
+//   2^k · 2 n + (2^fine − 2^k) · 4 |F_k|   (per grid step, in dof passes),
+// one more pass per coarse step for the selection, and the factor 4 for the fine
+// sub-step's scattered passes (fine_region.cpp).
 //
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "coupling/contact_set.hpp"
@@ -43,8 +45,9 @@ class FineRegion {
   void clear() { coarse_only_.clear(); }
 
   /// Chooses the coarse level of a step whose finest level is `fine` and selects its
-  /// fine region: dof_level[i] is the level dof i's own row asks for (≤ fine); the
-  /// dofs of contact points and interface pieces are raised to `fine`. Returns the
+  /// fine region: dof_level[i] is the level dof i's elements' row asks for (≤ fine);
+  /// the dofs of contact points and interface pieces are raised to `fine` (their
+  /// springs' rows need not be in it). Returns the
   /// coarse level, `fine` when the step is not subcycled (no level pays, or a fine dof
   /// is coarse-only).
   int select(const Model& m, const ElementForces& elements, const ContactSet& contacts, std::vector<int>& dof_level,
@@ -68,6 +71,15 @@ class FineRegion {
 
  private:
   std::vector<char> coarse_only_;
+  struct RaisedKey {
+    std::uint64_t contacts = ~std::uint64_t{0};
+    size_t interfaces = 0;
+    Id elements = 0, dofs = 0;
+    bool operator==(const RaisedKey& o) const {
+      return contacts == o.contacts && interfaces == o.interfaces && elements == o.elements && dofs == o.dofs;
+    }
+  } raised_key_;
+  std::vector<Id> raised_;  // the elements of the contact points and pieces
   std::vector<Id> fine_, drift_, halo_, active_, damped_active_;
   std::vector<char> is_active_, in_drift_;
   Eigen::VectorXd step_;

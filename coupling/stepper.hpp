@@ -368,7 +368,8 @@ class Stepper {
   // sub-steps (scratch), and its fine-step impulse (then its correction δ_c), N and N·s.
   Eigen::VectorXd halo_f0_, halo_f_, halo_acc_;
   Eigen::VectorXd element_rows_;  // the elements' Gershgorin rows (N/m) of the last explicit_masses
-  std::vector<int> dof_level_;    // the sub-step level each dof's own row asks for
+  std::vector<int> element_level_;  // the sub-step level each dof's elements' row asks for
+  std::vector<int> dof_level_;      // ... clamped to the step's, contact and piece dofs raised
   /// The coarse-only dofs (fine_region.hpp) for the current system.
   void mark_coarse_only();
   /// A fine sub-step of length h on the fine region: the drift of the active elements'

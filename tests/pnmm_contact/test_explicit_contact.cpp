@@ -207,17 +207,19 @@ TEST(ExplicitContact, EnergyBudgetHistoriesCloseEveryStep) {
 
 // Subcycling (coupling/fine_region.hpp): the blocks 0.06 m apart, beyond the contact
 // search's margin (half a particle, 0.025 m), so the stage's step is the elements' own;
-// the left one at 10 m/s. When they close, the contacts ask for finer steps and take
-// them on their elements' dofs alone. With damping off, the step must still conserve
-// momentum to rounding (the fine dofs and the halo take the same fine-step impulse of
-// the active elements: bound 1e-12); and it must be the collision of one step for all:
-// each block's momentum after it within 1 % of the incoming one (measured: 7e-4), and
-// the kinetic and strain energy after it within 1 % of the initial one of one step for
-// all (measured 0.16 %; both runs keep 91 % of it at this speed, and their energy
-// budgets close with 8.8 % missing: the penalty contacts of the capped points at
-// 10 m/s, not the subcycling; at 1 m/s, above, 0.13 %),
-// while most of the steps were subcycled (a run that never subcycles fails the first
-// check).
+// the left one at 10 m/s into a right one three times as long, on 0.1 m covers (so that
+// the contacts' dofs are few enough for subcycling to pay: 88 of about 1500), without
+// mass scaling (a scaled mass is not the particles' the test sums momentum with: with
+// it both runs drift by 3.7e-6 P0). When they close, the contacts ask for finer steps
+// and take them on their elements' dofs alone, in most of the steps (1095 of 1844; a
+// run that never subcycles fails the first check). With damping off:
+// - momentum is kept to rounding (the fine dofs and the halo take the same fine-step
+//   impulse of the active elements): bound 1e-12 P0, measured 1.3e-14 (as one step for
+//   all);
+// - it is the collision of one step for all: each block's momentum after it within 1 %
+//   of the incoming momentum (measured 6e-5), and the kinetic and strain energy after it
+//   within 1 % of the initial one of that run's (measured 0.014 %; both keep 97 % of it
+//   at this speed, against 99.9 % at 1 m/s above).
 TEST(ExplicitContact, SubcycledCollisionConservesMomentumAndMatchesOneStepForAll) {
   struct Result {
     Vec2 P0, left, right;
@@ -226,7 +228,7 @@ TEST(ExplicitContact, SubcycledCollisionConservesMomentumAndMatchesOneStepForAll
   };
   auto run = [&](const char* subcycle) {
     DeckRun r = build("tests/pnmm_contact/decks/collide.lua", {{"scheme", "explicit"}, {"damping", "0"}, {"fd", "0"},
-                                                               {"gap", "0.06"}, {"time", "0.02"},
+                                                               {"gap", "0.06"}, {"time", "0.02"}, {"L", "4"}, {"h", "0.1"}, {"mam", "0"},
                                                                {"subcycle", subcycle}});
     coupling::Model& m = *r.model;
     auto& z = m.pnmm;
