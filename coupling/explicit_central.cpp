@@ -357,8 +357,8 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
       } else {
         while (level > want && pos % (ticks >> (level - 1)) == 0) --level;
       }
-      // Subcycling: the coarse step is the elements' own (ω_el, the coarsest level that
-      // fits the grid here); the contacts' finer level `level` only on the fine region.
+      // Subcycling (fine_region.hpp): the coarse level of least cost for the dofs' own
+      // levels, the finest one (`level`, the contacts') on the fine region alone.
       int coarse = level;
       long n_fine = 1;  // fine sub-steps of this step (1: not subcycled)
       if (subcycling && level > 0) {
