@@ -1,7 +1,6 @@
 #include "coupling/element_forces.hpp"
 
 #include "common/parallel.hpp"
-#include "nmm/element_integrals.hpp"
 
 namespace nmmkit::coupling {
 
@@ -59,11 +58,10 @@ void ElementForces::setup(const Model& m) {
   for (Id d = 0; d < n; ++d) dof_start_[d + 1] += dof_start_[d];
   dof_slots_.resize(6 * static_cast<size_t>(ne));
   fill_.assign(dof_start_.begin(), dof_start_.end() - 1);
-  std::vector<int>& fill = fill_;
   slot_position_.resize(6 * static_cast<size_t>(ne));
   for (Id e = 0; e < ne; ++e)
     for (int k = 0; k < 6; ++k) {
-      const int q = fill[dofs_[e][k]]++;
+      const int q = fill_[dofs_[e][k]]++;
       dof_slots_[q] = 6 * e + k;
       slot_position_[6 * e + k] = q;
     }
@@ -89,6 +87,19 @@ void ElementForces::setup(const Model& m) {
   }
 }
 
+inline void ElementForces::refresh_element(const Model& m, Id e) const {
+  const Pack& p = pack_[e];
+  const Eigen::Vector3d& sigma = m.stress[e];
+  const double sxx = p.tA * sigma[0], syy = p.tA * sigma[1], sxy = p.tA * sigma[2];
+  const int* at = slot_position_.data() + 6 * static_cast<size_t>(e);
+  double* slots = slot_force_.data();
+  for (int k = 0; k < 3; ++k) {
+    const double gx = p.g[2 * k], gy = p.g[2 * k + 1];
+    slots[at[2 * k]] = gx * sxx + gy * sxy;
+    slots[at[2 * k + 1]] = gy * syy + gx * sxy;
+  }
+}
+
 inline void ElementForces::element_pass(Model& m, Id e, const double* x) const {
   const Pack& p = pack_[e];
   const Id* dofs = dofs_[e].data();
@@ -99,16 +110,8 @@ inline void ElementForces::element_pass(Model& m, Id e, const double* x) const {
     eyy += p.g[2 * k + 1] * v;
     gxy += p.g[2 * k + 1] * u + p.g[2 * k] * v;
   }
-  Eigen::Vector3d& sigma = m.stress[e];
-  sigma += D_[p.d] * Eigen::Vector3d(exx, eyy, gxy);
-  const double sxx = p.tA * sigma[0], syy = p.tA * sigma[1], sxy = p.tA * sigma[2];
-  const int* at = slot_position_.data() + 6 * static_cast<size_t>(e);
-  double* slots = slot_force_.data();
-  for (int k = 0; k < 3; ++k) {
-    const double gx = p.g[2 * k], gy = p.g[2 * k + 1];
-    slots[at[2 * k]] = gx * sxx + gy * sxy;
-    slots[at[2 * k + 1]] = gy * syy + gx * sxy;
-  }
+  m.stress[e] += D_[p.d] * Eigen::Vector3d(exx, eyy, gxy);
+  refresh_element(m, e);
 }
 
 void ElementForces::apply_increment(Model& m, const Eigen::VectorXd& dd, Eigen::VectorXd& f_int) const {
@@ -140,25 +143,6 @@ void ElementForces::update_elements(Model& m, const Eigen::VectorXd& dd, const s
 
 void ElementForces::refresh_elements(const Model& m, const std::vector<Id>& elements) const {
   for (Id e : elements) refresh_element(m, e);
-}
-
-void ElementForces::refresh_range(const Model& m, Id first, Id last) const {
-  for (Id e = first; e < last; ++e) refresh_element(m, e);
-}
-
-inline void ElementForces::refresh_element(const Model& m, Id e) const {
-  double* slots = slot_force_.data();
-  {
-    const Pack& p = pack_[e];
-    const Eigen::Vector3d& sigma = m.stress[e];
-    const double sxx = p.tA * sigma[0], syy = p.tA * sigma[1], sxy = p.tA * sigma[2];
-    const int* at = slot_position_.data() + 6 * static_cast<size_t>(e);
-    for (int k = 0; k < 3; ++k) {
-      const double gx = p.g[2 * k], gy = p.g[2 * k + 1];
-      slots[at[2 * k]] = gx * sxx + gy * sxy;
-      slots[at[2 * k + 1]] = gy * syy + gx * sxy;
-    }
-  }
 }
 
 void ElementForces::gather_active(const std::vector<Id>& dofs, const std::vector<char>& active,
@@ -250,9 +234,8 @@ void ElementForces::internal_force(const Model& m, Eigen::VectorXd& f_int) const
   // element pass gives, in a fraction of the generic integration's time (it took 4 % of
   // the default tunnel's run, once per fracture event).
   const auto ne = static_cast<Id>(pack_.size());
-  const int chunk = 4096;
 #pragma omp parallel for schedule(static) if (ne >= parallel_min())
-  for (Id first = 0; first < ne; first += chunk) refresh_range(m, first, std::min<Id>(ne, first + chunk));
+  for (Id e = 0; e < ne; ++e) refresh_element(m, e);
   gather(1, f_int, false);
 }
 

@@ -88,7 +88,6 @@ class ElementForces {
   void element_pass(Model& m, Id e, const double* x) const;
   /// e's slots from its stress (N).
   void refresh_element(const Model& m, Id e) const;
-  void refresh_range(const Model& m, Id first, Id last) const;
   /// e's slots = β t A Bᵀ D B v_e (N).
   void viscous_pass(Id e, const double* v, double beta) const;
   std::vector<Pack> pack_;

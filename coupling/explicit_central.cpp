@@ -300,12 +300,12 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   // `count` the step's dissipation, the moving walls' work and the contacts' friction and
   // dashpot work enter the budget; without (the same instant again, after a fracture)
   // the walls' force is only the start of the next step's work.
-  // Subcycled (dof_step set): each dof's dissipation over its own step, and the contacts'
-  // and walls' work over the fine step (their dofs are all fine: fine_region.hpp).
-  const Eigen::VectorXd* dof_step = nullptr;
-  double h_contacts = 0;
-  auto forces_at = [&](double t, const Eigen::VectorXd& v_lag, bool count) {
-    const double hc = dof_step ? h_contacts : h;
+  // Subcycled (dof_step given): each dof's dissipation over its own step, and the
+  // contacts' and walls' work over the fine step h_fine (their dofs are all fine:
+  // fine_region.hpp).
+  auto forces_at = [&](double t, const Eigen::VectorXd& v_lag, bool count, const Eigen::VectorXd* dof_step = nullptr,
+                       double h_fine = 0) {
+    const double hc = dof_step ? h_fine : h;
     residual(t, R_, false);
     explicit_interface_forces(t, R_);
     forward_springs(t, v_lag, R_);
@@ -418,7 +418,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
           fine_drift(hf);
           if (n_taken == n_fine) break;
           if (has_pnmm()) {
-            if (fine_links_.any_fails(m_, offset_zero_ ? m_.displacement : dtot_, hf)) break;  // fracture: end here
+            if (fine_links_.any_fails(m_, fine_displacement(), hf)) break;  // fracture: end here
             fine_links_.commit(m_);
           }
           fine_forces(time_at(pos + n_taken * fine_len), hf, beta_f, f_ext, wall_prev, E);
@@ -497,10 +497,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
       report.update_s += seconds_since(tc);
       tc = Clock::now();
       if (has_pnmm()) find_contacts(t1);
-      dof_step = sub ? &fine_region_.step() : nullptr;
-      h_contacts = hf;
-      forces_at(t1, d_v, true);
-      dof_step = nullptr;
+      forces_at(t1, d_v, true, sub ? &fine_region_.step() : nullptr, hf);
       report.rhs_s += seconds_since(tc);
       tc = Clock::now();
       explicit_.solve(R_, d_a);
@@ -621,8 +618,8 @@ void Stepper::fine_drift(double h) {
     sub_dd_[i] = h * v[i];
     d[i] += sub_dd_[i];
   }
-  // The interfaces and the link watch read the active elements' dofs only; the others'
-  // total displacement is as the last total() left it (they have not moved since).
+  // fine_displacement(): the interfaces and the link watch read the active elements'
+  // dofs only; the others' total displacement is as the last total() left it.
   if (!offset_zero_)
     for (Id i : fine_region_.drift_dofs()) dtot_[i] = d[i] + reset_offset_[i];
   elements_.update_elements(m_, sub_dd_, fine_region_.active_elements());
@@ -646,7 +643,7 @@ void Stepper::fine_forces(double t1, double h, double beta_f, const Eigen::Vecto
   contact_time_ = t1;
   // Joints, cracks and contacts: their dofs are all in F, so they write into F alone.
   nmm::ExplicitTotals totals;
-  const Eigen::VectorXd& dc = offset_zero_ ? m_.displacement : dtot_;
+  const Eigen::VectorXd& dc = fine_displacement();
   const double zeta = m_.scene->contact.damping;
   pieces_.explicit_forces(m_, dc, v, zeta, sub_r_, totals);
   const long capped =

@@ -72,42 +72,38 @@ bool ExplicitSystem::setup(const Model& m, const SystemMatrices& sys, const Eige
   B.makeCompressed();
   // 1 / ((1 + α dt/2) m): without α one vector for every step size (an n-vector per
   // cached step would cost 16 n doubles).
-  auto diagonal = [&](Entry& e) {
-    if (alpha != 0) e.inv_diag = ((1 + alpha * dt / 2) * mass).cwiseInverse();
-  };
+  Entry* e = nullptr;
+  bool same = false;
   if (found >= 0) {
     // A fracture event changed the mass or the pattern: the same boundary system (the
     // usual case: fracture is far from the boundaries) keeps its factor.
-    Entry& e = cache_[found];
-    const bool same = e.coupled == coupled && e.B.nonZeros() == B.nonZeros() &&
-                      std::equal(e.B.outerIndexPtr(), e.B.outerIndexPtr() + nb + 1, B.outerIndexPtr()) &&
-                      std::equal(e.B.innerIndexPtr(), e.B.innerIndexPtr() + B.nonZeros(), B.innerIndexPtr()) &&
-                      std::equal(e.B.valuePtr(), e.B.valuePtr() + B.nonZeros(), B.valuePtr());
+    e = &cache_[found];
+    same = e->coupled == coupled && e->B.nonZeros() == B.nonZeros() &&
+           std::equal(e->B.outerIndexPtr(), e->B.outerIndexPtr() + nb + 1, B.outerIndexPtr()) &&
+           std::equal(e->B.innerIndexPtr(), e->B.innerIndexPtr() + B.nonZeros(), B.innerIndexPtr()) &&
+           std::equal(e->B.valuePtr(), e->B.valuePtr() + B.nonZeros(), B.valuePtr());
     current_ = found;
-    e.used = ++clock_;
-    e.stale = false;
-    diagonal(e);
-    if (same) return false;
-    e.coupled = std::move(coupled);
-    e.B = std::move(B);
-    if (nb > 0) e.solver.factorize(e.B);
-    return true;
+  } else {
+    if (cache_.size() >= kCached) {  // the least recently used goes
+      auto lru = std::min_element(cache_.begin(), cache_.end(),
+                                  [](const Entry& a, const Entry& b) { return a.used < b.used; });
+      add_stats(retired_, lru->solver.stats());
+      cache_.erase(lru);
+    }
+    e = &cache_.emplace_back();
+    e->key = key;
+    e->solver = nmm::LinearSolver(params_);
+    current_ = static_cast<long>(cache_.size()) - 1;
   }
-  if (cache_.size() >= kCached) {  // the least recently used goes
-    auto lru = std::min_element(cache_.begin(), cache_.end(),
-                                [](const Entry& a, const Entry& b) { return a.used < b.used; });
-    add_stats(retired_, lru->solver.stats());
-    cache_.erase(lru);
-  }
-  Entry& e = cache_.emplace_back();
-  e.key = key;
-  e.solver = nmm::LinearSolver(params_);
-  e.coupled = std::move(coupled);
-  e.B = std::move(B);
-  e.used = ++clock_;
-  diagonal(e);
-  current_ = static_cast<long>(cache_.size()) - 1;
-  if (nb > 0) e.solver.factorize(e.B);
+  e->used = ++clock_;
+  e->stale = false;
+  // 1 / ((1 + α dt/2) m): without α one vector for every step size (an n-vector per
+  // cached step would cost 16 n doubles).
+  if (alpha != 0) e->inv_diag = ((1 + alpha * dt / 2) * mass).cwiseInverse();
+  if (same) return false;
+  e->coupled = std::move(coupled);
+  e->B = std::move(B);
+  if (nb > 0) e->solver.factorize(e->B);
   return true;
 }
 

@@ -320,6 +320,9 @@ class Stepper {
   /// passes over every dof per sub-step (d + 0 is d).
   const Eigen::VectorXd& force_displacement() const { return offset_zero_ ? m_.displacement : total(); }
   bool offset_zero_ = false;  // set by explicit_central for its stage
+  /// The same within a subcycled step's fine sub-steps: dtot_ is kept up to date on the
+  /// active elements' dofs only (fine_drift), which is all its readers take.
+  const Eigen::VectorXd& fine_displacement() const { return offset_zero_ ? m_.displacement : dtot_; }
 
   StageReport newmark(const Stage& stage, const StepObserver& observe);
   void newmark_start(const Stage& stage, bool lumped, bool damped, StageReport& report);

@@ -11,7 +11,8 @@
 -- separately), -D kn=<contact normal stiffness, walls included> (Pa/m, default E / hp),
 -- -D ks=<contact shear stiffness> (Pa/m), -D oc=<max open-close iterations>, -D cuts=<max
 -- halvings of a step whose contacts do not settle>, -D contact_damping=<the contacts' dashpot
--- fraction of critical> (library default 0.1), -D adaptive=1 (below).
+-- fraction of critical> (library default 0.1), -D adaptive=1 (below), -D subcycle=0 (explicit:
+-- one step for every dof).
 local D = param.D or 0.1
 local R = D / 2
 local n = param.n or 64                       -- polygon vertices of the full circle

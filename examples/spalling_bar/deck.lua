@@ -8,7 +8,7 @@
 -- Parameters: -D hp=<particle size> (m), -D s0=<peak pressure> (Pa), -D tau=<pulse
 -- duration> (s), -D L=<bar length> (m), -D time=<duration> (s), -D dt=<step> (s),
 -- -D every=<VTK output every n steps>, -D scheme=explicit (below), -D coupled=1 (below),
--- -D adaptive=1 (below).
+-- -D adaptive=1 (below), -D subcycle=0 (explicit: one step for every dof).
 local L, H = param.L or 1.0, 0.1
 local hp = param.hp or 0.01
 local h = param.h or 0.01                           -- cover (NMM) mesh size

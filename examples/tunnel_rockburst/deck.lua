@@ -17,7 +17,8 @@
 -- frames>, -D ejection_speed=<m/s>, -D m=<Weibull shape> (0: uniform),
 -- -D scheme=newmark|explicit, -D pnmm=0 (no near field: pure NMM), -D excavate=1 (below), -D tensile=<link
 -- tensile strength> (Pa), -D cohesion=<Pa>, -D fracture_damping=<ratio>, -D seed=<Weibull
--- seed>, -D stages=static (the in-situ stage only), -D adaptive=1 (below).
+-- seed>, -D stages=static (the in-situ stage only), -D adaptive=1 (below), -D subcycle=0
+-- (explicit: one step for every dof).
 local cases = { a = {20e6, 10e6}, b = {10e6, 1e6}, c = {20e6, 2e6} }
 local case = param.case or "a"
 assert(cases[case], "-D case must be a, b or c")
