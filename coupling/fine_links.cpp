@@ -40,6 +40,7 @@ bool FineLinks::any_fails(const Model& m, const Eigen::VectorXd& d_total, double
   for (Id l : links_) {
     const Id a = L.a[l], b = L.b[l];
     const Eigen::Vector3d sigma = 0.5 * ((in_[a] ? stress_[a] : z.stress[a]) + (in_[b] ? stress_[b] : z.stress[b]));
+    if (!pnmm::may_fail(sigma, L.normal[l], z.link_strength[l])) continue;
     const Eigen::Vector3d rate =
         0.5 * ((in_[a] ? rate_[a] : z.strain_rate[a]) + (in_[b] ? rate_[b] : z.strain_rate[b]));
     if (pnmm::check_link(sigma, rate, L.normal[l], z.link_strength[l]).mode != pnmm::LinkState::Intact) return true;

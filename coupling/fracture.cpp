@@ -79,6 +79,7 @@ std::vector<Id> fail_links(Model& m, double time) {
     if (!L.intact(l)) continue;
     const Id a = L.a[l], b = L.b[l];
     const Eigen::Vector3d sigma = 0.5 * (z.stress[a] + z.stress[b]);
+    if (!pnmm::may_fail(sigma, L.normal[l], z.link_strength[l])) continue;  // most links: no rates needed
     const Eigen::Vector3d rate = 0.5 * (z.strain_rate[a] + z.strain_rate[b]);
     const pnmm::LinkCheck c = pnmm::check_link(sigma, rate, L.normal[l], z.link_strength[l]);
     mode[static_cast<size_t>(l)] = static_cast<std::uint8_t>(c.mode);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <random>
 #include <set>
 #include <stdexcept>
 #include <utility>
@@ -400,6 +401,38 @@ TEST(Strength, PrincipalRatesAreThoseOfThePrincipalPlane) {
   const LinkCheck sh = check_link({0, 0, 6e6}, {0, 0, g}, Vec2(1, 0), Strength{20e6, 5e6, 0.0, 0.2, 1.0});
   EXPECT_NEAR(sh.tau, 6e6, 1e-6);
   EXPECT_NEAR(sh.ratio, 6e6 / (5e6 * (1 + 0.2 * std::log(g / 2))), 1e-12);
+}
+
+// The step loop's screen (may_fail) against the full check: over random stresses, rates,
+// facets and strengths (zero strengths and C = 0 among them), a link the screen passes
+// as safe is intact at every rate, and the screen is tight: a link whose static ratio
+// (zero rate) is below 0.999 is passed. Exact property, no tolerance but the screen's
+// own 1e-9 margin.
+TEST(Strength, TheRateFreeScreenNeverPassesALinkThatFails) {
+  std::mt19937_64 rng(20261223);
+  std::uniform_real_distribution<double> u(-1, 1), pos(0, 1);
+  long screened = 0, checked = 0;
+  for (int i = 0; i < 200000; ++i) {
+    Strength s{(i % 17 == 0 ? 0.0 : 1e6 + 9e6 * pos(rng)), (i % 13 == 0 ? 0.0 : 1e6 + 19e6 * pos(rng)),
+               (i % 11 == 0 ? 0.0 : 1.2 * pos(rng)), (i % 7 == 0 ? 0.0 : 0.5 * pos(rng)), 1.0,
+               i % 2 ? Criterion::Principal : Criterion::Facet};
+    const double scale = 30e6 * pos(rng);
+    const Eigen::Vector3d sigma(scale * u(rng), scale * u(rng), scale * u(rng));
+    const Eigen::Vector3d rate(300 * u(rng), 300 * u(rng), 300 * u(rng));
+    const double th = 3.2 * u(rng);
+    const Vec2 n(std::cos(th), std::sin(th));
+    const bool may = may_fail(sigma, n, s);
+    if (!may) {
+      ++screened;
+      ASSERT_EQ(check_link(sigma, rate, n, s).mode, LinkState::Intact) << "link " << i;
+      ASSERT_EQ(check_link(sigma, Eigen::Vector3d::Zero(), n, s).mode, LinkState::Intact) << "link " << i;
+    } else {
+      ++checked;
+      ASSERT_GE(check_link(sigma, Eigen::Vector3d::Zero(), n, s).ratio, 0.999) << "link " << i;
+    }
+  }
+  EXPECT_GT(screened, 20000);  // both branches are exercised
+  EXPECT_GT(checked, 20000);
 }
 
 // ---------------------------------------------------------------- weibull
