@@ -10,46 +10,86 @@ void ElementForces::setup(const Model& m) {
   if (tracking_) old_pack_.swap(pack_), old_dofs_.swap(dofs_), old_D_.swap(D_);
   dofs_.resize(ne);
   pack_.resize(ne);
+  damped_mark_.resize(ne);
   D_.clear();
   nmm_d_.clear();
   for (Id e = 0; e < ne; ++e) {
-    dofs_[e] = m.space->dofs(e);
-    Pack& p = pack_[e];
-    const auto& g = m.space->weight_gradients(e);
-    for (int k = 0; k < 3; ++k) p.g[2 * k] = g(k, 0), p.g[2 * k + 1] = g(k, 1);
-    p.tA = m.scene->thickness * m.space->area(e);
-    p.d = -1;
-    p.method = m.element_method[e];
-    // Damped as PNMM: the PNMM elements and those waiting in an adaptive zone, so that a
-    // conversion does not change the damping (coupling/adaptive.hpp: it changes nothing).
-    const auto& waiting = m.pnmm.adaptive.zone;
-    p.pnmm = m.element_method[e] == 1 || (e < static_cast<Id>(waiting.size()) && waiting[e] >= 0);
-    // NMM elements share the few distinct material matrices; a PNMM element has its
-    // own particle mean D̄ (Weibull makes each different), so no search for those.
-    if (m.element_method[e] == 0)
-      for (size_t i = 0; i < nmm_d_.size() && p.d < 0; ++i)
-        if (D_[nmm_d_[i]] == m.element_D[e]) p.d = nmm_d_[i];
-    if (p.d < 0) {
-      p.d = static_cast<int>(D_.size());
-      D_.push_back(m.element_D[e]);
-      if (m.element_method[e] == 0) nmm_d_.push_back(p.d);
-    }
+    pack_element(m, e);
+    if (tracking_) track(e, e < old_ne ? &old_pack_[e] : nullptr, e < old_ne ? &old_dofs_[e] : nullptr, old_D_);
+  }
+  index_slots(m);
+}
+
+void ElementForces::update(const Model& m, const std::vector<Id>& changed) {
+  const Id ne = m.n_elements();
+  // Replaced elements leave their D̄ in D_: remade from scratch once they are as many as
+  // the elements (a long fracture run's events would otherwise grow it without bound).
+  if (pack_.empty() || ne < static_cast<Id>(pack_.size()) || D_.size() + changed.size() > 2 * static_cast<size_t>(ne) + 64)
+    return setup(m);
+  const auto old_ne = static_cast<Id>(pack_.size());
+  dofs_.resize(ne);
+  pack_.resize(ne);
+  damped_mark_.resize(ne);
+  for (Id e : changed) {
+    const bool existed = e < old_ne;
+    const Pack before = existed ? pack_[e] : Pack{};
+    const std::array<Id, 6> dofs_before = existed ? dofs_[e] : std::array<Id, 6>{};
+    const Eigen::Matrix3d D_before = existed ? D_[before.d] : Eigen::Matrix3d::Zero();
+    pack_element(m, e);
     if (tracking_) {
-      // K_e = t A Bᵀ D B: the same inputs, the same bits. The lumped mass follows the
-      // area (a split element's particles), the method and the dofs too.
-      bool same = e < old_ne && dofs_[e] == old_dofs_[e];
-      if (same) {
-        const Pack& q = old_pack_[e];
-        for (int k = 0; k < 6 && same; ++k) same = p.g[k] == q.g[k];
-        same = same && p.tA == q.tA && p.method == q.method && D_[p.d] == old_D_[q.d];
-      }
-      if (!same) {
-        Change c{e, {-1, -1, -1, -1, -1, -1}};
-        if (e < old_ne) c.old_dofs = old_dofs_[e];
-        changes_.push_back(c);
-      }
+      old_D_.assign(1, D_before);
+      Pack q = before;
+      q.d = 0;
+      track(e, existed ? &q : nullptr, existed ? &dofs_before : nullptr, old_D_);
     }
   }
+  index_slots(m);
+}
+
+void ElementForces::pack_element(const Model& m, Id e) {
+  dofs_[e] = m.space->dofs(e);
+  Pack& p = pack_[e];
+  const auto& g = m.space->weight_gradients(e);
+  for (int k = 0; k < 3; ++k) p.g[2 * k] = g(k, 0), p.g[2 * k + 1] = g(k, 1);
+  p.tA = m.scene->thickness * m.space->area(e);
+  p.d = -1;
+  p.method = m.element_method[e];
+  // Damped as PNMM: the PNMM elements and those waiting in an adaptive zone, so that a
+  // conversion does not change the damping (coupling/adaptive.hpp: it changes nothing).
+  const auto& waiting = m.pnmm.adaptive.zone;
+  p.pnmm = m.element_method[e] == 1 || (e < static_cast<Id>(waiting.size()) && waiting[e] >= 0);
+  damped_mark_[e] = p.pnmm;
+  // NMM elements share the few distinct material matrices; a PNMM element has its
+  // own particle mean D̄ (Weibull makes each different), so no search for those.
+  if (m.element_method[e] == 0)
+    for (size_t i = 0; i < nmm_d_.size() && p.d < 0; ++i)
+      if (D_[nmm_d_[i]] == m.element_D[e]) p.d = nmm_d_[i];
+  if (p.d < 0) {
+    p.d = static_cast<int>(D_.size());
+    D_.push_back(m.element_D[e]);
+    if (m.element_method[e] == 0) nmm_d_.push_back(p.d);
+  }
+}
+
+void ElementForces::track(Id e, const Pack* before, const std::array<Id, 6>* dofs_before,
+                          const std::vector<Eigen::Matrix3d>& D_before) {
+  // K_e = t A Bᵀ D B: the same inputs, the same bits. The lumped mass follows the area (a
+  // split element's particles), the method and the dofs too.
+  const Pack& p = pack_[e];
+  bool same = before && dofs_[e] == *dofs_before;
+  if (same) {
+    for (int k = 0; k < 6 && same; ++k) same = p.g[k] == before->g[k];
+    same = same && p.tA == before->tA && p.method == before->method && D_[p.d] == D_before[before->d];
+  }
+  if (!same) {
+    Change c{e, {-1, -1, -1, -1, -1, -1}};
+    if (before) c.old_dofs = *dofs_before;
+    changes_.push_back(c);
+  }
+}
+
+void ElementForces::index_slots(const Model& m) {
+  const Id ne = m.n_elements();
   // dof → slots, in element order (a counting sort).
   const Id n = m.n_dofs();
   dof_start_.assign(static_cast<size_t>(n) + 1, 0);
@@ -69,7 +109,7 @@ void ElementForces::setup(const Model& m) {
   slot_force_.resize(6 * static_cast<size_t>(ne));
   damped_.clear();
   for (Id e = 0; e < ne; ++e)
-    if (pack_[e].pnmm) damped_.push_back(e);
+    if (damped_mark_[e]) damped_.push_back(e);
   // The damped slots, marked from their elements and read back in slot order (dof by dof,
   // element order within): a scan of every slot's element was a quarter of this setup.
   damped_slot_.assign(slot_force_.size(), 0);

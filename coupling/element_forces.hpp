@@ -22,6 +22,12 @@ class ElementForces {
  public:
   /// Packs the model's current elements (after a build or a fracture event).
   void setup(const Model& m);
+  /// After a fracture event: packs again only the `changed` elements (those whose covers,
+  /// particles, area or D̄ changed, and the new ones) and remakes the dof → slot lists; the
+  /// same packing as setup(m) when every changed element is listed (tests/pnmm_model
+  /// element_rows). A per-event setup of every element was 15 % of the default tunnel's
+  /// burst.
+  void update(const Model& m, const std::vector<Id>& changed);
 
   /// d += dd, σ_e += D_e B_e dd_e for every element, and f = ∫ Bᵀ σ dA·t of the new
   /// stress (N), in one pass; no allocation.
@@ -82,6 +88,11 @@ class ElementForces {
     bool pnmm;    // a PNMM element, or one waiting to become one: damped by fracture_damping
     int method;   // Model::element_method (its lumped mass is a particle sum when 1)
   };
+  void pack_element(const Model& m, Id e);
+  /// Records e as changed unless its inputs equal `before`'s (with D_before[before->d]).
+  void track(Id e, const Pack* before, const std::array<Id, 6>* dofs_before, const std::vector<Eigen::Matrix3d>& D_before);
+  /// The dof → slot lists and the damped lists from dofs_ and damped_mark_.
+  void index_slots(const Model& m);
   /// out[d] = Σ of dof d's slots, in element order (the same bits for any thread count).
   void gather(double scale, Eigen::VectorXd& out, bool add) const;
   /// σ_e += D_e B_e x_e and e's force slots (N).
@@ -111,6 +122,7 @@ class ElementForces {
   // order: the fracture damping's pass costs the near field, not the whole model (a
   // gather over every dof of the far field took 6 % of the default tunnel's run).
   std::vector<Id> damped_;
+  std::vector<char> damped_mark_;  // Pack::pnmm by element, compact for index_slots' scan
   std::vector<Id> damped_dofs_;
   std::vector<int> damped_start_, damped_slots_;  // positions in slot_force_
   std::vector<char> damped_slot_;                 // setup's scratch: 1 for a damped slot

@@ -128,6 +128,7 @@ FractureChange apply_fracture(Model& m, const std::vector<Id>& broken) {
   const pnmm::TopologyChange change = pnmm::update_topology(z.topology, z.particles, z.links, broken);
   out.new_covers = change.new_covers;
   out.new_elements = static_cast<Id>(change.new_elements.size());
+  out.changed_elements = change.changed_elements;
   auto& space = *m.space;
 
   // Covers first (the new elements' cover triples may use them), then elements.

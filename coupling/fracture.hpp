@@ -33,6 +33,7 @@ struct FractureChange {
   std::vector<pnmm::TopologyChange::NewCover> new_covers;  // the caller grows its dof vectors with these
   Id new_elements = 0;
   Id new_interfaces = 0;  // broken facets that became interface pieces
+  std::vector<Id> changed_elements;  // whose covers, particles or area changed, and the new ones (ascending)
   bool pattern_changed() const { return !new_covers.empty() || new_elements > 0 || new_interfaces > 0; }
 };
 

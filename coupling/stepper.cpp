@@ -20,10 +20,13 @@ Stepper::Stepper(Model& model, const Logger& log, nmm::SolverParams solver)
 
 Stepper::~Stepper() = default;
 
-void Stepper::setup_system() {
+void Stepper::setup_system(const std::vector<Id>* changed_elements) {
   const Id n = m_.n_dofs();
   force_ = std::make_unique<ExternalForce>(m_);
-  elements_.setup(m_);
+  if (changed_elements)
+    elements_.update(m_, *changed_elements);
+  else
+    elements_.setup(m_);
   pieces_.resize(m_.interfaces.size());  // keeps the states of the pieces that existed
   // The explicit scheme needs no matrix entries for interfaces or particle pairs (no solve
   // couples them).
@@ -390,7 +393,8 @@ bool Stepper::fracture_after_step(double dt, const std::vector<char>* fine, doub
   reset_offset_.tail(n - old).setZero();
   for (const auto& c : change.new_covers) reset_offset_.segment<2>(2 * c.cover) = reset_offset_.segment<2>(2 * c.parent);
   contacts_.follow_split(m_, change.new_covers);
-  setup_system();
+  // A conversion in the same event changed elements beyond the fracture's: all are packed.
+  setup_system(converted == 0 ? &change.changed_elements : nullptr);
   if (log_ && change.new_covers.size() + change.new_elements > 0) {
     char buf[200];
     std::snprintf(buf, sizeof buf, "t = %.4g s: %zu links broke; %d elements and %zu covers split (%d dofs)",

@@ -290,7 +290,8 @@ class Stepper {
   /// interface pieces and particle contacts (constructor, and after fracture or a new
   /// set of particle-contact pairs changed the pattern: then the symbolic analysis is
   /// redone and every matrix reassembled).
-  void setup_system();
+  /// changed_elements: after a fracture event, the elements it changed (ElementForces::update).
+  void setup_system(const std::vector<Id>* changed_elements = nullptr);
   void ensure_assembled();
   void ensure_matrices(bool lumped);
   void factorize_held(Held what);

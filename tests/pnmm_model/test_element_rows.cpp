@@ -9,6 +9,7 @@
 // same sums in the same order), so the comparisons are exact.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -146,6 +147,74 @@ TEST(ElementRows, EqualTheAssembledBoundsThroughASplit) {
   // The plain lumped mass too (critical_time_step's bound), through the same cache.
   const Eigen::VectorXd plain = lumped_mass(m);
   EXPECT_EQ(rows.gershgorin(plain, cache).omega, assembled(m, plain).bound.omega);
+}
+
+// ElementForces::update (the fracture event's packing of the changed elements alone)
+// against setup (every element afresh), through two splits in a row, along lines at 27°
+// and −61°: the dofs, the dof → slot lists, the changes ElementRows reads, and the forces
+// of every pass that reads the packing (the internal force from random stresses, the
+// fracture damping's from random velocities) are the same bits.
+TEST(ElementForces, UpdatedThroughSplitsEqualsSetupAfresh) {
+  auto scene = std::make_unique<coupling::Scene>(
+      io::load_deck(std::string(NMMKIT_SOURCE_DIR) + "/tests/pnmm_model/decks/plate.lua", {}, {}));
+  auto model = coupling::build_model(*scene, {});
+  coupling::Model& m = *model;
+  coupling::ElementForces updated, afresh;
+  updated.track_changes(true);
+  afresh.track_changes(true);
+  updated.setup(m);
+  afresh.setup(m);
+  std::uint64_t state = 977;
+  auto uniform = [&] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5;
+  };
+  auto& z = m.pnmm;
+  for (const double angle : {27.0, -61.0}) {
+    const Vec2 o(2.1, 1.9), n(-std::sin(angle * M_PI / 180), std::cos(angle * M_PI / 180));
+    std::vector<Id> broken;
+    for (Id l = 0; l < z.links.size(); ++l) {
+      const double sa = (z.particles.centroid[z.links.a[l]] - o).dot(n);
+      const double sb = (z.particles.centroid[z.links.b[l]] - o).dot(n);
+      if (z.links.intact(l) && sa * sb < 0) {
+        z.links.state[l] = pnmm::LinkState::Tension;
+        broken.push_back(l);
+      }
+    }
+    ASSERT_GT(broken.size(), 20u) << angle;
+    const Id elements0 = m.n_elements();
+    const coupling::FractureChange change = coupling::apply_fracture(m, broken);
+    ASSERT_GT(m.n_elements(), elements0) << angle;
+    ASSERT_LT(change.changed_elements.size(), static_cast<size_t>(m.n_elements()) / 2) << "a local change";
+    updated.take_changes();
+    afresh.take_changes();
+    updated.update(m, change.changed_elements);
+    afresh.setup(m);
+
+    const auto cu = updated.take_changes(), ca = afresh.take_changes();
+    ASSERT_EQ(cu.size(), ca.size()) << angle;
+    for (size_t i = 0; i < cu.size(); ++i) {
+      EXPECT_EQ(cu[i].element, ca[i].element);
+      EXPECT_EQ(cu[i].old_dofs, ca[i].old_dofs);
+    }
+    for (Id e = 0; e < m.n_elements(); ++e) ASSERT_EQ(updated.dofs(e), afresh.dofs(e)) << "element " << e;
+    for (Id d = 0; d < m.n_dofs(); ++d)
+      ASSERT_TRUE(std::equal(updated.slots_begin(d), updated.slots_end(d), afresh.slots_begin(d), afresh.slots_end(d)))
+          << "dof " << d;
+    for (auto& sigma : m.stress) sigma = 1e6 * Eigen::Vector3d(uniform(), uniform(), uniform());
+    Eigen::VectorXd fu(m.n_dofs()), fa(m.n_dofs());
+    updated.internal_force(m, fu);
+    afresh.internal_force(m, fa);
+    expect_same(fu, fa, "internal force");
+    Eigen::VectorXd v(m.n_dofs());
+    for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = uniform();
+    fu.setZero();
+    fa.setZero();
+    updated.subtract_pnmm_viscous_force(v, 1e-6, fu);
+    afresh.subtract_pnmm_viscous_force(v, 1e-6, fa);
+    EXPECT_GT(fa.norm(), 0);
+    expect_same(fu, fa, "fracture damping force");
+  }
 }
 
 }  // namespace
