@@ -1,5 +1,6 @@
 #include "coupling/stepper.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 
@@ -30,8 +31,18 @@ void Stepper::setup_system(const std::vector<Id>* changed_elements) {
   pieces_.resize(m_.interfaces.size());  // keeps the states of the pieces that existed
   // The explicit scheme needs no matrix entries for interfaces or particle pairs (no solve
   // couples them).
-  if (pattern_free_)
-    sys_.drop_pattern();
+  if (pattern_free_) {
+    // The dashpots stay unless the event changed an element of a viscous piece (its dofs,
+    // or the piece moved to a child).
+    bool keep_dashpots = changed_elements != nullptr;
+    for (size_t c = 0; keep_dashpots && c < m_.viscous.size(); ++c)
+      for (const auto& piece : m_.viscous[c].pieces)
+        if (std::binary_search(changed_elements->begin(), changed_elements->end(), piece.element)) {
+          keep_dashpots = false;
+          break;
+        }
+    sys_.drop_pattern(keep_dashpots ? &m_ : nullptr);
+  }
   else
     sys_.set_pattern(m_, explicit_mode_ ? std::vector<pnmm::ContactPoint>{} : contacts_.points(), !explicit_mode_);
   for (auto* v : {&R_, &w_, &u_, &dd_, &tmp_, &fint_, &dtot_, &dtrial_, &prev_dd_}) v->setZero(n);

@@ -75,13 +75,20 @@ void SystemMatrices::set_pattern(const Model& m, const std::vector<pnmm::Contact
   has_pattern = true;
 }
 
-void SystemMatrices::drop_pattern() {
+void SystemMatrices::drop_pattern(const Model* keep_dashpots_of) {
+  const bool keep = keep_dashpots_of && has_cdash && !has_pattern;
+  if (keep) {
+    const Id n = keep_dashpots_of->n_dofs();  // new covers: empty rows and columns
+    Cdash.conservativeResize(n, n);
+    Cdash.makeCompressed();
+  }
   K = nmm::SparseAssembler();
   A = Eigen::SparseMatrix<double>();
   diagonal.clear();
   interface_slot = pair_slot = -1;
   for (Eigen::VectorXd* v : {&kel0, &kel, &kfull0, &kfull, &mcons, &cdash}) v->resize(0);
-  assembled = has_mcons = has_mlump = has_cdash = false;
+  assembled = has_mcons = has_mlump = false;
+  has_cdash = keep;
   has_pattern = false;
 }
 

@@ -49,8 +49,11 @@ struct SystemMatrices {
   void set_pattern(const Model& m, const std::vector<pnmm::ContactPoint>& contacts, bool interfaces = true);
 
   /// No global pattern: drops it and every assembled matrix (the explicit scheme, whose
-  /// bounds come from ElementRows: no symbolic work per fracture event).
-  void drop_pattern();
+  /// bounds come from ElementRows: no symbolic work per fracture event). With
+  /// `keep_dashpots_of`, a Cdash assembled without a pattern stays, grown to that model's
+  /// dofs: the caller knows no viscous piece's element changed (remade per fracture
+  /// event, it was 3 % of the default tunnel's burst).
+  void drop_pattern(const Model* keep_dashpots_of = nullptr);
 
   /// kel0, kel, kfull, Kpen (without a pattern: Kpen alone). add_interfaces adds the
   /// interface and contact terms.
