@@ -391,7 +391,10 @@ bool Stepper::fracture_after_step(double dt, const std::vector<char>* fine, doub
     // element pass and the stiffness values follow the new D̄, in place. (A rebuild per
     // conversion event cost a symbolic analysis of the whole model: the tunnel's adaptive
     // ring ran at half the speed of the ring drawn in advance.)
-    elements_.setup(m_);
+    std::vector<Id> touched;
+    for (const auto& r : replaced) touched.push_back(r.element);
+    std::sort(touched.begin(), touched.end());
+    elements_.update(m_, touched);
     for (const auto& r : replaced) sys_.update_element_stiffness(m_, r.element, r.D_before);
     frequency_.reset();
     if (held_ != Held::Mass) held_ = Held::None;
@@ -404,8 +407,12 @@ bool Stepper::fracture_after_step(double dt, const std::vector<char>* fine, doub
   reset_offset_.tail(n - old).setZero();
   for (const auto& c : change.new_covers) reset_offset_.segment<2>(2 * c.cover) = reset_offset_.segment<2>(2 * c.parent);
   contacts_.follow_split(m_, change.new_covers);
-  // A conversion in the same event changed elements beyond the fracture's: all are packed.
-  setup_system(converted == 0 ? &change.changed_elements : nullptr);
+  // The elements the event changed: the fracture's and those converted before it.
+  std::vector<Id> touched = std::move(change.changed_elements);
+  for (const auto& r : replaced) touched.push_back(r.element);
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  setup_system(&touched);
   if (log_ && change.new_covers.size() + change.new_elements > 0) {
     char buf[200];
     std::snprintf(buf, sizeof buf, "t = %.4g s: %zu links broke; %d elements and %zu covers split (%d dofs)",
