@@ -109,9 +109,12 @@ std::vector<Id> triggered_elements(const Model& m, const Eigen::VectorXd* veloci
 #pragma omp parallel for schedule(static) if (n >= parallel_min())
   for (Id i = 0; i < n; ++i) {
     const Id e = A.waiting[i];
+    const double trigger = m.scene->zone_methods[A.zone[e]].trigger;
+    // Most waiting elements are far from their trigger: no strain rate needed there.
+    if (!pnmm::may_fail(m.stress[e], Vec2(1, 0), A.weakest[e], trigger)) continue;
     const Eigen::Vector3d rate = velocity ? m.space->strain(e, *velocity) : Eigen::Vector3d::Zero();
     const double ratio = pnmm::check_link(m.stress[e], rate, Vec2(1, 0), A.weakest[e]).ratio;
-    fires[static_cast<size_t>(i)] = ratio >= m.scene->zone_methods[A.zone[e]].trigger;
+    fires[static_cast<size_t>(i)] = ratio >= trigger;
   }
   std::vector<Id> out;
   for (Id i = 0; i < n; ++i)

@@ -58,11 +58,12 @@ struct LinkCheck {
 LinkCheck check_link(const Eigen::Vector3d& sigma, const Eigen::Vector3d& strain_rate, const Vec2& n,
                      const Strength& s);
 
-/// The rate-free screen of check_link: false only where the link cannot fail at any strain
-/// rate. The rate factor is ≥ 1 (C ≥ 0), so a stress below the static limits by a margin
-/// of 1e-9 of them is intact whatever the rates; that is every link of a rock mass far
-/// from failure, and the step loop's check skips their rates, logarithms and square
-/// roots (it compares squares). Where it returns true, check_link decides.
-bool may_fail(const Eigen::Vector3d& sigma, const Vec2& n, const Strength& s);
+/// The rate-free screen of check_link: false only where check_link's ratio stays below
+/// `level` (> 0; 1: the link cannot fail) at any strain rate. The rate factor is ≥ 1
+/// (C ≥ 0), so a stress below level × the static limits, by a margin of 1e-9 of them, is
+/// below level whatever the rates; that is every link of a rock mass far from failure,
+/// and the step loop's checks skip their rates, logarithms and square roots (it compares
+/// squares). Where it returns true, check_link decides.
+bool may_fail(const Eigen::Vector3d& sigma, const Vec2& n, const Strength& s, double level = 1.0);
 
 }  // namespace nmmkit::pnmm

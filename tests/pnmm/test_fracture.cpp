@@ -404,10 +404,11 @@ TEST(Strength, PrincipalRatesAreThoseOfThePrincipalPlane) {
 }
 
 // The step loop's screen (may_fail) against the full check: over random stresses, rates,
-// facets and strengths (zero strengths and C = 0 among them), a link the screen passes
-// as safe is intact at every rate, and the screen is tight: a link whose static ratio
-// (zero rate) is below 0.999 is passed. Exact property, no tolerance but the screen's
-// own 1e-9 margin.
+// facets, strengths (zero strengths and C = 0 among them) and levels (1: failure; below:
+// the adaptive zones' trigger), a link the screen passes has a ratio below the level at
+// every rate (intact at level 1), and the screen is tight: a link whose static ratio
+// (zero rate) is below 0.999 of the level is passed. Exact property, no tolerance but the
+// screen's own 1e-9 margin.
 TEST(Strength, TheRateFreeScreenNeverPassesALinkThatFails) {
   std::mt19937_64 rng(20261223);
   std::uniform_real_distribution<double> u(-1, 1), pos(0, 1);
@@ -421,14 +422,19 @@ TEST(Strength, TheRateFreeScreenNeverPassesALinkThatFails) {
     const Eigen::Vector3d rate(300 * u(rng), 300 * u(rng), 300 * u(rng));
     const double th = 3.2 * u(rng);
     const Vec2 n(std::cos(th), std::sin(th));
-    const bool may = may_fail(sigma, n, s);
+    const double level = i % 3 == 0 ? 1.0 : 0.3 + 0.7 * pos(rng);
+    const bool may = may_fail(sigma, n, s, level);
     if (!may) {
       ++screened;
-      ASSERT_EQ(check_link(sigma, rate, n, s).mode, LinkState::Intact) << "link " << i;
-      ASSERT_EQ(check_link(sigma, Eigen::Vector3d::Zero(), n, s).mode, LinkState::Intact) << "link " << i;
+      const LinkCheck at_rate = check_link(sigma, rate, n, s);
+      ASSERT_LT(at_rate.ratio, level) << "link " << i;
+      if (level == 1.0) {
+        ASSERT_EQ(at_rate.mode, LinkState::Intact) << "link " << i;
+      }
+      ASSERT_LT(check_link(sigma, Eigen::Vector3d::Zero(), n, s).ratio, level) << "link " << i;
     } else {
       ++checked;
-      ASSERT_GE(check_link(sigma, Eigen::Vector3d::Zero(), n, s).ratio, 0.999) << "link " << i;
+      ASSERT_GE(check_link(sigma, Eigen::Vector3d::Zero(), n, s).ratio, 0.999 * level) << "link " << i;
     }
   }
   EXPECT_GT(screened, 20000);  // both branches are exercised
