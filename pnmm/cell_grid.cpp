@@ -79,13 +79,16 @@ void CellGrid::for_each_pair(const std::function<bool(Id, Id)>& accept,
     for (int y = std::max(0, iy - 1); y <= std::min(ny_ - 1, iy + 1); ++y)
       for (int x = std::max(0, ix - 1); x <= std::min(nx_ - 1, ix + 1); ++x) {
         const Id k = static_cast<Id>(y) * nx_ + x;
-        for (Id m = cell_start_[k]; m < cell_start_[k + 1]; ++m)
-          if (items_[m] > i) candidates.push_back(items_[m]);
+        for (Id m = cell_start_[k]; m < cell_start_[k + 1]; ++m) {
+          const Id j = items_[m];
+          if (j > i && (c_[i] - c_[j]).norm() < r_[i] + r_[j] + margin_) candidates.push_back(j);
+        }
       }
-    // Visit in ascending j: the order is by i, then j, whatever the cell layout.
+    // Visit in ascending j: the order is by i, then j, whatever the cell layout. (Only
+    // the discs in reach are sorted: sorting all of the neighbourhood's was a third of
+    // the search.)
     std::sort(candidates.begin(), candidates.end());
     for (Id j : candidates) {
-      if (!((c_[i] - c_[j]).norm() < r_[i] + r_[j] + margin_)) continue;
       if (accept && !accept(i, j)) continue;
       visit(i, j);
     }
