@@ -97,7 +97,12 @@ ContactSet::Found ContactSet::find(Model& m, const Eigen::VectorXd& d_total, dou
   for (size_t i = n_old_pairs; i < points_.size(); ++i) old_walls[wall_key(points_[i])] = committed_[i];
   std::vector<pnmm::ContactPoint> walls;
   if (!z.walls.empty()) {
-    if (!free_valid_) free_ = pnmm::free_edges(z.particles, z.links), free_valid_ = true;
+    if (!free_valid_) {
+      // The edges' partners change only when particles are added (zone.adaptive).
+      if (static_cast<Id>(partners_.partner.size()) != z.particles.size()) partners_ = pnmm::edge_partners(z.particles);
+      free_ = pnmm::free_edges(z.particles, z.links, partners_);
+      free_valid_ = true;
+    }
     walls = pnmm::wall_contacts(*m.space, z.particles, free_, z.walls, d_total, t, margin, thick);
   }
   if (pairs_remade) {
@@ -333,6 +338,7 @@ void ContactSet::load(ArchiveReader& in) {
   // Made again from what was restored: the same bits as the ones kept (they are functions
   // of the points, the topology and the masses alone).
   free_valid_ = false;
+  partners_.partner.clear();
   cache_valid_ = false;
   ++version_;
 }

@@ -138,6 +138,7 @@ class ContactSet {
   };
   std::vector<PointWork> work_;
   bool free_valid_ = false;
+  pnmm::EdgePartners partners_;  // kept while the particles are the same (their count)
 };
 
 }  // namespace nmmkit::coupling

@@ -256,8 +256,7 @@ Id link_between(const Links& links, Id i, Id j) {
 
 }  // namespace
 
-FreeEdges free_edges(const Particles& particles, const Links& links) {
-  check_links(links, particles.size());
+EdgePartners edge_partners(const Particles& particles) {
   const Id n = particles.size();
   struct Edge {
     Id lo, hi, particle;
@@ -273,19 +272,40 @@ FreeEdges free_edges(const Particles& particles, const Links& links) {
   std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
     return x.lo != y.lo ? x.lo < y.lo : x.hi != y.hi ? x.hi < y.hi : x.particle < y.particle;
   });
-  std::vector<std::array<bool, 3>> free(n, {true, true, true});
+  EdgePartners out;
+  out.partner.assign(static_cast<std::size_t>(n), {-1, -1, -1});
   for (std::size_t e = 0; e + 1 < edges.size(); ++e) {
     const Edge &x = edges[e], &y = edges[e + 1];
     if (x.lo != y.lo || x.hi != y.hi) continue;
-    const Id l = link_between(links, x.particle, y.particle);
-    const bool bonded = l >= 0 && links.intact(l);
-    free[x.particle][x.k] = free[y.particle][y.k] = !bonded;
+    out.partner[x.particle][x.k] = y.particle;
+    out.partner[y.particle][y.k] = x.particle;
   }
-  FreeEdges out;
-  for (Id i = 0; i < n; ++i)
-    if (free[i][0] || free[i][1] || free[i][2]) out.surface.push_back(i);
-  out.free = std::move(free);
   return out;
+}
+
+FreeEdges free_edges(const Particles& particles, const Links& links, const EdgePartners& partners) {
+  check_links(links, particles.size());
+  const Id n = particles.size();
+  if (static_cast<Id>(partners.partner.size()) != n)
+    throw std::invalid_argument("free_edges: edge partners of " + std::to_string(partners.partner.size()) +
+                                " particles for " + std::to_string(n));
+  FreeEdges out;
+  out.free.assign(static_cast<std::size_t>(n), {true, true, true});
+  for (Id i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const Id j = partners.partner[i][k];
+      if (j < 0) continue;
+      const Id l = link_between(links, i, j);
+      out.free[i][k] = !(l >= 0 && links.intact(l));
+    }
+  for (Id i = 0; i < n; ++i)
+    if (out.free[i][0] || out.free[i][1] || out.free[i][2]) out.surface.push_back(i);
+  return out;
+}
+
+FreeEdges free_edges(const Particles& particles, const Links& links) {
+  check_links(links, particles.size());
+  return free_edges(particles, links, edge_partners(particles));
 }
 
 std::vector<ContactPoint> wall_contacts(const nmm::CoverSpace& space, const Particles& particles,

@@ -156,6 +156,15 @@ struct FreeEdges {
   std::vector<Id> surface;
 };
 FreeEdges free_edges(const Particles& particles, const Links& links);
+/// partner[i][k]: the particle that shares edge k of particle i (−1: none), from the
+/// particles' geometry alone (a sort of their edges), which fracture never changes.
+struct EdgePartners {
+  std::vector<std::array<Id, 3>> partner;
+};
+EdgePartners edge_partners(const Particles& particles);
+/// free_edges with the partners given: O(particles), no sort (a stepper keeps the
+/// partners and remakes this after each fracture event).
+FreeEdges free_edges(const Particles& particles, const Links& links, const EdgePartners& partners);
 /// wall_contacts with the free edges given.
 std::vector<ContactPoint> wall_contacts(const nmm::CoverSpace& space, const Particles& particles,
                                         const FreeEdges& free, const std::vector<WallLine>& walls,

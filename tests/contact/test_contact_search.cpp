@@ -114,6 +114,40 @@ TEST_F(BlockOnWall, BrokenLinksMakeFreeEdges) {
   EXPECT_EQ(wall_contacts(space, particles, Links{}, walls, zero, 0, margin, kThickness).size(), all.size());
 }
 
+TEST_F(BlockOnWall, FreeEdgesFromTheKeptPartnersMatchABruteForceSearch) {
+  // Every particle edge's partner found by comparing it with every other particle's edges
+  // (O(n²)), with every third link broken: free = no partner, or the link to it broken.
+  const EdgePartners partners = edge_partners(particles);
+  Links some = links;
+  for (Id l = 0; l < some.size(); l += 3) some.state[l] = LinkState::Shear;
+  const FreeEdges free = free_edges(particles, some, partners);
+  const Id n = particles.size();
+  long shared = 0, freed = 0;
+  for (Id i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const Id a = particles.nodes[i][k], b = particles.nodes[i][(k + 1) % 3];
+      Id partner = -1;
+      for (Id j = 0; j < n; ++j)
+        for (int q = 0; q < 3 && j != i; ++q) {
+          const Id c = particles.nodes[j][q], e = particles.nodes[j][(q + 1) % 3];
+          if ((c == a && e == b) || (c == b && e == a)) partner = j;
+        }
+      ASSERT_EQ(partners.partner[i][k], partner) << "particle " << i << " edge " << k;
+      bool bonded = false;
+      for (Id l = 0; l < some.size(); ++l)
+        bonded = bonded || (some.intact(l) && ((some.a[l] == i && some.b[l] == partner) || (some.b[l] == i && some.a[l] == partner)));
+      EXPECT_EQ(free.free[i][k], partner < 0 || !bonded) << "particle " << i << " edge " << k;
+      shared += partner >= 0;
+      freed += partner >= 0 && !bonded;
+    }
+  EXPECT_GT(shared, 0);
+  EXPECT_GT(freed, 0);  // the broken links made interior edges free
+  // The two-argument form (partners found afresh) gives the same.
+  const FreeEdges again = free_edges(particles, some);
+  EXPECT_EQ(again.free, free.free);
+  EXPECT_EQ(again.surface, free.surface);
+}
+
 TEST_F(BlockOnWall, MakeLinksGivesTheSameCandidatesAsHandLinks) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(space.n_dofs());
   const auto hand = wall_contacts(space, particles, links, walls, zero, 0, 0.3, kThickness);
