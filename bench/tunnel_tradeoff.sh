@@ -6,6 +6,7 @@
 #   bash bench/tunnel_tradeoff.sh [BUILD_DIR] [OUT_DIR]       (default build/release, out/tradeoff)
 #   CASE=c bash bench/tunnel_tradeoff.sh                       (another in-situ case; default a)
 #   SWEEP=particles bash bench/tunnel_tradeoff.sh              (only the particle sizes, ring 2, far 0.125 m)
+#   THREADS=1 LIMIT=900 bash bench/tunnel_tradeoff.sh          (one thread per run; a run's time limit in s)
 # The runs are sequential; the whole sweep takes about an hour on 2 cores.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -23,7 +24,7 @@ run() {  # run <name> <-D parameters...>
   echo "== $name: $*" >&2
   rm -rf "${out:?}/$name"
   # A run that does not finish within LIMIT seconds (default 1200) is listed as such.
-  /usr/bin/time -f "%M" -o "$out/$name.rss" timeout "${LIMIT:-1200}" "$build/nmmkit" run "$deck" --out "$out/$name" \
+  /usr/bin/time -f "%M" -o "$out/$name.rss" timeout "${LIMIT:-1200}" "$build/nmmkit" run "$deck" --out "$out/$name" ${THREADS:+--threads "$THREADS"} \
     -D "case=$case_" "${args[@]}" > "$out/$name.log" 2>&1 || true
   echo "$name $(grep -E '^[0-9]+$' "$out/$name.rss" | tail -n 1 || echo 0) $*" >> "$out/runs.txt"
 }
