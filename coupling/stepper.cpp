@@ -45,7 +45,18 @@ void Stepper::setup_system(const std::vector<Id>* changed_elements) {
   }
   else
     sys_.set_pattern(m_, explicit_mode_ ? std::vector<pnmm::ContactPoint>{} : contacts_.points(), !explicit_mode_);
-  for (auto* v : {&R_, &w_, &u_, &dd_, &tmp_, &fint_, &dtot_, &dtrial_, &prev_dd_}) v->setZero(n);
+  // The explicit scheme writes each work vector before it reads it: after its fracture
+  // events they are only grown (zeroing nine vectors of the whole model per event was
+  // 3.5 % of the default tunnel's burst). The implicit schemes get them zeroed.
+  for (auto* v : {&R_, &w_, &u_, &dd_, &tmp_, &fint_, &dtot_, &dtrial_, &prev_dd_}) {
+    const Eigen::Index old = v->size();
+    if (!pattern_free_ || old > n) {
+      v->setZero(n);
+    } else if (old < n) {
+      v->conservativeResize(n);
+      v->tail(n - old).setZero();
+    }
+  }
   if (reset_offset_.size() != n) reset_offset_.conservativeResize(n);  // grown by fracture_after_step
   if (m_.velocity.size() != n) m_.velocity = Eigen::VectorXd::Zero(n);
   if (m_.acceleration.size() != n) m_.acceleration = Eigen::VectorXd::Zero(n);
