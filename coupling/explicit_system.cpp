@@ -54,14 +54,19 @@ bool ExplicitSystem::setup(const Model& m, const SystemMatrices& sys, const Eige
   } else {
     add_dashpot_triplets(m, dt / 2, trip);
   }
-  std::vector<Id> local(n, -1), coupled;
+  // local_[d]: d's place among the boundary system's dofs (−1 off it); kept at −1 between
+  // calls, so a check costs the boundary, not the model (it is made again after every
+  // fracture event).
+  if (static_cast<Id>(local_.size()) < n) local_.resize(static_cast<size_t>(n), -1);
+  std::vector<Id> coupled;
   for (const auto& t : trip)
     for (Id d : {static_cast<Id>(t.row()), static_cast<Id>(t.col())})
-      if (local[d] < 0) {
-        local[d] = static_cast<Id>(coupled.size());
+      if (local_[d] < 0) {
+        local_[d] = static_cast<Id>(coupled.size());
         coupled.push_back(d);
       }
-  for (auto& t : trip) t = Eigen::Triplet<double>(local[t.row()], local[t.col()], t.value());
+  for (auto& t : trip) t = Eigen::Triplet<double>(local_[t.row()], local_[t.col()], t.value());
+  for (Id d : coupled) local_[d] = -1;
   for (size_t l = 0; l < coupled.size(); ++l) {
     const Id d = coupled[l];
     trip.emplace_back(static_cast<int>(l), static_cast<int>(l), (1 + alpha * dt / 2) * mass[d]);

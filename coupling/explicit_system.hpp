@@ -67,6 +67,7 @@ class ExplicitSystem {
   long current_ = -1, clock_ = 0;
   nmm::SolverStats retired_;  // of the entries dropped
   Eigen::VectorXd inv_mass_;  // 1 / m of the mass the cache is made for
+  std::vector<Id> local_;     // setup's scratch, all −1 between calls
   bool mass_changed_ = true;
   Eigen::VectorXd xb_;
 };
