@@ -253,6 +253,7 @@ RunSummary run(const RunOptions& options, const Logger& log) {
   for (const auto& p : sim.model->probes) names.push_back(p.name);
   HistoryCsv history(summary.out_dir / "history.csv", names);
   VtkSeries vtk(summary.out_dir / "vtk", scene.deck_name);
+  vtk.set_async(true);  // frames written by a worker while the stages step on
 
   Json stages = Json::array();
   std::vector<std::string> stage_json;  // the entries' text, for checkpoints
@@ -640,6 +641,7 @@ RunSummary run(const RunOptions& options, const Logger& log) {
     }
     write_file_atomic(summary.out_dir / "fragments.csv", fragments_csv);
   }
+  vtk.flush();  // every frame written and listed (a writer's error surfaces here)
   summary.total_s = seconds_since(t_start);
   Json summary_json = Json::object();
   summary_json.set("nmmkit_version", version())

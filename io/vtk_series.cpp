@@ -325,36 +325,119 @@ VtkSeries::VtkSeries(fs::path vtk_dir, std::string name)
   pvd_ = dir_ / (name_ + ".pvd");
 }
 
-void VtkSeries::write(double time, const ElementFrame& frame) {
+VtkSeries::~VtkSeries() {
+  try {
+    flush();
+  } catch (...) {  // an error the caller did not flush for: its run is failing already
+  }
+  if (worker_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    changed_.notify_all();
+    worker_.join();
+  }
+}
+
+void VtkSeries::set_async(bool on) {
+  if (!on) flush();
+  async_ = on;
+  if (on && !worker_.joinable()) worker_ = std::thread([this] { work(); });
+}
+
+void VtkSeries::submit(DataSet planned, std::function<void()> task) {
+  if (!async_) {
+    task();  // a file that fails is not planned either
+    planned_.push_back(std::move(planned));
+    return;
+  }
+  planned_.push_back(std::move(planned));
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [&] { return queue_.size() < kQueued || error_; });
+  if (error_) {
+    lock.unlock();
+    flush();  // rethrows
+  }
+  queue_.push_back(std::move(task));
+  changed_.notify_all();
+}
+
+void VtkSeries::work() {
+  for (;;) {
+    std::function<void()> task;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      changed_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // stop_
+      task = std::move(queue_.front());
+      queue_.pop_front();
+      busy_ = true;
+    }
+    std::exception_ptr failed;
+    try {
+      task();
+    } catch (...) {
+      failed = std::current_exception();
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      busy_ = false;
+      if (failed && !error_) error_ = failed, queue_.clear();  // later files would not be listed in order
+    }
+    changed_.notify_all();
+  }
+}
+
+void VtkSeries::flush() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [&] { return queue_.empty() && !busy_; });
+  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+}
+
+void VtkSeries::continue_from(std::vector<DataSet> listed) {
+  flush();
+  datasets_ = std::move(listed);
+  planned_ = datasets_;
+  if (!datasets_.empty()) write_pvd();
+}
+
+void VtkSeries::write(double time, ElementFrame frame) {
   check_frame(frame);
   const std::size_t step = step_for(time, Part::elements);
   std::string file = file_name(step, Part::elements);
-  write_xml<vtkXMLUnstructuredGridWriter>(dir_ / file, element_grid(time, frame));
-  record(step, time, Part::elements, std::move(file));
+  submit({step, time, Part::elements, file}, [this, time, step, file = std::move(file), frame = std::move(frame)]() mutable {
+    write_xml<vtkXMLUnstructuredGridWriter>(dir_ / file, element_grid(time, frame));
+    record(step, time, Part::elements, std::move(file));
+  });
 }
 
-void VtkSeries::write(double time, const ParticleFrame& frame) {
+void VtkSeries::write(double time, ParticleFrame frame) {
   check_frame(frame);
   const std::size_t step = step_for(time, Part::particles);
   std::string file = file_name(step, Part::particles);
-  write_xml<vtkXMLPolyDataWriter>(dir_ / file, particle_polys(time, frame));
-  record(step, time, Part::particles, std::move(file));
+  submit({step, time, Part::particles, file}, [this, time, step, file = std::move(file), frame = std::move(frame)]() mutable {
+    write_xml<vtkXMLPolyDataWriter>(dir_ / file, particle_polys(time, frame));
+    record(step, time, Part::particles, std::move(file));
+  });
 }
 
-void VtkSeries::write(double time, const CrackFrame& frame) {
+void VtkSeries::write(double time, CrackFrame frame) {
   check_frame(frame);
   const std::size_t step = step_for(time, Part::cracks);
   std::string file = file_name(step, Part::cracks);
-  write_xml<vtkXMLPolyDataWriter>(dir_ / file, crack_lines(time, frame));
-  record(step, time, Part::cracks, std::move(file));
+  submit({step, time, Part::cracks, file}, [this, time, step, file = std::move(file), frame = std::move(frame)]() mutable {
+    write_xml<vtkXMLPolyDataWriter>(dir_ / file, crack_lines(time, frame));
+    record(step, time, Part::cracks, std::move(file));
+  });
 }
 
 std::size_t VtkSeries::step_for(double time, Part part) const {
-  if (datasets_.empty()) return 0;
-  const std::size_t last = datasets_.back().step;
+  if (planned_.empty()) return 0;
+  const std::size_t last = planned_.back().step;
   // Exact comparison on purpose: parts of one step are written with the same double.
-  if (datasets_.back().time != time) return last + 1;
-  for (auto it = datasets_.rbegin(); it != datasets_.rend() && it->step == last; ++it)
+  if (planned_.back().time != time) return last + 1;
+  for (auto it = planned_.rbegin(); it != planned_.rend() && it->step == last; ++it)
     if (it->part == part) return last + 1;  // this part is already in the last step
   return last;
 }

@@ -225,5 +225,48 @@ TEST_F(VtkSeriesTest, EmptyFrameIsAValidFile) {
   EXPECT_EQ(reader->GetOutput()->GetNumberOfCells(), 0);
 }
 
+// The worker thread (set_async, as nmmkit run writes): twelve steps written while the
+// caller goes on give the same files, byte for byte, and the same .pvd as written one
+// by one; after flush() every file is listed. The .pvd never lists a file before it is
+// complete: each listed file reads back while the series is still being written.
+TEST_F(VtkSeriesTest, AsyncWritesTheSameFilesAsSync) {
+  VtkSeries sync(dir() / "sync", "case");
+  VtkSeries async(dir() / "async", "case");
+  async.set_async(true);
+  for (int k = 0; k < 12; ++k) {
+    const double t = 1e-3 * k, scale = 1.0 + 0.1 * k;
+    sync.write(t, two_polygons(scale));
+    async.write(t, two_polygons(scale));
+    EXPECT_EQ(async.steps(), static_cast<std::size_t>(k + 1));  // the step is known at once
+    // Whatever the .pvd lists now exists whole (the worker lists a file once it is renamed).
+    vtkNew<vtkXMLDataParser> parser;
+    if (fs::exists(async.pvd_path())) {
+      parser->SetFileName(async.pvd_path().c_str());
+      ASSERT_EQ(parser->Parse(), 1);
+      vtkXMLDataElement* collection = parser->GetRootElement()->GetNestedElement(0);
+      for (int i = 0; i < collection->GetNumberOfNestedElements(); ++i)
+        EXPECT_TRUE(fs::exists(dir() / "async" / collection->GetNestedElement(i)->GetAttribute("file")));
+    }
+  }
+  async.flush();
+  EXPECT_EQ(async.datasets().size(), 12u);
+  EXPECT_EQ(read(sync.pvd_path()), read(async.pvd_path()));
+  for (int k = 0; k < 12; ++k) {
+    const std::string f = "case_elements_" + std::to_string(k) + ".vtu";
+    EXPECT_EQ(read(dir() / "sync" / f), read(dir() / "async" / f)) << f;
+  }
+}
+
+// A write the worker cannot do (its folder removed) is thrown by the next flush, once.
+TEST_F(VtkSeriesTest, AsyncErrorSurfacesAtFlush) {
+  VtkSeries series(dir() / "gone", "case");
+  series.set_async(true);
+  series.flush();
+  fs::remove_all(dir() / "gone");
+  series.write(0.0, two_polygons());
+  EXPECT_THROW(series.flush(), std::runtime_error);
+  EXPECT_NO_THROW(series.flush());
+}
+
 }  // namespace
 }  // namespace nmmkit::io
