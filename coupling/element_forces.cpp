@@ -1,5 +1,7 @@
 #include "coupling/element_forces.hpp"
 
+#include <algorithm>
+
 #include "common/parallel.hpp"
 
 namespace nmmkit::coupling {
@@ -27,6 +29,9 @@ void ElementForces::update(const Model& m, const std::vector<Id>& changed) {
   if (pack_.empty() || ne < static_cast<Id>(pack_.size()) || D_.size() + changed.size() > 2 * static_cast<size_t>(ne) + 64)
     return setup(m);
   const auto old_ne = static_cast<Id>(pack_.size());
+  // Every new element must be listed (they have no packing yet).
+  if (std::count_if(changed.begin(), changed.end(), [&](Id e) { return e >= old_ne; }) != ne - old_ne)
+    return setup(m);
   dofs_.resize(ne);
   pack_.resize(ne);
   damped_mark_.resize(ne);

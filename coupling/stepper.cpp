@@ -42,9 +42,9 @@ void Stepper::setup_system(const std::vector<Id>* changed_elements) {
           break;
         }
     sys_.drop_pattern(keep_dashpots ? &m_ : nullptr);
-  }
-  else
+  } else {
     sys_.set_pattern(m_, explicit_mode_ ? std::vector<pnmm::ContactPoint>{} : contacts_.points(), !explicit_mode_);
+  }
   // The explicit scheme writes each work vector before it reads it: after its fracture
   // events they are only grown (zeroing nine vectors of the whole model per event was
   // 3.5 % of the default tunnel's burst). The implicit schemes get them zeroed.
