@@ -80,10 +80,14 @@ Matrix2x12d jump_matrix(const CoverSpace& space, const InterfacePiece& piece, co
   // δ = u_B - u_A: -w^A_k I on A's cover k, +w^B_k I on B's.
   const auto wa = space.weights(piece.element_a, x);
   const auto wb = space.weights(piece.element_b, x);
-  Matrix2x12d N = Matrix2x12d::Zero();
+  // Every entry written once, column by column (a Zero() first became a `rep stos`, slow
+  // to start, on the explicit scheme's per-point path).
+  Matrix2x12d N;
   for (int k = 0; k < 3; ++k) {
-    N(0, 2 * k) = N(1, 2 * k + 1) = -wa[k];
-    N(0, 6 + 2 * k) = N(1, 6 + 2 * k + 1) = wb[k];
+    N(0, 2 * k) = -wa[k], N(1, 2 * k) = 0;
+    N(0, 2 * k + 1) = 0, N(1, 2 * k + 1) = -wa[k];
+    N(0, 6 + 2 * k) = wb[k], N(1, 6 + 2 * k) = 0;
+    N(0, 7 + 2 * k) = 0, N(1, 7 + 2 * k) = wb[k];
   }
   return N;
 }

@@ -75,13 +75,17 @@ struct Kinematics {
 Kinematics kinematics(const ContactGeometry& g, const ContactPoint& c, const Eigen::VectorXd& d,
                       const std::vector<WallLine>& walls, double t) {
   Kinematics k;
-  k.N.setZero();
-  for (int i = 0; i < 3; ++i) k.N(0, 2 * i) = k.N(1, 2 * i + 1) = -g.wa[i];
-  if (is_wall(c)) {
-    k.delta0 = wall_of(c, walls).velocity * t;
-  } else {
-    for (int i = 0; i < 3; ++i) k.N(0, 6 + 2 * i) = k.N(1, 6 + 2 * i + 1) = g.wb[i];
+  // N column by column, every entry written once: a setZero first became a `rep stos`
+  // whose start-up was the largest cost of the shattered Brazilian disc's contacts.
+  const bool wall = is_wall(c);
+  for (int i = 0; i < 3; ++i) {
+    k.N(0, 2 * i) = -g.wa[i], k.N(1, 2 * i) = 0;
+    k.N(0, 2 * i + 1) = 0, k.N(1, 2 * i + 1) = -g.wa[i];
+    const double wb = wall ? 0.0 : g.wb[i];
+    k.N(0, 6 + 2 * i) = wb, k.N(1, 6 + 2 * i) = 0;
+    k.N(0, 7 + 2 * i) = 0, k.N(1, 7 + 2 * i) = wb;
   }
+  if (wall) k.delta0 = wall_of(c, walls).velocity * t;
   for (int i = 0; i < 12; ++i) k.de[i] = d[g.dofs[i]];
   const Vec2 delta = k.N * k.de + k.delta0;
   k.dn = c.gap0 + c.n.dot(delta);
@@ -221,10 +225,9 @@ nmm::ExplicitPoint explicit_contact_force(const ContactGeometry& g, const Contac
   const nmm::ExplicitPoint p = nmm::explicit_point(l, dashpot, k.dn, k.ds, c.n.dot(rate), tangent(c.n).dot(rate), state.mode,
                                                    state.shear_slip, failed, sign, state.slide_tau);
   state.slide_sign = sign;
-  if (state.mode == nmm::InterfaceState::Open) {
-    force.setZero();
-    return p;
-  }
+  // An open point's force is not written (contact.hpp): most points are open, and zeroing
+  // it (a `rep stos`) was a fifth of this function's time in the shattered Brazilian disc.
+  if (state.mode == nmm::InterfaceState::Open) return p;
   const Vec2 traction = (p.sigma_n + p.sigma_d) * c.n + (p.tau + p.tau_d) * tangent(c.n);
   force.noalias() = c.area * k.N.transpose() * traction;
   return p;

@@ -192,9 +192,10 @@ std::vector<ContactPoint> particle_contacts(const nmm::CoverSpace& space, const 
 /// The explicit force of contact c (nmm::explicit_point: the law applied to the state of
 /// the last step at the total displacement d and time t, committed at once, with a normal
 /// dashpot of `dashpot` Pa·s/m on the jump rate from the velocity v and the wall's
-/// velocity). Writes the 12 force entries (A's 6, then B's; zero for a wall's) and returns
-/// the point's tractions; the wall's reaction on the model is area (σ n + τ s) with
-/// σ = sigma_n + sigma_d. No allocation.
+/// velocity). Writes the 12 force entries (A's 6, then B's; zero for a wall's) unless the
+/// point is open (state.mode == Open after the call: it carries no force, and `force` is
+/// left as it was) and returns the point's tractions; the wall's reaction on the model is
+/// area (σ n + τ s) with σ = sigma_n + sigma_d. No allocation.
 nmm::ExplicitPoint explicit_contact_force(const nmm::CoverSpace& space, const ContactPoint& c,
                                           const nmm::InterfaceLaw& law, ContactState& state,
                                           const Eigen::VectorXd& d, const Eigen::VectorXd& v,
