@@ -294,20 +294,19 @@ FreeEdges free_edges(const Particles& particles, const Links& links, const EdgeP
                                 " particles for " + std::to_string(n));
   FreeEdges out;
   out.free.assign(static_cast<std::size_t>(n), {true, true, true});
-  for (Id i = 0; i < n; ++i)
+  for (Id i = 0; i < n; ++i) {
     for (int k = 0; k < 3; ++k) {
       const Id j = partners.partner[i][k];
       if (j < 0) continue;
       const Id l = link_between(links, i, j);
       out.free[i][k] = !(l >= 0 && links.intact(l));
     }
-  for (Id i = 0; i < n; ++i)
     if (out.free[i][0] || out.free[i][1] || out.free[i][2]) out.surface.push_back(i);
+  }
   return out;
 }
 
 FreeEdges free_edges(const Particles& particles, const Links& links) {
-  check_links(links, particles.size());
   return free_edges(particles, links, edge_partners(particles));
 }
 
