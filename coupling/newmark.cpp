@@ -1,6 +1,7 @@
 // The implicit Newmark scheme (stepper.hpp) with the open-close iteration of joints and
 // contacts in every step and DDA-like step cuts for steps whose states do not settle.
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "common/clock.hpp"
@@ -35,6 +36,41 @@ void Stepper::warn_if_waves_unresolved(const Stage& stage, double dt) const {
                            " m across: no wave that fits in it is resolved and the stage is quasi-static in effect. "
                            "For waves use dt <= " + fmt_g(extent / (10 * cp)) +
                            " s (or scheme = \"explicit\"); for slow loading this is what you want");
+}
+
+// A load table is followed by the step only where each of its segments takes enough
+// steps. Measured on the cavern wave (tests/extremes: a 2 ms triangle pulse, segments of
+// 1 ms; the displacement peaks 10 m and 20 m above the crown against the time-converged
+// run): 10 steps per segment keep them within 1 %, 5 steps let the 20 m peak drift by
+// 5 % (the period error (ω Δt)²/12 grows with the distance the pulse travels), 1 step
+// takes 25 % off, and a 2 ms step samples the pulse at its zeros only, so the model never
+// moves. The deck rarely means that; say so. (A function of time states no time scale and
+// is not checked.) 10 steps per segment is also what warn_if_waves_unresolved assumes.
+constexpr double kStepsPerRamp = 10;
+void Stepper::warn_if_loads_unresolved(const Stage& stage, double t0, double dt) const {
+  if (!log_) return;
+  const double t1 = t0 + stage.time;
+  double ramp = std::numeric_limits<double>::infinity();
+  int line = 0;
+  auto consider = [&](const Value& v, int at) {
+    const double r = v.shortest_ramp(t0, t1);
+    if (r < ramp) ramp = r, line = at;
+  };
+  for (const auto& l : m_.loads)
+    if (l.active)
+      for (const Value& v : l.values) consider(v, l.line);
+  for (const auto& p : m_.penalties)
+    if (p.active) {
+      if (p.ux) consider(*p.ux, p.line);
+      if (p.uy) consider(*p.uy, p.line);
+    }
+  if (!(dt > ramp / kStepsPerRamp)) return;
+  log_(LogLevel::Warn, "newmark stage (line " + std::to_string(stage.line) + "): the load at line " +
+                           std::to_string(line) + " changes over " + fmt_g(ramp) +
+                           " s (its table's shortest segment) and dt = " + fmt_g(dt) + " s takes " +
+                           fmt_g(ramp / dt) + " steps over it: the load's shape is not followed. Use dt <= " +
+                           fmt_g(ramp / kStepsPerRamp) + " s (" + fmt_g(kStepsPerRamp) +
+                           " steps per segment) or scheme = \"explicit\"");
 }
 
 // The start of a Newmark stage: the initial acceleration, the effective matrix for the
@@ -88,6 +124,7 @@ void Stepper::newmark_start(const Stage& stage, bool lumped, bool damped, StageR
                                fmt_g(dt) + " s; use beta >= gamma/2 (e.g. the default 0.25, 0.5)");
   }
   warn_if_waves_unresolved(stage, dt);
+  warn_if_loads_unresolved(stage, t0, dt);
 }
 
 StageReport Stepper::newmark(const Stage& stage, const StepObserver& observe) {

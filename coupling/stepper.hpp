@@ -328,6 +328,7 @@ class Stepper {
   StageReport newmark(const Stage& stage, const StepObserver& observe);
   void newmark_start(const Stage& stage, bool lumped, bool damped, StageReport& report);
   void warn_if_waves_unresolved(const Stage& stage, double dt) const;  // newmark.cpp
+  void warn_if_loads_unresolved(const Stage& stage, double t0, double dt) const;  // newmark.cpp
   StageReport explicit_central(const Stage& stage, const StepObserver& observe);
 
   // --- Explicit scheme (explicit_central.cpp) --------------------------------------------

@@ -1,6 +1,7 @@
 #include "coupling/value.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -16,7 +17,9 @@ Value Value::table(std::vector<std::pair<double, double>> points) {
   if (points.empty()) return constant(0);
   std::stable_sort(points.begin(), points.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
-  return of_time([p = std::move(points)](double t) {
+  auto shared = std::make_shared<const std::vector<std::pair<double, double>>>(std::move(points));
+  Value r = of_time([shared](double t) {
+    const auto& p = *shared;
     if (t < p.front().first || t > p.back().first) return 0.0;
     auto hi = std::upper_bound(p.begin(), p.end(), t,
                                [](double v, const auto& q) { return v < q.first; });
@@ -25,6 +28,20 @@ Value Value::table(std::vector<std::pair<double, double>> points) {
     const double s = (t - lo->first) / (hi->first - lo->first);
     return lo->second + s * (hi->second - lo->second);
   });
+  r.table_ = std::move(shared);
+  return r;
+}
+
+double Value::shortest_ramp(double t0, double t1) const {
+  double shortest = std::numeric_limits<double>::infinity();
+  if (!table_) return shortest;
+  const auto& p = *table_;
+  for (size_t i = 0; i + 1 < p.size(); ++i) {
+    const double a = p[i].first, b = p[i + 1].first;
+    if (!(b > a) || p[i].second == p[i + 1].second || b <= t0 || a >= t1) continue;
+    shortest = std::min(shortest, b - a);
+  }
+  return shortest;
 }
 
 Value Value::of_time(std::function<double(double)> f) {

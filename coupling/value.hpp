@@ -20,6 +20,11 @@ class Value {
 
   double operator()(double t, double x = 0, double y = 0) const;
   bool is_constant() const { return kind_ == Kind::Constant; }
+  /// The shortest time (s) over which a {t, value} table changes, among its segments that
+  /// reach into [t0, t1]: the time scale a step must resolve to follow the load. Segments
+  /// of zero length (a deliberate jump) and constant ones do not count. Infinity for a
+  /// number or a function (a function states no time scale).
+  double shortest_ramp(double t0, double t1) const;
   bool depends_on_position() const { return kind_ == Kind::Position; }
 
  private:
@@ -27,6 +32,7 @@ class Value {
   Kind kind_ = Kind::Constant;
   double constant_ = 0;
   Fn fn_;
+  std::shared_ptr<const std::vector<std::pair<double, double>>> table_;  // a table's points, by time
 };
 
 }  // namespace nmmkit::coupling

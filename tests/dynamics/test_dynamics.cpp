@@ -144,6 +144,23 @@ void check_bar(double nu, const std::string& scheme, const std::string& mass) {
   EXPECT_NEAR(back.value / -in.value, 1.0, 0.05);          // tension of the same amplitude
 }
 
+// The time scale a Newmark step must resolve in a load table (the warning of
+// coupling/newmark.cpp): the shortest segment over which the value changes, among those
+// reaching into the window; flat segments, jumps (zero length), numbers and functions
+// do not count. The table is given out of order: it is sorted by time first.
+TEST(Value, ShortestRampCountsTheChangingSegmentsInTheWindow) {
+  using coupling::Value;
+  const Value v = Value::table({{3e-3, 5}, {0, 0}, {1e-3, 10}, {1e-3, 4}, {2.5e-3, 5}, {4e-3, 5}, {4.2e-3, 0}});
+  EXPECT_NEAR(v.shortest_ramp(0, 1), 2e-4, 1e-18);               // 4e-3 .. 4.2e-3 (5 -> 0), rounded
+  EXPECT_DOUBLE_EQ(v.shortest_ramp(0, 3.9e-3), 1e-3);             // 0 .. 1e-3 (0 -> 10)
+  EXPECT_DOUBLE_EQ(v.shortest_ramp(1.1e-3, 3.9e-3), 1.5e-3);      // 1e-3 .. 2.5e-3; 2.5e-3 .. 3e-3 is flat
+  EXPECT_TRUE(std::isinf(v.shortest_ramp(5e-3, 1)));              // after the table
+  EXPECT_TRUE(std::isinf(v.shortest_ramp(2.5e-3, 4e-3)));         // only flat segments
+  EXPECT_DOUBLE_EQ(v(1e-3), 4.0);                                 // the jump: the later point holds
+  EXPECT_TRUE(std::isinf(Value::constant(3).shortest_ramp(0, 1)));
+  EXPECT_TRUE(std::isinf(Value::of_time([](double t) { return t; }).shortest_ramp(0, 1)));
+}
+
 TEST(Bar, PulseArrivalAndFreeEndReflectionExact1D) { check_bar(0.0, "newmark", ""); }
 TEST(Bar, PulseArrivalAndFreeEndReflectionRock) { check_bar(0.25, "newmark", ""); }
 TEST(Bar, ExplicitPulseArrivalAndReflection) { check_bar(0.25, "explicit", ""); }

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <string>
 
 #include "../deck/deck_test_util.hpp"
@@ -145,6 +146,40 @@ TEST(Extremes, FixityPenaltyOverSixDecadesStaysAccurate) {
 const std::string kBar = source_path("tests/dynamics/decks/bar.lua");
 constexpr double kBarP = 1e6, kBarArrival = 5.0 / 4758.35 + 0.5e-3;  // Pa, s
 
+// Newmark at a Δt above the stage time: refused at the model.solve line.
+void expect_refused_above_stage(const char* group, const std::string& deck, std::map<std::string, std::string> params,
+                                const std::string& time) {
+  params["dt"] = "0.1", params["time"] = time;
+  try {
+    solve_deck(deck, params);
+    ADD_FAILURE() << "dt = 0.1 s (above the stage time) was not refused";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("use dt <= time"), std::string::npos) << e.what();
+    verdict(group, "0.1 s (above the " + time + " s stage)", 0, false, true);
+  }
+}
+
+// Newmark at nanosecond steps: the energy at `time` from Δt = 1e-7, 1e-8 and 1e-9 s must
+// converge at second order, the change from 1e-8 to 1e-9 s at least 50 times smaller
+// than from 1e-7 to 1e-8 s (100 for exact Δt²).
+void expect_second_order_at_nanoseconds(const char* group, const std::string& deck,
+                                        std::map<std::string, std::string> params, const std::string& time) {
+  double energy[3] = {0, 0, 0};
+  const char* fine[3] = {"1e-7", "1e-8", "1e-9"};
+  for (int k = 0; k < 3; ++k) {
+    params["dt"] = fine[k], params["time"] = time;
+    energy[k] = run_deck_stages(deck, params, true).stepper->total_energy();
+  }
+  const double coarse = std::abs(energy[0] - energy[1]), finest = std::abs(energy[1] - energy[2]);
+  const double ratio = coarse / std::max(finest, 1e-300);
+  std::printf("%s: energy at %s s: %.10g (1e-7 s), %.10g (1e-8 s), %.10g (1e-9 s) J; changes %.3g, %.3g: ratio %.1f\n",
+              group, time.c_str(), energy[0], energy[1], energy[2], coarse, finest, ratio);
+  verdict(group, "1e-9 s (change from 1e-8 s, of the energy at " + time + " s)", finest / energy[2], ratio >= 50,
+          false);
+  EXPECT_GT(energy[2], 0.0);
+  EXPECT_GE(ratio, 50.0);
+}
+
 // Newmark's Δt over eight decades. Accurate while the step resolves the pulse: the peak
 // at mid-bar within 3 % of −P (the mesh's dispersion at h = 0.1 m takes about 1 %) and on
 // time within 5 % (average acceleration lengthens periods by (ω Δt)²/12, 3.3 % at the 10
@@ -174,27 +209,61 @@ TEST(Extremes, NewmarkStepFromNanosecondsToTheStageTime) {
       EXPECT_FALSE(warned) << "dt = " << dt << ": warned while the pulse is resolved";
     }
   }
-  // Above the stage time: refused at the deck line.
-  try {
-    solve_deck(kBar, {{"dt", "0.1"}, {"time", "2e-3"}});
-    ADD_FAILURE() << "dt = 0.1 s (above the stage time) was not refused";
-  } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find("use dt <= time"), std::string::npos) << e.what();
-    verdict("newmark dt", "0.1 s (above the 2e-3 s stage)", 0, false, true);
+  expect_refused_above_stage("newmark dt", kBar, {}, "2e-3");
+  expect_second_order_at_nanoseconds("newmark dt", kBar, {}, "5e-6");
+}
+
+// ---- The cavern (examples/cavern_wave at h = 1 m): a 2 ms triangle pressure pulse
+// (segments of 1 ms) on a semicircular cavern wall in a 60 m x 30 m rock with viscous
+// sides. Newmark's Δt over eight decades against the same model at Δt = 5e-6 s (time-
+// converged: 1e-5 s is within 0.1 % of 2e-6 s). The peaks of u_y at 10 m and 20 m above
+// the crown and their times: accurate within 3 % and 5 % (the bar's tolerances) while each
+// load segment takes 10 steps or more (measured: 5 steps move the 20 m peak by 5 %);
+// above that the step either follows no wave that
+// fits the model, or no longer follows the load's table, and must say which.
+const std::string kCavern = source_path("examples/cavern_wave/deck.lua");
+struct CavernPeaks {
+  double u[2] = {0, 0}, t[2] = {0, 0};  // m, s: |u_y| peaks at 10 m and 20 m, their times
+};
+CavernPeaks cavern_peaks(const std::string& dt, const Logger& log = {}) {
+  CavernPeaks p;
+  run_deck_stages(kCavern, {{"h", "1"}, {"dt", dt}, {"time", "0.011"}}, true,
+                  [&](const Solved& s) {
+                    const char* name[2] = {"uy_10m", "uy_20m"};
+                    for (int k = 0; k < 2; ++k) {
+                      const double v = std::abs(s.probe(name[k]));
+                      if (v > p.u[k]) p.u[k] = v, p.t[k] = s.model->time;
+                    }
+                  },
+                  log);
+  return p;
+}
+
+TEST(Extremes, NewmarkStepOnTheCavernFromNanosecondsToTheStageTime) {
+  const CavernPeaks ref = cavern_peaks("5e-6");
+  ASSERT_GT(ref.u[1], 0.0);
+  for (const char* dt : {"1e-5", "1e-4", "2e-4", "5e-4", "1e-3", "2e-3", "5e-3"}) {
+    LogLines log;
+    const CavernPeaks p = cavern_peaks(dt, log.logger());
+    double amp_err = 0, time_err = 0;
+    for (int k = 0; k < 2; ++k) {
+      amp_err = std::max(amp_err, std::abs(p.u[k] - ref.u[k]) / ref.u[k]);
+      time_err = std::max(time_err, std::abs(p.t[k] - ref.t[k]) / ref.t[k]);
+    }
+    const bool accurate = amp_err <= 0.03 && time_err <= 0.05;
+    const bool warned = log.warned("the load's shape is not followed") || log.warned("no wave that fits in it");
+    verdict("newmark dt, cavern",
+            std::string(dt) + " s (u_y peaks at 10, 20 m; their times " + std::to_string(100 * time_err).substr(0, 5) +
+                " %)",
+            amp_err, accurate, warned);
+    EXPECT_TRUE(accurate || warned) << "dt = " << dt;
+    if (std::stod(dt) <= 1e-4) {
+      EXPECT_FALSE(warned) << "dt = " << dt << ": warned while the pulse is resolved";
+    }
   }
-  double energy[3] = {0, 0, 0};
-  const char* fine[3] = {"1e-7", "1e-8", "1e-9"};
-  for (int k = 0; k < 3; ++k) {
-    const Solved s = run_deck_stages(kBar, {{"dt", fine[k]}, {"time", "5e-6"}}, true);
-    energy[k] = s.stepper->total_energy();
-  }
-  const double coarse = std::abs(energy[0] - energy[1]), finest = std::abs(energy[1] - energy[2]);
-  const double ratio = coarse / std::max(finest, 1e-300);
-  std::printf("energy at 5 us: %.10g (1e-7 s), %.10g (1e-8 s), %.10g (1e-9 s) J; changes %.3g, %.3g: ratio %.1f\n",
-              energy[0], energy[1], energy[2], coarse, finest, ratio);
-  verdict("newmark dt", "1e-9 s (change from 1e-8 s, of the energy at 5 us)", finest / energy[2], ratio >= 50, false);
-  EXPECT_GT(energy[2], 0.0);
-  EXPECT_GE(ratio, 50.0);
+  expect_refused_above_stage("newmark dt, cavern", kCavern, {{"h", "1"}}, "0.011");
+  // Nanosecond steps: the energy at 2 µs converges at second order (as the bar's).
+  expect_second_order_at_nanoseconds("newmark dt, cavern", kCavern, {{"h", "1"}}, "2e-6");
 }
 
 // A million elastic explicit steps: the bar, coarse (h = 0.5 m), the pulse then 1e6 steps
