@@ -73,8 +73,9 @@ void Stepper::save_state(ArchiveWriter& out) const {
     if (kel_own) out.put(sys_.kel);
     if (kfull0_own) out.put(sys_.kfull0);
   }
-  // The explicit scheme's masses, bounds and budget.
-  out.put(mexp_), out.put(piece_rows_), out.put(contact_rows_);
+  // The explicit scheme's masses, bounds and budget. The elements' rows are those of the
+  // last explicit_masses, which subcycling reads until the next one: kept, not recomputed.
+  out.put(mexp_), out.put(piece_rows_), out.put(contact_rows_), out.put(element_rows_);
   out.put(max_capped_contacts_), out.put(omega_el2_);
   out.put(scaling_.mass), out.put(scaling_.added), out.put(scaling_.target_dt), out.put(scaling_.scaled_dofs);
   out.put(explicit_totals_), out.put(budget_);
@@ -124,7 +125,8 @@ void Stepper::load_state(ArchiveReader& in) {
   effective_.reset();
   frequency_.reset();
   explicit_.invalidate();
-  in.get(mexp_), in.get(piece_rows_), in.get(contact_rows_);
+  in.get(mexp_), in.get(piece_rows_), in.get(contact_rows_), in.get(element_rows_);
+  element_level_.clear();  // derived from element_rows_ and mexp_ at the next subcycled step
   in.get(max_capped_contacts_), in.get(omega_el2_);
   in.get(scaling_.mass), in.get(scaling_.added), in.get(scaling_.target_dt), in.get(scaling_.scaled_dofs);
   in.get(explicit_totals_), in.get(budget_);
