@@ -1,7 +1,9 @@
 #include "coupling/contact_set.hpp"
 
 
+#include <cassert>
 #include <cmath>
+#include <limits>
 #include <tuple>
 #include <cstdio>
 
@@ -216,57 +218,55 @@ double ContactSet::omega(const Model& m, size_t i) const {
   return std::sqrt(k / mass);
 }
 
-void ContactSet::make_explicit_cache(const Model& m, double damping, const Eigen::VectorXd& mass, double omega2_cap) {
+void ContactSet::make_explicit_cache(const Model& m, double damping, const Eigen::VectorXd& mass) {
   const long np = static_cast<long>(points_.size());
   cache_.resize(static_cast<size_t>(np));
-#pragma omp parallel for schedule(static) if (np >= parallel_min())
-  for (long i = 0; i < np; ++i) cache_[i].geometry = pnmm::contact_geometry(*m.space, points_[i]);
-  if (omega2_cap > 0) {  // the rows at the deck's kn, to find the dofs over the cap
-    raw_rows_.setZero(mass.size());
-    for (long i = 0; i < np; ++i) {
-      const auto& c = points_[i];
-      const auto& g = cache_[i].geometry;
-      add_point_rows(raw_rows_, g.dofs, g.wa, g.wb, c.element_b >= 0, c.area, law_.kn, law_.ks, c.n);
-    }
-  }
 #pragma omp parallel for schedule(static) if (np >= parallel_min())
   for (long i = 0; i < np; ++i) {
     const auto& c = points_[i];
     PointCache& w = cache_[i];
-    const bool pair = c.element_b >= 0;
-    w.law = law_;
-    w.capped = false;
-    if (omega2_cap > 0) {
-      double scale = 1;
-      for (int k = 0; k < (pair ? 12 : 6); ++k) {
-        const Id dof = w.geometry.dofs[k];
-        if (raw_rows_[dof] > omega2_cap * mass[dof]) scale = std::min(scale, omega2_cap * mass[dof] / raw_rows_[dof]);
-      }
-      if (scale < 1) {
-        w.law.kn *= scale;
-        w.law.ks *= scale;
-        w.capped = true;
-      }
-    }
-    w.dashpot = 0;  // Pa·s/m: 2 ζ sqrt(k m) / area with k = kn · area
+    w.geometry = pnmm::contact_geometry(*m.space, c);
+    w.dashpot_unit = 0;  // 2 ζ sqrt(m / area): the dashpot is this × sqrt(kn) (Pa·s/m)
     if (damping > 0) {
       double mp = particle_mass(m, c.particle_a);
-      if (pair) mp = std::min(mp, particle_mass(m, c.particle_b));
-      w.dashpot = 2 * damping * std::sqrt(w.law.kn * mp / c.area);
+      if (c.element_b >= 0) mp = std::min(mp, particle_mass(m, c.particle_b));
+      w.dashpot_unit = 2 * damping * std::sqrt(mp / c.area);
     }
   }
-  // Every contact found counts for the step, open ones too: they may close in it.
-  cache_rows_.setZero(mass.size());
-  cache_capped_ = 0;
+  cache_spread_ = 1;
   for (long i = 0; i < np; ++i) {
-    const auto& c = points_[i];
-    const PointCache& w = cache_[i];
-    add_point_rows(cache_rows_, w.geometry.dofs, w.geometry.wa, w.geometry.wb, c.element_b >= 0, c.area, w.law.kn,
-                   w.law.ks, c.n);
-    cache_capped_ += w.capped;
+    const auto& g = cache_[i].geometry;
+    double spread = 0;  // Σ|w_a| + Σ|w_b|: a point's jump moves at most this × the largest dof move
+    for (int k = 0; k < 3; ++k) spread += std::abs(g.wa[k]) + (points_[i].element_b >= 0 ? std::abs(g.wb[k]) : 0.0);
+    cache_spread_ = std::max(cache_spread_, spread);
   }
+  raw_rows_.setZero(mass.size());
   cache_damping_ = damping;
   cache_valid_ = true;
+  skin_known_ = false;  // the next call evaluates every point
+}
+
+double ContactSet::skin_for_call(const Model& m, const Eigen::VectorXd& d, double t) {
+  // How far any point's jump may have moved along its normal since the last call: at
+  // most ‖n‖₁ ≤ √2 times Σ|w| × the largest dof move, plus a wall's own travel (m).
+  double motion = std::numeric_limits<double>::infinity();
+  if (skin_known_ && skin_d_.size() == d.size()) {
+    double wall_speed = 0;
+    for (const auto& w : m.pnmm.walls) wall_speed = std::max(wall_speed, w.velocity.norm());
+    motion = std::sqrt(2.0) * cache_spread_ * (d - skin_d_).lpNorm<Eigen::Infinity>() + wall_speed * std::abs(t - skin_t_);
+    moved_ += motion;
+    test_all_ = false;
+  } else {
+    moved_ = 0;  // every point is tested in this call, and its wake set from it
+    test_all_ = true;
+  }
+  skin_d_ = d;
+  skin_t_ = t;
+  skin_known_ = true;
+  // An open point skipped now must not close by the next call: its gap exceeds
+  // kSkinMotion × the last call's motion (the next one's moves differ from it only by the
+  // step's change of velocity, or a halved or doubled sub-step).
+  return std::max(kContactSkin * m.pnmm.particle_size, kSkinMotion * motion);
 }
 
 long ContactSet::explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen::VectorXd& v, double t,
@@ -275,38 +275,107 @@ long ContactSet::explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen
   auto& z = m.pnmm;
   std::fill(z.wall_force.begin(), z.wall_force.end(), Vec2(0, 0));
   const long np = static_cast<long>(points_.size());
-  // The points' geometry, capped laws and rows change only with the points, the elements
-  // and the masses (find, follow_split, links_changed, masses_changed): kept between steps.
-  if (!cache_valid_ || cache_.size() != points_.size() || cache_rows_.size() != mass.size() ||
+  // The points' geometry and dashpots change only with the points, the elements and the
+  // masses (find, follow_split, links_changed, masses_changed): kept between steps.
+  if (!cache_valid_ || cache_.size() != points_.size() || raw_rows_.size() != mass.size() ||
       damping != cache_damping_)
-    make_explicit_cache(m, damping, mass, omega2_cap);
-  if (rows) *rows += cache_rows_;
+    make_explicit_cache(m, damping, mass);
+  const double skin = skin_for_call(m, d, t);
+  const double near_gap = kContactSkin * z.particle_size;
+  reach_.resize(static_cast<size_t>(np));
+  wake_.resize(static_cast<size_t>(np));
   work_.resize(static_cast<size_t>(np));
-  // Each point's force in parallel (each writes only its own work_ entry and state); the
-  // forces and energies are summed after in point order, so the sums do not depend on the
-  // thread count.
+  // 1. Which points are near (closed, or open within near_gap: they may close before the
+  //    next call), which are only tested (open within the skin) and which are skipped
+  //    (farther: the law leaves them open with no force; a skipped point comes near at
+  //    least one call before it can close, and its shear spring restarts then). A point
+  //    tested at gap g when the jumps had moved by moved_ in all is farther than the skin
+  //    until they have moved by g − skin more: its wake, moved_ + g, spares the test.
 #pragma omp parallel for schedule(static) if (np >= parallel_min())
   for (long i = 0; i < np; ++i) {
-    const PointCache& w = cache_[i];
-    work_[i].point = pnmm::explicit_contact_force(w.geometry, points_[i], w.law, committed_[i], d, v, z.walls, t,
-                                                  w.dashpot, work_[i].force);
+    if (committed_[i].mode != nmm::InterfaceState::Open) {
+      reach_[i] = Reach::Near;
+      wake_[i] = moved_;  // tested again at the next call if it opens in this one
+      continue;
+    }
+    if (!test_all_ && moved_ + skin < wake_[i]) {
+      reach_[i] = Reach::Skipped;
+      // The wake's promise (checked where asserts are on: the sanitizer builds).
+      assert(pnmm::contact_gap(cache_[i].geometry, points_[i], d, z.walls, t) >= skin * (1 - 1e-9));
+      continue;
+    }
+    const double gap = pnmm::contact_gap(cache_[i].geometry, points_[i], d, z.walls, t);
+    wake_[i] = moved_ + gap;
+    reach_[i] = gap < near_gap ? Reach::Near : gap < skin ? Reach::Tested : Reach::Skipped;
   }
-  for (long i = 0; i < np; ++i) {
-    if (committed_[i].mode == nmm::InterfaceState::Open) continue;
+  evaluated_.clear();
+  for (long i = 0; i < np; ++i)
+    if (reach_[i] != Reach::Skipped) evaluated_.push_back(i);
+  const long ne = static_cast<long>(evaluated_.size());
+  // 2. The near points' rows at the deck's kn, the cap's input (in point order).
+  const bool cap = omega2_cap > 0;
+  if (cap)
+    for (long i : evaluated_)
+      if (reach_[i] == Reach::Near) {
+        const auto& c = points_[i];
+        const auto& g = cache_[i].geometry;
+        add_point_rows(raw_rows_, g.dofs, g.wa, g.wb, c.element_b >= 0, c.area, law_.kn, law_.ks, c.n);
+      }
+  // 3. Each evaluated point's force in parallel (each writes only its own work_ entry and
+  //    state). An open near point takes the penalty factor that keeps the near points'
+  //    rows on each of its dofs within the cap; a closed one keeps the factor it closed
+  //    with, so no spring changes stiffness while it carries a force.
+#pragma omp parallel for schedule(static) if (ne >= parallel_min())
+  for (long k = 0; k < ne; ++k) {
+    const long i = evaluated_[k];
+    const auto& c = points_[i];
+    const PointCache& w = cache_[i];
+    pnmm::ContactState& state = committed_[i];
+    if (state.mode == nmm::InterfaceState::Open) {
+      double scale = 1;
+      if (cap && reach_[i] == Reach::Near)
+        for (int k = 0; k < (c.element_b >= 0 ? 12 : 6); ++k) {
+          const Id dof = w.geometry.dofs[k];
+          if (raw_rows_[dof] > omega2_cap * mass[dof]) scale = std::min(scale, omega2_cap * mass[dof] / raw_rows_[dof]);
+        }
+      state.kn_scale = scale;
+    }
+    nmm::InterfaceLaw law = law_;
+    law.kn *= state.kn_scale;
+    law.ks *= state.kn_scale;
+    work_[i].point = pnmm::explicit_contact_force(w.geometry, c, law, state, d, v, z.walls, t,
+                                                  w.dashpot_unit * std::sqrt(law.kn), work_[i].force);
+    if (state.mode != nmm::InterfaceState::Open) reach_[i] = Reach::Near;
+  }
+  // 4. In point order: the forces, energies and wall forces of the closed points, and the
+  //    rows of the near ones for the step (the others cannot close before the next call,
+  //    which tests them again).
+  const bool synced = trial_.size() == committed_.size();
+  long capped = 0;
+  for (long i : evaluated_) {
+    if (synced) trial_[i] = committed_[i];
     const auto& c = points_[i];
     const bool pair = c.element_b >= 0;
+    const auto& g = cache_[i].geometry;
+    const double scale = committed_[i].kn_scale;
+    if (reach_[i] == Reach::Near) {
+      capped += scale < 1;
+      if (rows) add_point_rows(*rows, g.dofs, g.wa, g.wb, pair, c.area, scale * law_.kn, scale * law_.ks, c.n);
+      if (cap)
+        for (int k = 0; k < (pair ? 12 : 6); ++k) raw_rows_[g.dofs[k]] = 0;  // back to zero for the next call
+    }
+    if (committed_[i].mode == nmm::InterfaceState::Open) continue;
     const nmm::ExplicitPoint& p = work_[i].point;
-    const auto& dofs = cache_[i].geometry.dofs;
     const int nk = pair ? 12 : 6;
-    for (int k = 0; k < nk; ++k) R[dofs[k]] -= work_[i].force[k];
+    for (int k = 0; k < nk; ++k) R[g.dofs[k]] -= work_[i].force[k];
     totals.stored += c.area * p.stored;
     totals.dashpot_power += c.area * p.dashpot_power;
     totals.friction_work += c.area * p.tau * p.slip;
     if (!pair && c.wall >= 0)
       z.wall_force[c.wall] += c.area * ((p.sigma_n + p.sigma_d) * c.n + (p.tau + p.tau_d) * pnmm::contact_tangent(c.n));
   }
-  trial_ = committed_;
-  return cache_capped_;
+  if (!synced) trial_ = committed_;
+  return capped;
 }
 
 void ContactSet::save(ArchiveWriter& out) const {
@@ -340,6 +409,7 @@ void ContactSet::load(ArchiveReader& in) {
   free_valid_ = false;
   partners_.partner.clear();
   cache_valid_ = false;
+  skin_known_ = false;
   ++version_;
 }
 

@@ -28,6 +28,15 @@ double particle_mass(const Model& m, Id p);
 /// ρ A t of element e with its material's density (kg).
 double element_mass(const Model& m, Id e);
 
+/// An open contact within this many particle sizes counts for the explicit step (it may
+/// close in it) and is evaluated every call; farther ones are only tested. 0.02 hp is
+/// 0.1 mm in the Brazilian disc: a fragment at 10 m/s takes about 250 sub-steps to cross it.
+inline constexpr double kContactSkin = 0.02;
+/// The skin is at least this many times the last call's largest jump move (a call's
+/// moves differ from the last one's by the change of velocity, or a sub-step halved or
+/// doubled).
+inline constexpr double kSkinMotion = 4.0;
+
 class ContactSet {
  public:
   ContactSet() = default;
@@ -90,14 +99,26 @@ class ContactSet {
   /// Explicit scheme: R −= f of every contact at total displacement d, velocity v and time
   /// t, the committed states updated at once (pnmm::explicit_contact_force) with a normal
   /// dashpot of `damping` × the critical one (kn · area on the lighter particle). Also the
-  /// walls' forces (PnmmState::wall_force), the energies into totals, and each contact's
-  /// Gershgorin row bound into *rows (N/m per dof; left out when null).
-  /// With `mass` (kg per dof, the explicit lumped mass) and omega2_cap > 0, the points'
-  /// penalties are scaled down where the contacts' Gershgorin rows would give a dof
-  /// row_i / m_i > omega2_cap: each point by the least s_i = omega2_cap m_i / row_i of its
-  /// dofs, so no dof's contact rows exceed the cap. Light fragments (slivers split off by
-  /// fracture) then cannot set the step far below the elastic one; heavy bodies keep
-  /// the deck's kn. Returns the number of points capped.
+  /// walls' forces (PnmmState::wall_force), the energies into totals, and the Gershgorin
+  /// row bound of each contact that is closed or open within kContactSkin particle sizes
+  /// into *rows (N/m per dof; left out when null): the others cannot close before the
+  /// next call, which tests them again.
+  /// An open point farther than the skin (kContactSkin particle sizes, or kSkinMotion
+  /// times the largest move of a jump since the last call if more) is only tested with
+  /// pnmm::contact_gap, not evaluated: the law would leave it open with no force. In the
+  /// shattered Brazilian disc 99.99 % of the 56 000 points are open, most of them by more
+  /// than a tenth of a particle. Which points are near is a function of the current
+  /// state alone, so restarts and thread counts give the same bits.
+  /// With `mass` (kg per dof, the explicit lumped mass) and omega2_cap > 0, the penalties
+  /// of open near points are scaled down where the near points' Gershgorin rows at the
+  /// deck's kn would give a dof row_i / m_i > omega2_cap: each point by the least
+  /// s_i = omega2_cap m_i / row_i of its dofs (ContactState::kn_scale). A point keeps the
+  /// factor it closed with until it opens, so no spring changes its stiffness while it
+  /// carries a force. Light fragments (slivers split off by fracture) then cannot set the
+  /// step far below the elastic one; bodies of normal size keep the deck's kn. (A cap
+  /// over every candidate in the search margin, as before, scaled down 51 910 of the
+  /// shattered disc's 56 506 points, nearly all of them far from touching.) Returns the
+  /// number of near points capped.
   long explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen::VectorXd& v, double t, double damping,
                        const Eigen::VectorXd& mass, double omega2_cap, Eigen::VectorXd& R, Eigen::VectorXd* rows,
                        nmm::ExplicitTotals& totals);
@@ -121,14 +142,14 @@ class ContactSet {
   // The explicit scheme's per-point data (make_explicit_cache), kept while valid.
   struct PointCache {
     pnmm::ContactGeometry geometry;
-    nmm::InterfaceLaw law;  // the deck's, or capped
-    double dashpot = 0;     // Pa·s/m
-    bool capped = false;
+    double dashpot_unit = 0;  // the normal dashpot over sqrt(kn) (Pa·s/m per sqrt(Pa/m))
   };
-  void make_explicit_cache(const Model& m, double damping, const Eigen::VectorXd& mass, double omega2_cap);
+  void make_explicit_cache(const Model& m, double damping, const Eigen::VectorXd& mass);
+  /// The skin of this call (m), from the move since the last one; remembers d and t.
+  double skin_for_call(const Model& m, const Eigen::VectorXd& d, double t);
   std::vector<PointCache> cache_;
-  Eigen::VectorXd cache_rows_, raw_rows_;  // the rows with the capped laws; at the deck's kn
-  long cache_capped_ = 0;
+  Eigen::VectorXd raw_rows_;  // the near points' rows at the deck's kn (the cap's input; zero between calls)
+  double cache_spread_ = 1;   // the largest Σ|w_a| + Σ|w_b| of a point
   double cache_damping_ = -1;
   bool cache_valid_ = false;
   std::uint64_t version_ = 0;
@@ -137,6 +158,15 @@ class ContactSet {
     nmm::ExplicitPoint point;
   };
   std::vector<PointWork> work_;
+  enum class Reach : std::uint8_t { Skipped, Tested, Near };  // a point's lot in the last call
+  std::vector<Reach> reach_;
+  std::vector<double> wake_;   // per point: moved_ + its gap when last tested (m)
+  std::vector<long> evaluated_;  // the points the last call evaluated, in order
+  double moved_ = 0;           // the jumps' largest move since the calls began testing every point (m)
+  bool test_all_ = true;       // this call tests every open point (the move since the last one is unknown)
+  Eigen::VectorXd skin_d_;  // d at the last call (m)
+  double skin_t_ = 0;
+  bool skin_known_ = false;  // false: the next call evaluates every point
   bool free_valid_ = false;
   pnmm::EdgePartners partners_;  // kept while the particles are the same (their count)
 };

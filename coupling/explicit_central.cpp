@@ -111,10 +111,21 @@ void Stepper::explicit_masses(double max_added_mass) {
 }
 
 double Stepper::explicit_omega2() const {
+  // Two bounds of λmax(K, M) for K = K_el + K_springs, the smaller taken: Weyl's
+  // ω_el² + max_i s_i / m_i (s_i the springs' Gershgorin rows), and Gershgorin's on the
+  // sum, max_i (e_i + s_i) / m_i (e_i the elements' rows: the row sums of |K| are at most
+  // e_i + s_i). The first wins where a dof's own rows are light; the second where the
+  // elements' largest rows and the springs' lie on different dofs, as after a split
+  // (the shattered Brazilian disc: a 5 % larger step, enough for half the sub-steps).
   const Id n = m_.n_dofs();
-  double extra = 0;
-  for (Id i = 0; i < n; ++i) extra = std::max(extra, (piece_rows_[i] + contact_rows_[i]) / mexp_[i]);
-  return omega_el2_ + extra;
+  const bool rows = static_cast<Id>(element_rows_.size()) == n;
+  double extra = 0, sum = 0;
+  for (Id i = 0; i < n; ++i) {
+    const double s = piece_rows_[i] + contact_rows_[i];
+    extra = std::max(extra, s / mexp_[i]);
+    if (rows) sum = std::max(sum, (element_rows_[i] + s) / mexp_[i]);
+  }
+  return rows && extra > 0 ? std::min(omega_el2_ + extra, std::max(sum, omega_el2_)) : omega_el2_ + extra;
 }
 
 void Stepper::explicit_interface_forces(double t, Eigen::VectorXd& R) {
@@ -376,6 +387,15 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
         dof_level_.resize(static_cast<size_t>(nd));
         for (Id i = 0; i < nd; ++i) dof_level_[i] = std::min(level, element_level_[i]);
         coarse = fine_region_.select(m_, elements_, contacts_, dof_level_, level, dt);
+        // Only a damped fine region subcycles: the halo's linear drift is weakly unstable
+        // without damping (tests/pnmm_contact: an undamped collision's energy grew 1.5 % in
+        // the 4 ms after the blocks parted, and the run diverged at 36 ms; with the
+        // fracture damping of its PNMM elements, 0.05 or 0.15, it tracked one step for all
+        // within 0.4 % over 80 ms).
+        if (coarse < level && (beta_f == 0 || fine_region_.damped_active().size() < fine_region_.active_elements().size())) {
+          coarse = level;
+          ++report.subcycle_undamped;
+        }
         // A whole coarse step, or (after one that ended early) what is left of it: the
         // coarse dofs take Hc = n_fine h_f, and the next step is on the coarse grid again.
         if (coarse < level) {
@@ -410,6 +430,14 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
         // The halo's force from the active elements at t_n (their slots may hold the
         // fracture damping's forces of the last step).
         if (halo_acc_.size() != m_.n_dofs()) halo_acc_.setZero(m_.n_dofs()), halo_f0_.setZero(m_.n_dofs());
+        if (beta_f != 0) {
+          // The damped active elements' fracture damping on the halo at t_n: their slots
+          // still hold the last coarse end's damping force (the pass over every damped
+          // element at v_{n−½}), which the halo's kicks took at the coarse step.
+          if (halo_g0_.size() != m_.n_dofs()) halo_g0_.setZero(m_.n_dofs()), halo_gd_.setZero(m_.n_dofs());
+          elements_.gather_active(fine_region_.halo_dofs(), fine_region_.damped_mark(), halo_g0_);
+          for (Id c : fine_region_.halo_dofs()) halo_gd_[c] = 0;
+        }
         elements_.refresh_elements(m_, fine_region_.active_elements());
         elements_.gather_active(fine_region_.halo_dofs(), fine_region_.active_mark(), halo_f0_);
         for (Id c : fine_region_.halo_dofs()) halo_acc_[c] = 0;
@@ -498,6 +526,18 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
       tc = Clock::now();
       if (has_pnmm()) find_contacts(t1);
       forces_at(t1, d_v, true, sub ? &fine_region_.step() : nullptr, hf);
+      if (sub && beta_f != 0) {
+        // The same correction for the fracture damping of the damped active elements:
+        // the fine dofs took it at each sub-step, the halo at the coarse ends only, so the
+        // halo's closing kick gets δ = Σ h_f g_j − (H − h_f)/2 (g_0 + g_n) (else the
+        // damped collision of tests/pnmm_contact lost 4e-4 of its momentum).
+        elements_.gather_active(fine_region_.halo_dofs(), fine_region_.damped_mark(), halo_f_);
+        for (Id c : fine_region_.halo_dofs()) {
+          const double delta = halo_gd_[c] - 0.5 * (h - hf) * (halo_g0_[c] + halo_f_[c]);
+          halo_acc_[c] += delta;
+          E.damping += dd_rest_[c] / h * delta;
+        }
+      }
       report.rhs_s += seconds_since(tc);
       tc = Clock::now();
       explicit_.solve(R_, d_a);
@@ -659,6 +699,9 @@ void Stepper::fine_forces(double t1, double h, double beta_f, const Eigen::Vecto
     for (Id i : fine) sub_f_[i] = sub_r_[i];
     elements_.subtract_pnmm_viscous_force_on(v, beta_f, fine_region_.damped_active(), fine, sub_r_);
     for (Id i : fine) E.damping += (sub_f_[i] - sub_r_[i]) * v[i] * h;
+    // The halo's share of the same damping forces, Σ h g_j (its correction at the coarse end).
+    elements_.gather_active(fine_region_.halo_dofs(), fine_region_.damped_mark(), halo_f_);
+    for (Id c : fine_region_.halo_dofs()) halo_gd_[c] += h * halo_f_[c];
   }
   // a_F, and v_F += h a_F: this sub-step's closing half kick and the next one's opening.
   for (Id i : fine) {

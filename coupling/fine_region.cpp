@@ -73,8 +73,9 @@ int FineRegion::select(const Model& m, const ElementForces& elements, const Cont
     }
   std::sort(active_.begin(), active_.end());
   damped_active_.clear();
+  damped_mark_.assign(static_cast<size_t>(ne), 0);
   for (Id e : active_)
-    if (elements.damped(e)) damped_active_.push_back(e);
+    if (elements.damped(e)) damped_active_.push_back(e), damped_mark_[e] = 1;
   in_drift_.assign(static_cast<size_t>(n), 0);
   drift_.clear();
   for (Id e : active_)

@@ -63,6 +63,8 @@ class FineRegion {
   const std::vector<Id>& damped_active() const { return damped_active_; }
   /// 1 for an active element, by element.
   const std::vector<char>& active_mark() const { return is_active_; }
+  /// 1 for the active elements that the fracture damping damps (damped_active()).
+  const std::vector<char>& damped_mark() const { return damped_mark_; }
   /// The step of each dof: h on F, H elsewhere (s).
   const Eigen::VectorXd& step() const { return step_; }
   /// A coarse step shorter than the coarse level's (one that ends where a link fails, or
@@ -81,6 +83,7 @@ class FineRegion {
   } raised_key_;
   std::vector<Id> raised_;  // the elements of the contact points and pieces
   std::vector<Id> fine_, drift_, halo_, active_, damped_active_;
+  std::vector<char> damped_mark_;
   std::vector<char> is_active_, in_drift_;
   Eigen::VectorXd step_;
 };

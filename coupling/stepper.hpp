@@ -85,6 +85,7 @@ struct StageReport {
   // sub-steps alone, and the most fine dofs and active elements at once.
   long subcycled_steps = 0, max_fine_dofs = 0, max_active_elements = 0;
   long subcycle_early_ends = 0;  // subcycled steps ended at a fine sub-step where a link failed
+  long subcycle_undamped = 0;    // steps that would have subcycled, taken as one step for all: undamped elements in the fine region
   long coarse_steps = 0;         // explicit steps of all kinds (a subcycled one counts once)
   // Explicit: the energy budget of the stage (J). Stored: kinetic, internal (the work of
   // the stresses, the initial stress included), contact and joint springs, fixity springs;
@@ -372,6 +373,9 @@ class Stepper {
   // The halo's force from the active elements at the coarse step's start, at the fine
   // sub-steps (scratch), and its fine-step impulse (then its correction δ_c), N and N·s.
   Eigen::VectorXd halo_f0_, halo_f_, halo_acc_;
+  // The same for the damped active elements' fracture damping: at the step's start, and its
+  // fine-step impulse Σ h_f g_j (N, N·s).
+  Eigen::VectorXd halo_g0_, halo_gd_;
   Eigen::VectorXd element_rows_;  // the elements' Gershgorin rows (N/m) of the last explicit_masses
   std::vector<int> element_level_;  // the sub-step level each dof's elements' row asks for
   std::vector<int> dof_level_;      // ... clamped to the step's, contact and piece dofs raised

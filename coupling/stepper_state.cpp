@@ -16,7 +16,8 @@ void put_report(ArchiveWriter& out, const StageReport& r) {
                    r.added_mass, r.fracture_damping_beta, r.min_substep})
     out.put(x);
   for (long x : {r.steps, r.explicit_substeps, r.scaled_dofs, r.capped_contacts, r.total_open_close, r.step_cuts,
-                 r.substeps})
+                 r.substeps, r.coarse_steps, r.subcycled_steps, r.max_fine_dofs, r.max_active_elements,
+                 r.subcycle_early_ends, r.subcycle_undamped})
     out.put(x);
   for (int x : {r.factorizations, r.solves, r.max_open_close}) out.put(x);
   out.put(r.factor_reused), out.put(r.dt_auto);
@@ -31,7 +32,8 @@ void get_report(ArchiveReader& in, StageReport& r) {
                     &r.min_explicit_substep, &r.added_mass, &r.fracture_damping_beta, &r.min_substep})
     in.get(*x);
   for (long* x : {&r.steps, &r.explicit_substeps, &r.scaled_dofs, &r.capped_contacts, &r.total_open_close,
-                  &r.step_cuts, &r.substeps})
+                  &r.step_cuts, &r.substeps, &r.coarse_steps, &r.subcycled_steps, &r.max_fine_dofs,
+                  &r.max_active_elements, &r.subcycle_early_ends, &r.subcycle_undamped})
     in.get(*x);
   for (int* x : {&r.factorizations, &r.solves, &r.max_open_close}) in.get(*x);
   in.get(r.factor_reused), in.get(r.dt_auto);

@@ -111,7 +111,7 @@ int model_solve(lua_State* L, Builder& b) {
       fail(fmt::format("fracture_damping must be in [0, 1) (the damping ratio of the PNMM elements at the "
                        "mesh's highest frequency, explicit scheme; 0: none), got {}",
                        stage.fracture_damping));
-    if (newmark && t.has("fracture_damping"))
+    if (newmark && stage.scheme_given && t.has("fracture_damping"))  // without a scheme: the stepper picks
       fail("fracture_damping belongs to the explicit scheme (Newmark damps with gamma > 0.5): remove it, or use "
            "scheme = \"explicit\"");
     stage.subcycle = t.boolean_or("subcycle", stage.subcycle);

@@ -506,6 +506,11 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                        "(model.solve subcycle = false: one step for all)",
                        stage.line, r.subcycled_steps, r.coarse_steps, r.max_fine_dofs, r.max_active_elements,
                        r.subcycle_early_ends));
+    if (r.scheme == "explicit" && r.subcycle_undamped > 0)
+      info(fmt::format("dynamic stage (line {}): {} steps were taken as one step for all where the fine region held "
+                       "undamped elements (subcycling is weakly unstable without damping; fracture_damping damps the "
+                       "PNMM elements, docs/deck.md \"Subcycling\")",
+                       stage.line, r.subcycle_undamped));
     if (r.scheme == "explicit") {
       const auto& e = r.budget;
       // The error in % of the largest energy the budget moves (the work against an
@@ -550,6 +555,7 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                                  .set("subcycled_steps", r.subcycled_steps)
                                  .set("steps", r.coarse_steps)
                                  .set("early_ends", r.subcycle_early_ends)
+                                 .set("undamped_steps", r.subcycle_undamped)
                                  .set("max_fine_dofs", r.max_fine_dofs)
                                  .set("max_active_elements", r.max_active_elements))
           .set("fracture_damping", Json::object()

@@ -60,6 +60,19 @@ ContactGeometry contact_geometry(const nmm::CoverSpace& space, const ContactPoin
   return g;
 }
 
+double contact_gap(const ContactGeometry& g, const ContactPoint& c, const Eigen::VectorXd& d,
+                   const std::vector<WallLine>& walls, double t) {
+  // δ = Σ wb_i u_b,i − Σ wa_i u_a,i (+ v_W t for a wall).
+  Vec2 delta{0, 0};
+  for (int i = 0; i < 3; ++i) delta -= g.wa[i] * Vec2(d[g.dofs[2 * i]], d[g.dofs[2 * i + 1]]);
+  if (is_wall(c)) {
+    delta += wall_of(c, walls).velocity * t;
+  } else {
+    for (int i = 0; i < 3; ++i) delta += g.wb[i] * Vec2(d[g.dofs[6 + 2 * i]], d[g.dofs[7 + 2 * i]]);
+  }
+  return c.gap0 + c.n.dot(delta);
+}
+
 namespace {
 
 /// δ = N d_e + δ0 at the contact: N (2 × 12), the gathered dofs d_e, the prescribed part

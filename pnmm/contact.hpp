@@ -86,6 +86,9 @@ struct ContactState {
   // contact_terms uses it when slide_sign is set, which makes the friction implicit (see
   // nmm/interface.hpp, 5.).
   double slide_tau = 0;
+  // Explicit scheme: the factor on kn and ks the point took when it last came near while
+  // open (coupling::ContactSet's cap on light fragments), kept while it is closed.
+  double kn_scale = 1;
 };
 
 /// Contact terms at the total displacement d (size n_dofs) and time t (for the wall's
@@ -115,6 +118,14 @@ struct ContactGeometry {
   std::array<double, 3> wa, wb;
 };
 ContactGeometry contact_geometry(const nmm::CoverSpace& space, const ContactPoint& c);
+
+/// δn = gap0 + n·δ of contact c at total displacement d and time t (m), from its geometry
+/// alone: the explicit scheme's cheap test of whether an open point is near enough to
+/// close (ContactSet::explicit_forces). It sums the weights directly rather than through
+/// the jump matrix, so it may differ from the force's δn in the last bits: it decides
+/// only which points get the full evaluation, never a force.
+double contact_gap(const ContactGeometry& g, const ContactPoint& c, const Eigen::VectorXd& d,
+                   const std::vector<WallLine>& walls, double t);
 
 /// The trial state from the committed one at total displacement d and time t (the law of
 /// nmm::update_point); returns 1 if the mode (or the slide direction) differs from

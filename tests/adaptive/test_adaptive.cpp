@@ -194,12 +194,16 @@ TEST(Adaptive, BreaksAtTheSameLoadAlongTheSamePathAsTheZoneDrawnInAdvance) {
 
 TEST(Adaptive, WeibullHeterogeneityIsReportedAndBounded) {
   // The converted particles' mean stress followed the element's D (not their own D̄)
-  // until they converted, so the runs part: measured first break 1.6 % later, peak axial
-  // stress at the band 0.8 % higher, 95 against 85 broken links. Bounds: the first break
-  // within 5 % and the peak within 3 % (about three times the measured parts; converted
-  // particles that all took σ_e, without the spread (D_p − D̄) ε, measured −2.6 % and
-  // −7.8 % on the probe's σxx), the energy budget closing within 1 % of its largest
-  // term, and a stiffness change that is reported.
+  // until they converted, so the runs part: measured first break 1.6 % later, 100
+  // against 89 broken links, and the peak axial stress at the band (reached at 0.8 ms,
+  // after the first breaks, while the fragments press on each other) 3.5 % lower at the
+  // deck's 1 µs grid, 2.4–2.5 % lower with a 0.25 or 0.125 µs grid. (It was 0.8 % higher
+  // while the contacts' penalty cap counted every candidate pair in the search margin,
+  // which softened nearly all the bar's contacts; it now counts the points near closing,
+  // and the contacts keep the deck's kn.) Bounds: the first break within 5 % and the
+  // peak within 5 % (converted particles that all took σ_e, without the spread
+  // (D_p − D̄) ε, measured −2.6 % and −7.8 % on the probe's σxx), the energy budget
+  // closing within 1 % of its largest term, and a stiffness change that is reported.
   const BarRun drawn = run({{"mode", "pnmm"}, {"weibull", "6"}});
   const BarRun adaptive = run({{"mode", "adaptive"}, {"weibull", "6"}});
   const double change = adaptive.adaptive.stiffness_energy_change;
@@ -210,7 +214,7 @@ TEST(Adaptive, WeibullHeterogeneityIsReportedAndBounded) {
   EXPECT_TRUE(std::isfinite(change));
   EXPECT_NE(change, 0.0);
   EXPECT_LT(std::abs(adaptive.first_break_time / drawn.first_break_time - 1), 0.05);
-  EXPECT_LT(std::abs(adaptive.peak_axial / drawn.peak_axial - 1), 0.03);
+  EXPECT_LT(std::abs(adaptive.peak_axial / drawn.peak_axial - 1), 0.05);
   EXPECT_LT(std::abs(adaptive.closing), 0.01 * adaptive.largest);
   EXPECT_LT(std::abs(drawn.closing), 0.01 * drawn.largest);
 }

@@ -206,30 +206,38 @@ TEST(ExplicitContact, EnergyBudgetHistoriesCloseEveryStep) {
 }
 
 // Subcycling (coupling/fine_region.hpp): the blocks 0.06 m apart, beyond the contact
-// search's margin (half a particle, 0.025 m), so the stage's step is the elements' own;
-// the left one at 10 m/s into a right one three times as long, on 0.1 m covers (so that
-// the contacts' dofs are few enough for subcycling to pay: 88 of about 1500), without
-// mass scaling (a scaled mass is not the particles' the test sums momentum with: with
-// it both runs drift by 3.7e-6 P0). When they close, the contacts ask for finer steps
-// and take them on their elements' dofs alone, in most of the steps (1095 of 1844; a
-// run that never subcycles fails the first check). With damping off:
+// search's margin (half a particle, 0.025 m); the left one at 10 m/s into a right one
+// three times as long, on 0.1 m covers cut by the gap (so that the dofs that need the
+// fine step are few enough for subcycling to pay: 88 of about 1500), without mass
+// scaling (a scaled mass is not the particles' the test sums momentum with: with it both
+// runs drift by 3.7e-6 P0). The stage's grid step is 4e-5 s, taken in sub-steps as the
+// step needs (no scheme key): the covers cut at the gap need h = 1e-5 s, the others
+// allow 2e-5 s, so every step subcycles (a run that never subcycles fails the first
+// check). The contact dashpots are off; the PNMM elements keep the default fracture
+// damping (0.15), which subcycling needs (below):
 // - momentum is kept to rounding (the fine dofs and the halo take the same fine-step
-//   impulse of the active elements): bound 1e-12 P0, measured 1.3e-14 (as one step for
-//   all);
+//   impulse of the active elements, their elastic and their damping forces): bound
+//   1e-12 P0, measured 1.4e-14 (as one step for all; before the halo took the damping's
+//   share, 4e-4 P0);
 // - it is the collision of one step for all: each block's momentum after it within 1 %
-//   of the incoming momentum (measured 6e-5), and the kinetic and strain energy after it
-//   within 1 % of the initial one of that run's (measured 0.014 %; both keep 97 % of it
-//   at this speed, against 99.9 % at 1 m/s above).
+//   of the incoming momentum (measured 0.22 %), and the kinetic and strain energy after
+//   it within 1 % of the initial one of that run's (measured 0.33 %; both keep about
+//   92 %: the fracture damping takes the collision's ringing).
+// Without any damping (fd = 0) the halo's linear drift is weakly unstable: this run's
+// energy grew 1.5 % in the 4 ms after the blocks parted and diverged at 36 ms (one step
+// for all keeps it to 0.01 %). So an undamped fine region is taken as one step for all:
+// the same bits as subcycle = false, and the log says how many steps.
 TEST(ExplicitContact, SubcycledCollisionConservesMomentumAndMatchesOneStepForAll) {
   struct Result {
     Vec2 P0, left, right;
     double max_dev = 0, e0 = -1, e1 = 0;
     coupling::StageReport report;
   };
-  auto run = [&](const char* subcycle) {
-    DeckRun r = build("tests/pnmm_contact/decks/collide.lua", {{"scheme", "explicit"}, {"damping", "0"}, {"fd", "0"},
-                                                               {"gap", "0.06"}, {"time", "0.02"}, {"L", "4"}, {"h", "0.1"}, {"mam", "0"},
-                                                               {"subcycle", subcycle}});
+  auto run = [&](const char* subcycle, const char* fracture_damping) {
+    DeckRun r = build("tests/pnmm_contact/decks/collide.lua",
+                      {{"scheme", "explicit"}, {"damping", "0"}, {"fd", fracture_damping}, {"gap", "0.06"},
+                       {"time", "0.02"}, {"L", "4"}, {"h", "0.1"}, {"mam", "0"}, {"grid", "4e-5"},
+                       {"subcycle", subcycle}});
     coupling::Model& m = *r.model;
     auto& z = m.pnmm;
     for (Id p = 0; p < z.particles.size(); ++p) {
@@ -262,7 +270,7 @@ TEST(ExplicitContact, SubcycledCollisionConservesMomentumAndMatchesOneStepForAll
     out.report = r.reports.at(0);
     return out;
   };
-  const Result sub = run("1"), one = run("0");
+  const Result sub = run("1", "0.15"), one = run("0", "0.15");
   const double P0 = sub.P0.norm();
   std::printf("subcycled collision: %ld of %ld steps subcycled (%ld fine dofs at most); |dP|max/P0 = %.3g (one step: "
               "%.3g); energy %+.3f %% (%+.3f %%; friction %.4g J of %.4g); left block's momentum after %.6g vs "
@@ -278,6 +286,16 @@ TEST(ExplicitContact, SubcycledCollisionConservesMomentumAndMatchesOneStepForAll
   EXPECT_LT((sub.left - one.left).norm(), 0.01 * P0);
   EXPECT_LT((sub.right - one.right).norm(), 0.01 * P0);
   EXPECT_GT(sub.right.x(), 0.5 * P0);  // the collision happened: the right block took most of it
+
+  // Undamped: every step that would subcycle is taken as one step for all.
+  const Result plain = run("1", "0"), plain_one = run("0", "0");
+  std::printf("undamped: %ld subcycled, %ld taken as one step for all; energy %+.4f %% (one step for all %+.4f %%)\n",
+              plain.report.subcycled_steps, plain.report.subcycle_undamped, 100 * (plain.e1 / plain.e0 - 1),
+              100 * (plain_one.e1 / plain_one.e0 - 1));
+  EXPECT_EQ(plain.report.subcycled_steps, 0);
+  EXPECT_GT(plain.report.subcycle_undamped, plain.report.coarse_steps / 4);
+  EXPECT_EQ(plain.e1, plain_one.e1);
+  EXPECT_EQ(plain.right.x(), plain_one.right.x());
 }
 
 // Burst measures (coupling/fragments.hpp): of the two blocks of decks/collide.lua (equal,

@@ -19,9 +19,11 @@
 //     that centre link on lie on average within R/10 of the diameter and span at least
 //     0.35 D of its height (measured 2.6 mm and 0.45 D; a crack across the load would
 //     give |x| ~ R/2, damage that stays at the centre a span of a few particles).
-// This run needs the step cuts of the Newmark stepper (contact.params max_step_halvings):
-// accepted unsettled, the steps after the first failures blew up within three steps
-// (README, "Solver problems").
+// Two runs: the example as it is (Newmark with cushioned platens, kn = E / hp), and the
+// explicit scheme with the library's defaults (kn = 10 E / hp), which also closes its
+// energy budget. The Newmark run needs the step cuts of the Newmark stepper
+// (contact.params max_step_halvings): accepted unsettled, the steps after the first
+// failures blew up within three steps (README, "Solver problems").
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -48,15 +50,15 @@ const coupling::HistoryProbe& probe_named(const coupling::Model& m, const std::s
   throw std::runtime_error("no probe " + name);
 }
 
-TEST(BrazilianDisc, SplitsAlongTheLoadedDiameterNearTheHondrosLoad) {
-  const std::map<std::string, std::string> params = {};  // the example as it is (to 1.76 ms)
+/// Runs the example with `params` to its end and checks the split (above); `rep` gets the
+/// last stage's report.
+void check_split(const std::map<std::string, std::string>& params, coupling::StageReport& rep) {
   const auto scene = std::make_unique<coupling::Scene>(
       io::load_deck(std::string(NMMKIT_SOURCE_DIR) + "/examples/brazilian_disc/deck.lua", params, {}));
   const auto model = coupling::build_model(*scene, {});
   coupling::Stepper stepper(*model, Logger{});
   const auto& f_bottom = probe_named(*model, "F_bottom");
   double peak = 0, peak_time = 0, last = 0;
-  coupling::StageReport rep;
   for (const auto& stage : scene->stages)
     rep = stepper.dynamic_stage(stage, [&](const coupling::StepInfo& s) {
       last = stepper.probe(f_bottom);
@@ -107,7 +109,7 @@ TEST(BrazilianDisc, SplitsAlongTheLoadedDiameterNearTheHondrosLoad) {
               peak / 1e3, peak / p_bd, peak_time * 1e6, last / 1e3, first_centre, corner_max * 1e3,
               z.links.failure_time[c] * 1e6, (xc - Vec2(0, R)).norm() * 1e3, sum_x / 100 * 1e3, y_lo * 1e3,
               y_hi * 1e3, rep.step_cuts, rep.substeps, rep.min_substep);
-  RecordProperty("peak_over_p_bd", std::to_string(peak / p_bd));
+  ::testing::Test::RecordProperty("peak_over_p_bd", std::to_string(peak / p_bd));
   EXPECT_NEAR(peak / p_bd, 1.0, 0.15);
   EXPECT_LT(last, 0.5 * peak);
   EXPECT_LT(corner_max, 2 * hp);
@@ -115,6 +117,27 @@ TEST(BrazilianDisc, SplitsAlongTheLoadedDiameterNearTheHondrosLoad) {
   EXPECT_EQ(z.links.state[c], pnmm::LinkState::Tension);
   EXPECT_LT(sum_x / 100, R / 10);
   EXPECT_GT(y_hi - y_lo, 0.35 * D);
+}
+
+TEST(BrazilianDisc, SplitsAlongTheLoadedDiameterNearTheHondrosLoad) {
+  coupling::StageReport rep;
+  check_split({}, rep);  // the example as it is (Newmark, cushioned platens; to 1.76 ms)
+}
+
+// The explicit scheme with the library's contact defaults (kn = 10 E / hp, the contact
+// dashpot): the same checks, and the stage's energy budget closes within 1 % of its
+// largest term through the split (measured 0.73 %; the shear springs of contact points
+// that open are not counted, docs/deck.md "Energy budget").
+TEST(BrazilianDisc, ExplicitWithTheDefaultContactStiffnessSplitsAndClosesItsBudget) {
+  coupling::StageReport rep;
+  check_split({{"scheme", "explicit"}}, rep);
+  const auto& b = rep.budget;
+  const double largest = std::max({b.external, b.kinetic, std::abs(b.internal), b.contact, b.fixity, b.friction,
+                                   b.contact_dashpots, b.damping, b.radiated});
+  std::printf("disc explicit: closing error %.3g J of %.4g J (%.2f %%); %ld sub-steps, smallest %.3g s\n", b.closing,
+              largest, 100 * std::abs(b.closing) / largest, rep.explicit_substeps, rep.min_explicit_substep);
+  EXPECT_EQ(rep.scheme, "explicit");
+  EXPECT_LT(std::abs(b.closing), 0.01 * largest);
 }
 
 }  // namespace

@@ -27,10 +27,13 @@ history.add("Ek", "kinetic_energy")
 -- param.scheme: "newmark" (the default here) or "explicit" (dt = "auto" unless param.dt);
 -- param.damping: contact.params damping of the explicit scheme's dashpots;
 -- param.fd: the explicit scheme's fracture_damping of the PNMM elements; param.subcycle = 0:
--- one step for every dof; param.mam: max_added_mass.
-if param.damping then contact.params{ damping = param.damping } end
+-- one step for every dof; param.mam: max_added_mass; param.kn: the contact normal
+-- stiffness (Pa/m; default 10 E / hp).
+if param.damping or param.kn then contact.params{ damping = param.damping, kn = param.kn } end
+-- param.grid: with scheme = "explicit", no scheme key and dt = grid (s): the default scheme
+-- (explicit) takes the grid step in as many sub-steps as it needs.
 if param.scheme == "explicit" then
-  model.solve{ time = param.time or 0.02, dt = param.dt or "auto", scheme = "explicit",
+  model.solve{ time = param.time or 0.02, dt = param.grid or param.dt or "auto", scheme = not param.grid and "explicit" or nil,
                fracture_damping = param.fd, subcycle = (param.subcycle or 1) == 1, max_added_mass = param.mam }
 else
   model.solve{ time = param.time or 0.02, dt = param.dt or 1e-4, scheme = "newmark" }
