@@ -126,7 +126,7 @@ TEST(BrazilianDisc, SplitsAlongTheLoadedDiameterNearTheHondrosLoad) {
 
 // The explicit scheme with the library's contact defaults (kn = 10 E / hp, the contact
 // dashpot): the same checks, and the stage's energy budget closes within 1 % of its
-// largest term through the split (measured 0.73 %; the shear springs of contact points
+// largest term through the split (measured 0.55 %; the shear springs of contact points
 // that open are not counted, docs/deck.md "Energy budget").
 TEST(BrazilianDisc, ExplicitWithTheDefaultContactStiffnessSplitsAndClosesItsBudget) {
   coupling::StageReport rep;
