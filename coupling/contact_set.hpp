@@ -70,7 +70,7 @@ class ContactSet {
   /// Particles were added (an adaptive zone converted elements): the candidate pairs are
   /// searched again.
   void particles_added() { links_changed(), pairs_searched_ = false; }
-  /// The explicit masses (or the cap) changed: the capped laws are found again.
+  /// The explicit masses (or the cap) changed: the points' cached dashpots and the cap's input are made again.
   void masses_changed() { cache_valid_ = false, ++version_; }
 
   void commit() { committed_ = trial_; }

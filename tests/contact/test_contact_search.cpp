@@ -77,6 +77,9 @@ TEST_F(BlockOnWall, DeltaNIsTheSignedDistanceAtAnyDisplacementAndTime) {
       const double distance = w[0].normal.dot(x_now - w[0].point - w[0].velocity * t);
       const ContactTerms k = contact_terms(space, c, law, ContactState{}, dd, w, t);
       EXPECT_NEAR(k.dn, distance, 1e-12);
+      // The explicit scheme's cheap test: the same sums in another order (1e-14 m is a
+      // hundred times their rounding at these 0.1 m displacements).
+      EXPECT_NEAR(contact_gap(contact_geometry(space, c), c, dd, w, t), k.dn, 1e-14);
     }
   }
 }
@@ -208,6 +211,7 @@ TEST_F(TwoBlocksMeshed, PairsAreTheBruteForceOnesWithTheirGap) {
     EXPECT_LE((c.n - gap.normalized()).norm(), 1e-14);
     const ContactTerms t = contact_terms(space, c, law, ContactState{}, d, {}, 0);
     EXPECT_NEAR(t.dn, gap.norm() - particles.radius[i] - particles.radius[j], 1e-13);
+    EXPECT_NEAR(contact_gap(contact_geometry(space, c), c, d, {}, 0), t.dn, 1e-15);  // the explicit scheme's test
     EXPECT_LT(t.dn, margin);
     // δs is the total relative motion along s since d = 0 (not zero at creation); a new
     // contact's state takes it as its slip, so its shear spring starts unloaded.
