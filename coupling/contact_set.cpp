@@ -326,19 +326,15 @@ long ContactSet::explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen
   //    rows on each of its dofs within the cap; a closed one keeps the factor it closed
   //    with, so no spring changes stiffness while it carries a force.
 #pragma omp parallel for schedule(static) if (ne >= parallel_min())
-  for (long k = 0; k < ne; ++k) {
-    const long i = evaluated_[k];
+  for (long e = 0; e < ne; ++e) {
+    const long i = evaluated_[e];
     const auto& c = points_[i];
     const PointCache& w = cache_[i];
     pnmm::ContactState& state = committed_[i];
     if (state.mode == nmm::InterfaceState::Open) {
-      double scale = 1;
-      if (cap && reach_[i] == Reach::Near)
-        for (int k = 0; k < (c.element_b >= 0 ? 12 : 6); ++k) {
-          const Id dof = w.geometry.dofs[k];
-          if (raw_rows_[dof] > omega2_cap * mass[dof]) scale = std::min(scale, omega2_cap * mass[dof] / raw_rows_[dof]);
-        }
-      state.kn_scale = scale;
+      state.kn_scale = cap && reach_[i] == Reach::Near
+                           ? cap_factor(raw_rows_, mass, omega2_cap, w.geometry.dofs, c.element_b >= 0 ? 12 : 6)
+                           : 1.0;
     }
     nmm::InterfaceLaw law = law_;
     law.kn *= state.kn_scale;

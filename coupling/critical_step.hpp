@@ -9,6 +9,7 @@
 // piece (small m_i). Each is a rigorous bound, so their minimum is one too: the step is
 // safe as it stands (measured 1.0–1.15 times below the true limit on the tests' models).
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -69,6 +70,20 @@ Eigen::VectorXd row_sums(const SystemMatrices& sys, const Eigen::VectorXd& k);
 /// 2 (1 for a wall, which has no B). dofs: A's 6 then B's 6 (wb unused when !pair).
 void add_point_rows(Eigen::VectorXd& rows, const std::array<Id, 12>& dofs, const std::array<double, 3>& wa,
                     const std::array<double, 3>& wb, bool pair, double area, double kn, double ks, const Vec2& n);
+
+/// The penalty factor of a point spring on `dofs` that keeps every one within the cap:
+/// the least omega2_cap m_i / rows_i over the dofs with rows_i / m_i > omega2_cap (1 if
+/// none). Contacts and cracks on light fragments (ContactSet, PieceStates).
+template <class Dofs>
+double cap_factor(const Eigen::VectorXd& rows, const Eigen::VectorXd& mass, double omega2_cap, const Dofs& dofs,
+                  int n_dofs) {
+  double scale = 1;
+  for (int k = 0; k < n_dofs; ++k) {
+    const Id dof = dofs[k];
+    if (rows[dof] > omega2_cap * mass[dof]) scale = std::min(scale, omega2_cap * mass[dof] / rows[dof]);
+  }
+  return scale;
+}
 
 /// Mass scaling of small covers (DESIGN.md "Fracture dynamics (explicit)"): a cover cut
 /// to a sliver keeps its element's stiffness on a tiny mass, and alone sets the explicit

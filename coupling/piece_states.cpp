@@ -73,8 +73,7 @@ long PieceStates::cap_pnmm_cracks(const Model& m, const Eigen::VectorXd& mass, d
   for (size_t i = 0; i < m.interfaces.size(); ++i) {
     const auto& p = m.interfaces[i];
     if (m.element_method[p.element_a] != 1 || m.element_method[p.element_b] != 1) continue;
-    for (Id dof : nmm::interface_dofs(*m.space, p))
-      if (rows[dof] > omega2_cap * mass[dof]) scale_[i] = std::min(scale_[i], omega2_cap * mass[dof] / rows[dof]);
+    scale_[i] = cap_factor(rows, mass, omega2_cap, nmm::interface_dofs(*m.space, p), 12);
     if (scale_[i] < 1) ++capped;
   }
   return capped;
