@@ -1,5 +1,5 @@
 #pragma once
-// Threads for the loops of a step (DESIGN.md "Performance principles": deterministic).
+// Threads for the loops of a step (docs/design.md "Performance principles": deterministic).
 // Every parallel loop in nmmkit writes only to its own iteration's entries (an
 // element's stress and force slots, a particle's stress, a link's flag) and sums across
 // iterations, where it must, in a fixed order afterwards: results do not depend on the

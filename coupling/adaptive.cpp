@@ -34,21 +34,6 @@ void append_material(const From& from, Id p, To& to) {
   to.strength.push_back(from.strength[p]);
 }
 
-/// The weakest of the strengths of particles [begin, end): each field's least value
-/// (the largest reference rate, which gives the smallest rate factor), principal plane.
-pnmm::Strength weakest_of(const std::vector<pnmm::Strength>& s, Id begin, Id end) {
-  pnmm::Strength w = s[begin];
-  for (Id p = begin + 1; p < end; ++p) {
-    w.tensile = std::min(w.tensile, s[p].tensile);
-    w.cohesion = std::min(w.cohesion, s[p].cohesion);
-    w.tan_friction = std::min(w.tan_friction, s[p].tan_friction);
-    w.jhb_C = std::min(w.jhb_C, s[p].jhb_C);
-    w.ref_rate = std::max(w.ref_rate, s[p].ref_rate);
-  }
-  w.criterion = pnmm::Criterion::Principal;  // at least the facet's demand
-  return w;
-}
-
 }  // namespace
 
 void set_aside_waiting(Model& m, const std::vector<Id>& waiting, const std::vector<int>& zone) {
@@ -59,7 +44,6 @@ void set_aside_waiting(Model& m, const std::vector<Id>& waiting, const std::vect
   for (size_t i = 0; i < waiting.size(); ++i) A.zone[waiting[i]] = zone[i];
   A.waiting = waiting;
   A.converted_at.assign(ne, -1.0);
-  A.weakest.assign(ne, pnmm::Strength{});
 
   // Split the particles (sorted by element) into those of PNMM elements, which stay, and
   // the waiting ones; both keep the element order and their element_start.
@@ -96,8 +80,6 @@ void set_aside_waiting(Model& m, const std::vector<Id>& waiting, const std::vect
   z.stress = std::move(kept.stress);
   z.strain.assign(static_cast<size_t>(P.size()), Eigen::Vector3d::Zero());
   z.strain_rate.assign(static_cast<size_t>(P.size()), Eigen::Vector3d::Zero());
-  for (Id e : waiting)
-    if (R.end(e) > R.begin(e)) A.weakest[e] = weakest_of(A.strength, R.begin(e), R.end(e));
 }
 
 std::vector<Id> triggered_elements(const Model& m, const Eigen::VectorXd* velocity) {
@@ -111,9 +93,9 @@ std::vector<Id> triggered_elements(const Model& m, const Eigen::VectorXd* veloci
     const Id e = A.waiting[i];
     const double trigger = m.scene->zone_methods[A.zone[e]].trigger;
     // Most waiting elements are far from their trigger: no strain rate needed there.
-    if (!pnmm::may_fail(m.stress[e], Vec2(1, 0), A.weakest[e], trigger)) continue;
+    if (!pnmm::may_fail(m.stress[e], Vec2(1, 0), m.pnmm.element_strength[e], trigger)) continue;
     const Eigen::Vector3d rate = velocity ? m.space->strain(e, *velocity) : Eigen::Vector3d::Zero();
-    const double ratio = pnmm::check_link(m.stress[e], rate, Vec2(1, 0), A.weakest[e]).ratio;
+    const double ratio = pnmm::check_link(m.stress[e], rate, Vec2(1, 0), m.pnmm.element_strength[e]).ratio;
     fires[static_cast<size_t>(i)] = ratio >= trigger;
   }
   std::vector<Id> out;

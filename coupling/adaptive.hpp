@@ -46,12 +46,11 @@ struct AdaptiveZones {
   std::vector<pnmm::Strength> strength;
 
   // Per element of the build: the zone.adaptive (index into Scene::zone_methods) whose
-  // range holds it while it waits (-1: not waiting), the weakest strength of its
-  // particles (each field's minimum: a lower bound, so the indicator is an upper bound),
-  // and the model time it converted (-1: never; converted_at also holds the elements
+  // range holds it while it waits (-1: not waiting; PnmmState::element_strength holds the
+  // weakest strength of its particles, against which its indicator is taken), and the
+  // model time it converted (-1: never; converted_at also holds the elements
   // that splits make, with their parent's time).
   std::vector<int> zone;
-  std::vector<pnmm::Strength> weakest;
   std::vector<double> converted_at;
   std::vector<Id> waiting;  // the waiting elements, ascending (compacted as they convert)
   // Per element: its least distance from the walls at the build (m), for a cheap bound

@@ -1,5 +1,5 @@
 #pragma once
-// The stable step of the explicit central-difference scheme (DESIGN.md "Time
+// The stable step of the explicit central-difference scheme (docs/design.md "Time
 // integration"): Δt ≤ Δt_crit = 2/ω (√(1+ξ²) − ξ), ξ = β ω / 2 for Rayleigh stiffness
 // damping β, with ω bounded by Gershgorin on the assembled lumped system, scaled:
 //   ω² ≤ min_p max_i m_i^(p−1) Σ_j |K_ij| m_j^(−p)      (p = 0, ¼, ½, ¾, 1),
@@ -85,7 +85,7 @@ double cap_factor(const Eigen::VectorXd& rows, const Eigen::VectorXd& mass, doub
   return scale;
 }
 
-/// Mass scaling of small covers (DESIGN.md "Fracture dynamics (explicit)"): a cover cut
+/// Mass scaling of small covers (docs/design.md "Fracture dynamics (explicit)"): a cover cut
 /// to a sliver keeps its element's stiffness on a tiny mass, and alone sets the explicit
 /// step. Each dof whose row bound rows_i / m_i exceeds ω_t² = (2 / dt_target)² gets the
 /// mass rows_i / ω_t², as long as the added mass stays within max_added (a fraction of

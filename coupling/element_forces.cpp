@@ -59,11 +59,13 @@ void ElementForces::pack_element(const Model& m, Id e) {
   p.tA = m.scene->thickness * m.space->area(e);
   p.d = -1;
   p.method = m.element_method[e];
-  // Damped as PNMM: the PNMM elements and those waiting in an adaptive zone, so that a
+  // Damped by the fracture damping: PNMM elements and those waiting in an adaptive zone
+  // whose damping is on (coupling/damping_onset.hpp), the same rule for both so that a
   // conversion does not change the damping (coupling/adaptive.hpp: it changes nothing).
   const auto& waiting = m.pnmm.adaptive.zone;
-  p.pnmm = m.element_method[e] == 1 || (e < static_cast<Id>(waiting.size()) && waiting[e] >= 0);
-  damped_mark_[e] = p.pnmm;
+  const auto& on = m.pnmm.damped;
+  damped_mark_[e] = (m.element_method[e] == 1 || (e < static_cast<Id>(waiting.size()) && waiting[e] >= 0)) &&
+                    e < static_cast<Id>(on.size()) && on[e];
   // NMM elements share the few distinct material matrices; a PNMM element has its
   // own particle mean D̄ (Weibull makes each different), so no search for those.
   if (m.element_method[e] == 0)
@@ -112,6 +114,17 @@ void ElementForces::index_slots(const Model& m) {
     }
   // Every pass writes its slots before it reads them: no zeroing needed.
   slot_force_.resize(6 * static_cast<size_t>(ne));
+  index_damped(m);
+}
+
+void ElementForces::damp(const Model& m, const std::vector<Id>& elements) {
+  if (elements.empty()) return;
+  for (Id e : elements) damped_mark_[e] = 1;
+  index_damped(m);
+}
+
+void ElementForces::index_damped(const Model& m) {
+  const Id ne = m.n_elements(), n = m.n_dofs();
   damped_.clear();
   for (Id e = 0; e < ne; ++e)
     if (damped_mark_[e]) damped_.push_back(e);
@@ -269,7 +282,7 @@ void ElementForces::subtract_pnmm_viscous_force_on(const Eigen::VectorXd& v, dou
   for (Id d : dofs) {
     double sum = 0;
     for (int q = dof_start_[d]; q < dof_start_[d + 1]; ++q)
-      if (pack_[dof_slots_[q] / 6].pnmm) sum += slots[q];
+      if (damped_mark_[dof_slots_[q] / 6]) sum += slots[q];
     R[d] -= sum;
   }
 }

@@ -1,5 +1,5 @@
 #pragma once
-// The per-step element pass (DESIGN.md "Integration": order-0 covers, constant strain
+// The per-step element pass (docs/design.md "Integration": order-0 covers, constant strain
 // per element): stress update and internal force, the hot loop of every dynamic scheme.
 // With B from the element's weight gradients g_k = ∇w_k,
 //   Δε = (Σ gx Δu, Σ gy Δv, Σ gy Δu + gx Δv),   σ_e += D_e Δε,
@@ -53,10 +53,15 @@ class ElementForces {
   /// (`elements` must hold every damped element on them; their slots are overwritten).
   void subtract_pnmm_viscous_force_on(const Eigen::VectorXd& v, double beta, const std::vector<Id>& elements,
                                       const std::vector<Id>& dofs, Eigen::VectorXd& R) const;
-  bool damped(Id e) const { return pack_[e].pnmm; }
-  /// R −= β ∫ Bᵀ D B v dA·t over the PNMM elements and those waiting in zone.adaptive
-  /// ranges (N): Kelvin–Voigt damping of the fracture zone (the stress β D ε̇ damps, it
-  /// does not load the links); no allocation.
+  bool damped(Id e) const { return damped_mark_[e] != 0; }
+  /// The listed elements are damped from now on (their damping came on:
+  /// coupling/damping_onset.hpp). Their force slots hold their elastic force until the
+  /// next viscous pass.
+  void damp(const Model& m, const std::vector<Id>& elements);
+  /// R −= β ∫ Bᵀ D B v dA·t over the damped elements (N): the PNMM elements and those
+  /// waiting in zone.adaptive ranges whose fracture damping is on (PnmmState::damped at
+  /// the setup, and those damp() added since): Kelvin–Voigt damping of the fracture zone
+  /// (the stress β D ε̇ damps, it does not load the links); no allocation.
   void subtract_pnmm_viscous_force(const Eigen::VectorXd& v, double beta, Eigen::VectorXd& R) const;
   /// f = ∫ Bᵀ σ dA·t (N) of the model's current stress; no allocation.
   void internal_force(const Model& m, Eigen::VectorXd& f) const;
@@ -85,7 +90,6 @@ class ElementForces {
     double g[6];  // (∂w_k/∂x, ∂w_k/∂y) for k = 0..2, 1/m
     double tA;    // thickness × area, m³
     int d;        // index into D_
-    bool pnmm;    // a PNMM element, or one waiting to become one: damped by fracture_damping
     int method;   // Model::element_method (its lumped mass is a particle sum when 1)
   };
   void pack_element(const Model& m, Id e);
@@ -93,6 +97,8 @@ class ElementForces {
   void track(Id e, const Pack* before, const std::array<Id, 6>* dofs_before, const std::vector<Eigen::Matrix3d>& D_before);
   /// The dof → slot lists and the damped lists from dofs_ and damped_mark_.
   void index_slots(const Model& m);
+  /// The damped lists from damped_mark_ and the slots.
+  void index_damped(const Model& m);
   /// out[d] = Σ of dof d's slots, in element order (the same bits for any thread count).
   void gather(double scale, Eigen::VectorXd& out, bool add) const;
   /// σ_e += D_e B_e x_e and e's force slots (N).
@@ -118,11 +124,11 @@ class ElementForces {
   mutable std::vector<double> slot_force_;
   std::vector<int> dof_start_, dof_slots_;  // dof_slots_[q] = 6 e + k of position q
   std::vector<int> slot_position_;
-  // The damped elements (Pack::pnmm) alone, and their dofs with their slots in element
+  // The damped elements alone, and their dofs with their slots in element
   // order: the fracture damping's pass costs the near field, not the whole model (a
   // gather over every dof of the far field took 6 % of the default tunnel's run).
   std::vector<Id> damped_;
-  std::vector<char> damped_mark_;  // Pack::pnmm by element, compact for index_slots' scan
+  std::vector<char> damped_mark_;  // 1 for an element the fracture damping damps
   std::vector<Id> damped_dofs_;
   std::vector<int> damped_start_, damped_slots_;  // positions in slot_force_
   std::vector<char> damped_slot_;                 // setup's scratch: 1 for a damped slot

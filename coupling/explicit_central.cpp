@@ -1,9 +1,11 @@
 // The explicit central-difference scheme (stepper.hpp, explicit_system.hpp) for every
-// model: NMM, PNMM with fracture, joints, cracks, particle contact and walls (DESIGN.md
+// model: NMM, PNMM with fracture, joints, cracks, particle contact and walls (docs/design.md
 // "Fracture dynamics (explicit)"). Per step: v_{n+½} = v_n + h/2 a_n; d += h v_{n+½};
-// stresses, link checks and splitting; contacts from the current configuration; forces;
-// A* a_{n+1} = R − C v_{n+½}; v_{n+1} = v_{n+½} + h/2 a_{n+1}. No open-close iteration
-// and no factorisation in the loop (A* is diagonal but for the small boundary system).
+// stresses; contacts from the current configuration; forces; A* a_{n+1} = R − C v_{n+½};
+// v_{n+1} = v_{n+½} + h/2 a_{n+1}; then the particles, link checks and splitting at
+// D_{n+1}, v_{n+1} (after a fracture event the forces and a_{n+1} again, for the new
+// topology). No open-close iteration and no factorisation in the loop (A* is diagonal
+// but for the small boundary system).
 //
 // Step control. The stage's step Δ (the deck's dt, or 0.9 of the critical step when dt
 // is omitted or "auto") is the grid of histories and VTK frames. Each grid step is taken
@@ -16,6 +18,7 @@
 
 #include "common/clock.hpp"
 #include "common/format.hpp"
+#include "coupling/damping_onset.hpp"
 #include "coupling/progress.hpp"
 #include "coupling/stepper.hpp"
 
@@ -181,6 +184,16 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
                  : 0.0;
     report.fracture_damping_beta = beta_f;
   }
+  // The fracture damping acts where it is on (damping_onset.hpp): checked on the stress
+  // of each step's end before its damping force, so an element's force slots hold that
+  // force from its first damped step on (a subcycled step's halo reads them: its active
+  // elements are all damped, else it is taken as one step for all, so none comes on there).
+  // With trigger 0 every element is on from the stage start (split ones from their split).
+  auto damping_onsets_now = [&](bool start) {
+    if (beta_f == 0 || (!start && stage.fracture_damping_trigger == 0)) return;
+    elements_.damp(m_, damping_onsets(m_, stage.fracture_damping_trigger, onset_scratch_));
+  };
+  if (!resume) damping_onsets_now(true);
   const double t0 = run_.t0;
   // The damping ratio of the highest mode ω (ω² ≤ w2): Rayleigh's β K gives at most
   // β ω / 2. The PNMM elements' β_f K_pnmm gives ξ = β_f φᵀK_pnmm φ / (2ω) with
@@ -317,6 +330,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   auto forces_at = [&](double t, const Eigen::VectorXd& v_lag, bool count, const Eigen::VectorXd* dof_step = nullptr,
                        double h_fine = 0) {
     const double hc = dof_step ? h_fine : h;
+    damping_onsets_now(false);
     residual(t, R_, false);
     explicit_interface_forces(t, R_);
     forward_springs(t, v_lag, R_);
@@ -395,6 +409,11 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
         if (coarse < level && (beta_f == 0 || fine_region_.damped_active().size() < fine_region_.active_elements().size())) {
           coarse = level;
           ++report.subcycle_undamped;
+          // With fracture_damping_trigger > 0: the region's PNMM elements are damped from
+          // the end of this step on (their force slots then hold the damping force that
+          // the next subcycled step's halo reads). The default tunnel with trigger 0.5
+          // took 2400 of its 2821 steps for all, 1.5 times the run's cost, without this.
+          if (beta_f != 0) elements_.damp(m_, switch_on(m_, fine_region_.active_elements()));
         }
         // A whole coarse step, or (after one that ended early) what is left of it: the
         // coarse dofs take Hc = n_fine h_f, and the next step is on the coarse grid again.
@@ -608,6 +627,15 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
     if (meter.due()) meter.report(s, m_.time, h, 0, total_energy(), converted_for_progress());
     report.observe_s += seconds_since(tc);
   }
+  report.damped_elements = beta_f != 0 ? n_damped(m_) : 0;
+  if (log_ && beta_f != 0)
+    log_(LogLevel::Info, "explicit stage (line " + std::to_string(stage.line) + "): fracture damping on " +
+                             std::to_string(report.damped_elements) + " elements at the end" +
+                             (stage.fracture_damping_trigger > 0
+                                  ? " (those whose stress reached fracture_damping_trigger = " +
+                                        fmt_g(stage.fracture_damping_trigger) +
+                                        " of their strength, a crack split or a fine region took)"
+                                  : " (every PNMM element: fracture_damping_trigger = 0)"));
   report.capped_contacts = max_capped_contacts_;
   if (log_ && max_capped_contacts_ > 0)
     log_(LogLevel::Info, "explicit stage (line " + std::to_string(stage.line) + "): contact penalties capped on light "

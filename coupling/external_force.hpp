@@ -1,6 +1,6 @@
 #pragma once
 // The external force vector F_ext(t) of a model, prepared once so that a step only
-// evaluates each condition's values and adds precomputed vectors (DESIGN.md
+// evaluates each condition's values and adds precomputed vectors (docs/design.md
 // "Performance principles"): gravity, load.body, bc.traction, bc.stress, bc.pressure and
 // the penalty pull k ∫ w ū ds toward bc.displacement values.
 //

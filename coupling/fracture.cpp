@@ -154,6 +154,7 @@ FractureChange apply_fracture(Model& m, const std::vector<Id>& broken) {
     m.element_material.push_back(m.element_material[ne.parent]);
     m.element_D.push_back(m.element_D[ne.parent]);
     m.element_method.push_back(1);
+    z.damped.push_back(1);
     m.element_body_force.push_back(m.element_body_force[ne.parent]);
     m.stress.push_back(m.stress[ne.parent]);
     auto& converted_at = z.adaptive.converted_at;  // a child converted when its parent did
@@ -161,6 +162,7 @@ FractureChange apply_fracture(Model& m, const std::vector<Id>& broken) {
     children[ne.parent].push_back(ne.element);
   }
   for (Id e : change.changed_elements) {
+    z.damped[e] = 1;  // a crack runs through it: its fracture damping is on from now
     space.set_covers(e, z.topology.element_covers[e]);
     m.cut.elements[e].covers = z.topology.element_covers[e];
     if (children.count(e)) {

@@ -1,5 +1,5 @@
 #pragma once
-// PNMM fracture in a running model (DESIGN.md "PNMM", the loop's "particle/link stresses
+// PNMM fracture in a running model (docs/design.md "PNMM", the loop's "particle/link stresses
 // -> strength check -> fracture topology update"). After each accepted step:
 //   1. update_particles: the element strain at the total displacement gives each
 //      particle's strain increment Δε_p, stress σ_p += D_p Δε_p and strain rate Δε_p / Δt;

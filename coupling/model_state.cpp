@@ -80,6 +80,7 @@ void save_model_state(const Model& m, ArchiveWriter& out) {
   out.put(z.n_blocks), out.put(z.blocks_dirty), out.put(z.splits_elements), out.put(z.splits_covers);
   out.put(z.crack_reached_zone_boundary);
   out.put(z.wall_force);
+  out.put(z.damped);
   const AdaptiveZones& a = z.adaptive;
   out.put(a.converted_at), out.put(a.crack_stopped);
   out.put(a.converted), out.put(a.events), out.put(a.particles_added), out.put(a.links_added);
@@ -128,6 +129,7 @@ void load_model_state(Model& m, ArchiveReader& in) {
   in.get(z.n_blocks), in.get(z.blocks_dirty), in.get(z.splits_elements), in.get(z.splits_covers);
   in.get(z.crack_reached_zone_boundary);
   get_sized(in, z.wall_force, z.walls.size(), "the wall forces");
+  get_sized(in, z.damped, z.damped.size(), "the fracture damping's elements");
   AdaptiveZones& a = z.adaptive;
   get_sized(in, a.converted_at, a.converted_at.size(), "the conversion times");
   in.get(a.crack_stopped);  // sized at the first crack stop

@@ -220,6 +220,11 @@ void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log) {
     for (const auto& si : scene.initial_stresses)
       if (si.range.contains(x, groups.at(x))) z.stress[p] = initial_stress_at(si, x, z.rho[p], scene.gravity);
   }
+  z.element_strength.assign(static_cast<size_t>(ne), pnmm::Strength{});
+  for (Id e : meshed)
+    if (z.particles.end(e) > z.particles.begin(e))
+      z.element_strength[e] = pnmm::weakest_strength(z.strength, z.particles.begin(e), z.particles.end(e));
+  z.damped.assign(static_cast<size_t>(ne), 0);
   if (!waiting.empty()) set_aside_waiting(m, waiting, waiting_zone);
 
   z.links = pnmm::make_links(z.particles, m.cut);

@@ -1,5 +1,5 @@
 #pragma once
-// The PNMM part of a model (DESIGN.md "PNMM", "Coupling"): the particles of the elements a
+// The PNMM part of a model (docs/design.md "PNMM", "Coupling"): the particles of the elements a
 // zone.method("pnmm", ...) selects, their material, stress and strength, the links between
 // them and the element / cover topology that fracture changes. Empty when no zone is PNMM:
 // the NMM-only model is the same model with no particles, not a separate code path.
@@ -8,8 +8,10 @@
 // the strain is constant over an order-0 element, so
 //   K_e = Σ_p Bᵀ D_p B A_p t = Bᵀ D̄_e B A_e t,   f_int,e = Bᵀ σ̄_e A_e t,
 //   D̄_e = Σ_p D_p A_p / A_e,  σ̄_e = Σ_p σ_p A_p / A_e
-// are exact (Model::element_D and Model::stress hold D̄_e and σ̄_e). The mass and the
-// gravity load use the particle sums (pnmm/particle_integrals.hpp).
+// are exact (Model::element_D and Model::stress hold D̄_e and σ̄_e). The mass uses the
+// particle sums (pnmm/particle_integrals.hpp); gravity the element's area-mean density
+// ρ̄_e = Σ_p ρ_p A_p / A_e on its exact weight integrals, which is the particle sum when
+// the element has one density (one material).
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
@@ -55,6 +57,14 @@ struct PnmmState {
   std::vector<Id> link_interface;
   std::vector<pnmm::Strength> link_strength;
   std::vector<std::uint8_t> link_check_scratch;  // fail_links' flags, kept to spare the allocation
+
+  // Per element of the build (particle zones, adaptive ones included): the weakest
+  // strength of its particles (pnmm::weakest_strength), against which the adaptive
+  // trigger and the fracture damping's onset take the element's stress.
+  std::vector<pnmm::Strength> element_strength;
+  // Per element: 1 once its fracture damping is on (coupling/damping_onset.hpp); split
+  // elements and those whose covers a crack changed have it on from the split.
+  std::vector<std::uint8_t> damped;
 
   // Counts and events.
   Id n_blocks = 0;

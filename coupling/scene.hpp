@@ -185,6 +185,10 @@ struct Stage {
   // damping β D ε̇ on the PNMM elements (β = 2 ξ / ω_max): undamped, the ringing behind a
   // sudden load breaks links where no strength is reached; 0: none.
   double fracture_damping = 0.15;
+  // Explicit: 0 (the default): every PNMM element is damped from the stage start; in
+  // (0, 1]: an element's fracture damping comes on once its stress reaches this fraction
+  // of its strength, and stays on (coupling/damping_onset.hpp).
+  double fracture_damping_trigger = 0;
   // Explicit: contacts and cracks on light fragments take their fine sub-steps alone
   // while the rest of the model keeps the coarse step (coupling/fine_region.hpp); false:
   // one step for every dof.

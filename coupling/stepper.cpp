@@ -201,7 +201,7 @@ Stage Stepper::resolved(const Stage& deck_stage) const {
   Stage s = deck_stage;
   if (s.kind != Stage::Kind::Dynamic) return s;
   if (!s.scheme_given) {
-    // Fracture, joints and contact run explicitly (DESIGN.md "Fracture dynamics"): no
+    // Fracture, joints and contact run explicitly (docs/design.md "Fracture dynamics (explicit)"): no
     // open-close iteration, no factorisation per state change.
     const bool contact_model = has_pnmm() || !m_.interfaces.empty() || !m_.pnmm.walls.empty();
     s.scheme = contact_model ? "explicit" : "newmark";

@@ -8,7 +8,7 @@
 // and the integrators: static_stage.cpp, newmark.cpp, explicit_central.cpp (with the
 // open-close iteration in open_close.cpp and the checks in stage_checks.cpp).
 //
-// Incremental form (DESIGN.md "Time integration"): each solve finds the displacement
+// Incremental form (docs/design.md "Time integration"): each solve finds the displacement
 // increment from the out-of-balance force
 //   R = F_ext(t) − ∫ Bᵀ σ dA·t + F_penalty(t) − K_penalty d + F_locked − f_joint(d_total),
 // so an initial stress, a previous stage's stress and reset displacements all chain.
@@ -80,6 +80,7 @@ struct StageReport {
   double added_mass = 0;            // added / model mass
   long scaled_dofs = 0;
   double fracture_damping_beta = 0;  // s: β_f of the PNMM elements' damping (0: none)
+  long damped_elements = 0;          // elements whose fracture damping was on at the end (damping_onset.hpp)
   long capped_contacts = 0;          // most contact points at once with their penalty capped
   // Subcycling (coupling/fine_region.hpp): the coarse steps whose fine region took m fine
   // sub-steps alone, and the most fine dofs and active elements at once.
@@ -277,6 +278,7 @@ class Stepper {
   // Work vectors of the step loops, sized once per pattern.
   Eigen::VectorXd R_, w_, u_, dd_, tmp_, dtrial_, prev_dd_, v_half_;
   mutable Eigen::VectorXd dtot_;  // total displacement scratch
+  std::vector<std::uint8_t> onset_scratch_;  // damping_onsets' flags
   mutable Eigen::VectorXd pull_;  // penalty pull P(t) scratch (spring_energy)
 
   bool has_pnmm() const { return !m_.pnmm.empty(); }

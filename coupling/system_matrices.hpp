@@ -1,5 +1,5 @@
 #pragma once
-// The global matrices of a model over one sparse pattern (DESIGN.md "Performance
+// The global matrices of a model over one sparse pattern (docs/design.md "Performance
 // principles": never reallocate per step, keep the symbolic factorisation). The pattern
 // couples each element's six dofs, each joint or crack interface piece's twelve
 // (slot interface_slot + i) and each particle pair in contact's twelve (slot

@@ -1,4 +1,4 @@
-// Cover cutting (DESIGN.md "Cover cutting").
+// Cover cutting (docs/design.md "Cover cutting").
 //
 // 1. Every hole edge and joint segment is binned in a grid; a mesh triangle is *cut*
 //    when one of them meets it in a piece of positive length (through its interior or

@@ -1,5 +1,5 @@
 #pragma once
-// Cover cutting (DESIGN.md): the mathematical cover, cut by holes and joints, gives
+// Cover cutting (docs/design.md): the mathematical cover, cut by holes and joints, gives
 // atoms, physical covers and manifold elements.
 //
 // Only triangles whose interior a hole or joint segment meets go through a local CGAL

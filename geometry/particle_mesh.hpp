@@ -1,5 +1,5 @@
 #pragma once
-// The particle mesh of a PNMM zone (DESIGN.md "PNMM"): one constrained Delaunay mesh of
+// The particle mesh of a PNMM zone (docs/design.md "PNMM"): one constrained Delaunay mesh of
 // the selected manifold elements whose constraints are all their atom boundaries
 // (mesh-edge pieces, joint pieces, domain boundary) plus their joint faces (so a joint
 // that ends inside an element is followed by particle edges up to its tip), refined to

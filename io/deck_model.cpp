@@ -49,12 +49,13 @@ const char* const kSolveUsage =
 int model_solve(lua_State* L, Builder& b) {
   check_arg_count(L, 1, 1, kSolveUsage);
   TableArg t(L, 1, "argument 1", {"static", "time", "dt", "scheme", "beta", "gamma", "mass", "damping",
-                                          "max_added_mass", "fracture_damping", "subcycle"});
+                                          "max_added_mass", "fracture_damping", "fracture_damping_trigger", "subcycle"});
   Stage stage;
   stage.line = b.line;
   if (t.boolean_or("static", false)) {
     for (const char* key :
-         {"time", "dt", "scheme", "beta", "gamma", "mass", "damping", "max_added_mass", "fracture_damping", "subcycle"})
+         {"time", "dt", "scheme", "beta", "gamma", "mass", "damping", "max_added_mass", "fracture_damping",
+          "fracture_damping_trigger", "subcycle"})
       if (t.has(key))
         fail(
             fmt::format("a static stage takes no '{}': remove it, or drop static = true for "
@@ -111,9 +112,17 @@ int model_solve(lua_State* L, Builder& b) {
       fail(fmt::format("fracture_damping must be in [0, 1) (the damping ratio of the PNMM elements at the "
                        "mesh's highest frequency, explicit scheme; 0: none), got {}",
                        stage.fracture_damping));
-    if (newmark && stage.scheme_given && t.has("fracture_damping"))  // without a scheme: the stepper picks
-      fail("fracture_damping belongs to the explicit scheme (Newmark damps with gamma > 0.5): remove it, or use "
-           "scheme = \"explicit\"");
+    stage.fracture_damping_trigger = t.number_or("fracture_damping_trigger", stage.fracture_damping_trigger);
+    if (!(stage.fracture_damping_trigger >= 0 && stage.fracture_damping_trigger <= 1))
+      fail(fmt::format("fracture_damping_trigger must be in [0, 1] (the fraction of an element's strength its "
+                       "stress reaches when its fracture damping comes on; 0: every PNMM element from the "
+                       "start), got {}",
+                       stage.fracture_damping_trigger));
+    for (const char* key : {"fracture_damping", "fracture_damping_trigger"})
+      if (newmark && stage.scheme_given && t.has(key))  // without a scheme: the stepper picks
+        fail(fmt::format("{} belongs to the explicit scheme (Newmark damps with gamma > 0.5): remove it, or use "
+                         "scheme = \"explicit\"",
+                         key));
     stage.subcycle = t.boolean_or("subcycle", stage.subcycle);
     if (newmark && stage.scheme_given && t.has("subcycle"))
       fail("subcycle belongs to the explicit scheme (Newmark takes one step for every dof): remove it, or use "

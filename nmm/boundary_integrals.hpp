@@ -1,5 +1,5 @@
 #pragma once
-// Boundary terms of order-0 NMM (DESIGN.md "Boundaries and loads") on a straight segment
+// Boundary terms of order-0 NMM (docs/design.md "Boundaries and loads") on a straight segment
 // a → b of element e's boundary (geometry::Segment: material on the left, so the outward
 // normal is n = (dy, -dx)/L and the tangent s = (dx, dy)/L). Covers are not interpolatory,
 // so fixities are penalty springs integrated along the boundary. All results act on the

@@ -1,5 +1,5 @@
 #pragma once
-// Order-0 NMM cover space (DESIGN.md "Integration"): over manifold element e with
+// Order-0 NMM cover space (docs/design.md "Integration"): over manifold element e with
 // physical covers c_k = covers(e)[k] (k = 0..2, one per node of its mesh triangle),
 //   u(x) = Σ_k w_k(x) d_{c_k},
 // where w_k are the P1 weights of the triangle (a partition of unity) and d_c is the

@@ -1,5 +1,5 @@
 #pragma once
-// Element matrices and vectors of order-0 NMM (DESIGN.md "Integration"), integrated
+// Element matrices and vectors of order-0 NMM (docs/design.md "Integration"), integrated
 // exactly over the element's atoms through their polygon moments. Every function works on
 // the element's 6 local dofs (x0, y0, x1, y1, x2, y2), see CoverSpace::dofs; thickness t
 // in m (1 for plane strain per metre of depth). No function allocates.

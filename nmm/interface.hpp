@@ -1,7 +1,7 @@
 #pragma once
-// Zero-thickness interfaces between the two faces of a discontinuity (DESIGN.md "Joints
+// Zero-thickness interfaces between the two faces of a discontinuity (docs/design.md "Joints
 // (NMM)" and "PNMM"): one code for joints with material, traction-free cracks (normal
-// contact only) and, later, broken PNMM facets.
+// contact only) and the crack pieces of broken PNMM links (coupling/fracture.cpp).
 //
 // 1. Pairing. geometry::cut gives every manifold element its joint faces, each oriented
 //    with the element's material on its left. pair_joint_faces matches, per joint curve,
@@ -229,7 +229,7 @@ struct PointUpdate {
 PointUpdate update_point(const InterfaceLaw& law, double committed_slip, bool committed_failed,
                          double dn, double ds, double sigma_dashpot = 0);
 
-/// One point of an interface or contact in the explicit scheme (DESIGN.md "Fracture
+/// One point of an interface or contact in the explicit scheme (docs/design.md "Fracture
 /// dynamics (explicit)"): the traction from the current jump, with the law of
 /// update_point applied to the state of the last step and committed at once (a return
 /// mapping onto the Coulomb limit: no open-close iteration), and a normal dashpot.

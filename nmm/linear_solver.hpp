@@ -1,5 +1,5 @@
 #pragma once
-// The linear solver for symmetric positive definite systems (DESIGN.md "Solvers").
+// The linear solver for symmetric positive definite systems (docs/design.md "Solvers").
 // Default: CHOLMOD supernodal Cholesky, analysed (fill-reducing ordering + symbolic
 // factor) once per sparsity pattern and refactorised numerically when the values change;
 // the factor is reused for any number of right-hand sides. Option: Eigen preconditioned

@@ -1,6 +1,6 @@
 #pragma once
 // Assembly of a symmetric global matrix (stiffness, mass, damping) straight into the
-// values of a fixed sparse pattern (DESIGN.md "Performance principles": never reallocate
+// values of a fixed sparse pattern (docs/design.md "Performance principles": never reallocate
 // per step). The pattern is built once from dof sets (one per element, plus any extra
 // sets for terms that couple elements, such as joints); each set couples all its dofs.
 // For every set ("slot") the assembler keeps where each local entry (i, j) lives in the

@@ -1,5 +1,5 @@
 #pragma once
-// Uniform cell grid for neighbour search (DESIGN.md "PNMM": particle-particle contact by
+// Uniform cell grid for neighbour search (docs/design.md "PNMM": particle-particle contact by
 // cell grid). Discs (centre, radius) are binned by centre into square cells of side
 // `cell` ≥ 2 · max radius + margin, so every pair closer than r_a + r_b + margin lies in
 // the same or adjacent cells: one pass over the 3×3 neighbourhood of each disc finds all

@@ -1,5 +1,5 @@
 #pragma once
-// Particle contact (DESIGN.md "PNMM"): point contacts of PNMM particles with rigid walls
+// Particle contact (docs/design.md "PNMM"): point contacts of PNMM particles with rigid walls
 // (wall.add) and with particles of other blocks, normal penalty with open-close states and
 // Coulomb friction. The law is the interface law of nmm/interface.hpp at one point
 // (nmm::update_point with a crack law: no tension, no cohesion), so joints, broken facets

@@ -1,5 +1,5 @@
 #pragma once
-// PNMM links (DESIGN.md "PNMM"): one link per particle edge shared by two particles of
+// PNMM links (docs/design.md "PNMM"): one link per particle edge shared by two particles of
 // the same block with no joint on it, inside and across the elements of the zone. The
 // shared edge is the link's facet: its end points, length and unit normal are kept.
 //

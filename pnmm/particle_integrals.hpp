@@ -1,5 +1,5 @@
 #pragma once
-// Particle integration of PNMM elements (DESIGN.md "Integration"): ∫ f dA over element e
+// Particle integration of PNMM elements (docs/design.md "Integration"): ∫ f dA over element e
 // becomes Σ_p f(x_p) A_p over the element's particles p (centroid x_p, area A_p), with
 // per-particle material. Same local dof order and units as nmm/element_integrals.hpp;
 // thickness t in m. `ids` are the element's particles (after fracture an element holds

@@ -1,5 +1,5 @@
 #pragma once
-// PNMM particles (DESIGN.md "PNMM"): the triangles of the particle mesh of a PNMM zone
+// PNMM particles (docs/design.md "PNMM"): the triangles of the particle mesh of a PNMM zone
 // (geometry/particle_mesh.hpp). A particle is an integration point of its manifold
 // element: centroid x_p, weight A_p (its area). Structure of arrays with integer handles:
 // particle p is index p into every array, no per-particle heap object.

@@ -104,4 +104,17 @@ bool may_fail(const Eigen::Vector3d& sigma, const Vec2& n, const Strength& s, do
   return !(sn < keep * s.tensile - slack && tau < keep * (s.cohesion - sn * t) - slack);
 }
 
+Strength weakest_strength(const std::vector<Strength>& s, Id begin, Id end) {
+  Strength w = s[begin];
+  for (Id p = begin + 1; p < end; ++p) {
+    w.tensile = std::min(w.tensile, s[p].tensile);
+    w.cohesion = std::min(w.cohesion, s[p].cohesion);
+    w.tan_friction = std::min(w.tan_friction, s[p].tan_friction);
+    w.jhb_C = std::min(w.jhb_C, s[p].jhb_C);
+    w.ref_rate = std::max(w.ref_rate, s[p].ref_rate);
+  }
+  w.criterion = Criterion::Principal;
+  return w;
+}
+
 }  // namespace nmmkit::pnmm

@@ -1,5 +1,5 @@
 #pragma once
-// Link strength in the Johnson-Holmquist-Beissel (JHB) rate form (DESIGN.md "PNMM"):
+// Link strength in the Johnson-Holmquist-Beissel (JHB) rate form (docs/design.md "PNMM"):
 //   σ_c = σ₀ (1 + C ln(ε̇/ε̇₀))   for ε̇ > ε̇₀,   σ₀ below (no increase, no decrease).
 // A link carries the mean stress of its two particles, σ = (σ_a + σ_b)/2 (Pa, Voigt
 // xx, yy, xy, tension positive). The strength is checked on a plane with unit normal n
@@ -24,6 +24,7 @@
 //  - Facet: the link's own facet (the literal lattice rule: the strength then depends on
 //    the facet directions the mesh happens to have; tests/pnmm_fracture measures it).
 #include <cstdint>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -65,5 +66,12 @@ LinkCheck check_link(const Eigen::Vector3d& sigma, const Eigen::Vector3d& strain
 /// and the step loop's checks skip their rates, logarithms and square roots (it compares
 /// squares). Where it returns true, check_link decides.
 bool may_fail(const Eigen::Vector3d& sigma, const Vec2& n, const Strength& s, double level = 1.0);
+
+/// The weakest of the strengths s[begin, end) (a group of particles, an element's): each
+/// field's least value (the largest reference rate, which gives the smallest rate
+/// factor), principal criterion. A lower bound of each strength, and the principal plane
+/// takes at least any facet's demand, so check_link's ratio of a stress against it bounds
+/// the ratio of any link of the group carrying that stress. Needs begin < end.
+Strength weakest_strength(const std::vector<Strength>& s, Id begin, Id end);
 
 }  // namespace nmmkit::pnmm

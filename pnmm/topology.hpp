@@ -1,5 +1,5 @@
 #pragma once
-// Fracture topology (DESIGN.md "PNMM"): which manifold elements and physical covers a set
+// Fracture topology (docs/design.md "PNMM"): which manifold elements and physical covers a set
 // of broken links separates.
 //
 // * An element splits when its particles fall into several groups connected by intact

@@ -16,7 +16,8 @@
 -- (s; explicit: at most the critical step, default "auto"), -D vtk_interval=<s between VTK
 -- frames>, -D ejection_speed=<m/s>, -D m=<Weibull shape> (0: uniform),
 -- -D scheme=newmark|explicit, -D pnmm=0 (no near field: pure NMM), -D excavate=1 (below), -D tensile=<link
--- tensile strength> (Pa), -D cohesion=<Pa>, -D fracture_damping=<ratio>, -D seed=<Weibull
+-- tensile strength> (Pa), -D cohesion=<Pa>, -D fracture_damping=<ratio>,
+-- -D fracture_damping_trigger=<fraction of the strength: damped from there on>, -D seed=<Weibull
 -- seed>, -D stages=static (the in-situ stage only), -D adaptive=1 (below), -D subcycle=0
 -- (explicit: one step for every dof).
 local cases = { a = {20e6, 10e6}, b = {10e6, 1e6}, c = {20e6, 2e6} }
@@ -134,5 +135,5 @@ else
   -- The explicit step from the critical one ("auto": 0.9 of it at the stage start, cut into
   -- sub-steps where fragments and contacts need them): a history row every step.
   model.solve{ time = time, dt = param.dt or "auto", scheme = "explicit", fracture_damping = param.fracture_damping,
-                subcycle = (param.subcycle or 1) == 1 }
+                fracture_damping_trigger = param.fracture_damping_trigger, subcycle = (param.subcycle or 1) == 1 }
 end

@@ -137,6 +137,23 @@ TEST(Checkpoint, AdaptiveBarBreakingExplicit) {
   fs::remove_all(dir);
 }
 
+// The fracture damping switched on element by element (fracture_damping_trigger): which
+// elements are damped is state, stored in the checkpoint; a restart that lost it would
+// damp none of them until their stress reached the trigger again.
+TEST(Checkpoint, AdaptiveBarWithTheDampingSwitchedOnByStress) {
+  const fs::path dir = scratch("adaptive_bar_trigger");
+  const fs::path deck = deck_copy("tests/adaptive/decks/bar.lua", dir, "output.checkpoint{ every = 2e-4, keep = true }");
+  const Params params{{"fdt", "0.5"}};
+  EXPECT_EQ(expect_restarts_identical(deck, dir, params), 8u);
+  const std::string text = slurp(dir / "full/summary.json");
+  const size_t at = text.find("\"damped_elements\": ");
+  ASSERT_NE(at, std::string::npos);
+  const long damped = std::stol(text.substr(at + 19));
+  EXPECT_GT(damped, 0) << "some elements must be damped";
+  EXPECT_GT(last_value(dir / "full/history.csv", "broken"), 10);
+  fs::remove_all(dir);
+}
+
 TEST(Checkpoint, SpallingBarNewmark) {
   const fs::path dir = scratch("spall_newmark");
   const fs::path deck = deck_copy("examples/spalling_bar/deck.lua", dir, "output.checkpoint{ every = 4e-5, keep = true }");

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <string>
@@ -14,6 +15,7 @@
 #include "coupling/stepper.hpp"
 #include "io/deck.hpp"
 #include "pnmm/particle_integrals.hpp"
+#include "pnmm/strength.hpp"
 
 namespace nmmkit::testing {
 namespace {
@@ -120,6 +122,87 @@ TEST(PnmmModel, NeverBreakingZoneGivesTheNmmDynamicHistories) {
 // masses agree to rounding, so the steps do).
 TEST(PnmmModel, NeverBreakingZoneGivesTheNmmDynamicHistoriesExplicit) {
   never_breaking_zone_gives_the_nmm_dynamic_histories("explicit");
+}
+
+// fracture_damping_trigger (coupling/damping_onset.hpp): the fracture damping acts only on
+// the PNMM elements whose stress reached trigger × their weakest strength. The plate's
+// rock at 5 MPa strength starts at about 0.1 of it (the initial stress; compression
+// everywhere, so shear sets it) and the pulse takes part of the zone to 0.3–0.6
+// (measured: 305 of 392 elements pass 0.3 within 2 ms, none passes 0.9). With trigger
+// 0.9 no element is damped, and with the default ξ_f = 0.15 the histories are the
+// undamped NMM ones to rounding (the 1e-9 of the test above; measured 2e-15). With 0.3
+// part of the zone is damped, each element left undamped is below its trigger at the
+// end (none is left out that should be on), and the histories leave the NMM ones by
+// far more than rounding (measured 1.8e-3 of their range): the damping acts.
+struct DampedRun {
+  std::vector<std::vector<double>> rows;
+  coupling::StageReport report;
+};
+
+DampedRun explicit_plate(const Params& params, double trigger, ModelRun* keep = nullptr) {
+  ModelRun r = build(params);
+  coupling::Stage stage;
+  stage.kind = coupling::Stage::Kind::Dynamic;
+  stage.time = 2e-3;
+  stage.dt = 1e-5;
+  stage.scheme = "explicit";
+  stage.mass = "lumped";
+  // A grid step below both models' critical one (the PNMM model's bound counts the
+  // damping, which lowers it), so that both take the same steps.
+  stage.dt = 5e-6;
+  stage.fracture_damping_trigger = trigger;  // the default fracture_damping, 0.15
+  DampedRun out;
+  out.report = r.stepper->dynamic_stage(stage, [&](const coupling::StepInfo&) {
+    std::vector<double> row;
+    for (const auto& p : r.model->probes) row.push_back(r.stepper->probe(p));
+    out.rows.push_back(row);
+  });
+  if (keep) *keep = std::move(r);
+  return out;
+}
+
+double worst_difference(const DampedRun& a, const DampedRun& b) {
+  EXPECT_EQ(a.rows.size(), b.rows.size());
+  double worst = 0;
+  for (size_t k = 0; !b.rows.empty() && k < b.rows[0].size(); ++k) {
+    double pk = 0, diff = 0;
+    for (size_t s = 0; s < std::min(a.rows.size(), b.rows.size()); ++s) {
+      pk = std::max(pk, std::abs(b.rows[s][k]));
+      diff = std::max(diff, std::abs(a.rows[s][k] - b.rows[s][k]));
+    }
+    EXPECT_GT(pk, 0);
+    worst = std::max(worst, diff / pk);
+  }
+  return worst;
+}
+
+TEST(PnmmModel, FractureDampingComesOnOnlyWhereTheStressReachesItsTrigger) {
+  const Params rock{{"dynamic", "1"}, {"strength", "5e6"}};
+  const DampedRun nmm = explicit_plate({{"pnmm", "0"}, {"dynamic", "1"}}, 0);
+  const DampedRun below = explicit_plate(rock, 0.9);
+  EXPECT_GT(below.report.fracture_damping_beta, 0) << "the default damping is on";
+  EXPECT_EQ(below.report.damped_elements, 0);
+  const double d_below = worst_difference(below, nmm);
+  EXPECT_LT(d_below, 1e-9);
+
+  ModelRun r;
+  const DampedRun some = explicit_plate(rock, 0.3, &r);
+  const auto& m = *r.model;
+  const long pnmm = std::count(m.element_method.begin(), m.element_method.end(), 1);
+  EXPECT_GT(some.report.damped_elements, 0);
+  EXPECT_LT(some.report.damped_elements, pnmm) << "part of the zone stays below 0.3 of its strength";
+  EXPECT_EQ(m.pnmm.links.count(pnmm::LinkState::Intact), m.pnmm.links.size()) << "nothing breaks";
+  long below_now = 0;
+  for (Id e = 0; e < m.n_elements(); ++e) {
+    if (m.element_method[e] != 1 || m.pnmm.damped[e]) continue;
+    EXPECT_FALSE(pnmm::may_fail(m.stress[e], Vec2(1, 0), m.pnmm.element_strength[e], 0.3)) << e;
+    ++below_now;
+  }
+  EXPECT_EQ(below_now, pnmm - some.report.damped_elements);
+  const double d_some = worst_difference(some, nmm);
+  std::printf("trigger 0.9: none damped, %.3g of NMM; trigger 0.3: %ld of %ld damped, %.3g of NMM\n", d_below,
+              some.report.damped_elements, pnmm, d_some);
+  EXPECT_GT(d_some, 1e-6);
 }
 
 // Breaking every link that crosses the line x = x0 inside the ring separates it: the

@@ -1,4 +1,4 @@
-// Cutting invariants (DESIGN.md "Cover cutting"): element areas sum to the domain area,
+// Cutting invariants (docs/design.md "Cover cutting"): element areas sum to the domain area,
 // the weights form a partition of unity everywhere, a joint that fully crosses a patch
 // splits it into two physical covers and one that ends inside does not.
 #include <gtest/gtest.h>

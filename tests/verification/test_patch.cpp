@@ -1,4 +1,4 @@
-// Patch test (DESIGN.md testing tier 2): a linear field is reproduced on a cut, graded
+// Patch test (docs/design.md "Testing tiers", item 2): a linear field is reproduced on a cut, graded
 // cover. The exact field lies in the order-0 NMM space, so only rounding remains:
 // 1e-10 relative allows a condition number up to ~1e5 times the penalty ratio.
 #include <gtest/gtest.h>

@@ -8,7 +8,7 @@
 -- -D load=pull|pulse: the far end pulled along the axis at 0.05 m/s (reached smoothly
 --   over 0.1 ms; the near end held), or a compressive pulse (1 MPa for 20 us) on the near end of a free
 --   bar. -D strong=1: strengths 1e6 times higher (nothing breaks). -D trigger=<fraction>,
---   -D weibull=<m>, -D fd=<fracture_damping>, -D time=<s>, -D dt=<grid step, s>, -D scheme=newmark.
+--   -D weibull=<m>, -D fd=<fracture_damping>, -D fdt=<fracture_damping_trigger>, -D time=<s>, -D dt=<grid step, s>, -D scheme=newmark.
 local L, H, theta = 0.6, 0.1, math.rad(20)
 local a = {math.cos(theta), math.sin(theta)}   -- axis
 local n = {-a[2], a[1]}                          -- across
@@ -67,5 +67,6 @@ history.add("closing", "energy_error")
 if param.scheme == "newmark" then  -- -D scheme=newmark: the average acceleration rule
   model.solve{ time = param.time or 1.6e-3, dt = 1e-6, scheme = "newmark", gamma = 0.5, beta = 0.25 }
 else
-  model.solve{ time = param.time or 1.6e-3, dt = param.dt or 1e-6, scheme = "explicit", fracture_damping = param.fd }
+  model.solve{ time = param.time or 1.6e-3, dt = param.dt or 1e-6, scheme = "explicit", fracture_damping = param.fd,
+                fracture_damping_trigger = param.fdt }
 end

@@ -6,7 +6,9 @@ if not param.dynamic then  -- a crack into the zone (contact); the dynamic case 
   geom.joint{ polyline = {{1.2, 1.0}, {2.6, 2.4}}, name = "J1" }
 end
 cover.mesh{ size = 0.5, refine = { {range = range.circle{center = {2, 2}, radius = 1}, size = 0.2} } }
-material.define("rock", { E = 30e9, nu = 0.25, rho = 2600, tensile = 1e12, cohesion = 1e12, friction = 40,
+-- -D strength=<Pa>: the rock's tensile strength and cohesion (1e12 unless given).
+material.define("rock", { E = 30e9, nu = 0.25, rho = 2600, tensile = param.strength or 1e12,
+                          cohesion = param.strength or 1e12, friction = 40,
                           weibull_m = param.weibull, seed = param.seed })
 material.define("soft", { E = 10e9, nu = 0.3, rho = 2000, tensile = 1e12, cohesion = 1e12, friction = 40 })
 material.assign(range.all(), "rock")

@@ -1,0 +1,41 @@
+#pragma once
+// Where the fracture damping acts (model.solve{ fracture_damping, fracture_damping_trigger }).
+//
+// The explicit scheme damps PNMM elements with a Kelvin–Voigt stress β_f D ε̇
+// (coupling/explicit_central.cpp): the ringing behind a sudden load, and that of the
+// fragments a fracture frees, would otherwise break links where no strength is reached.
+// But intact rock far from failure needs none of it, and there it only attenuates the
+// waves the model carries: ξ = β_f ω / 2 is 0.05 at 10 elements per wavelength, so a full
+// PNMM tunnel model damped on every element took 126 kJ/m from a pulse that the same
+// rock as NMM covers carried undamped (16 kJ/m in the coupled model's ring), and broke
+// 24 % fewer links. So an element's damping comes on, and stays on, once its stress
+// reaches `trigger` × its strength: the rate-free screen of pnmm/strength.hpp
+// (pnmm::may_fail, principal criterion) of the element's stress σ̄_e against the weakest
+// strength of its particles (PnmmState::element_strength), an upper bound of its links'
+// static ratios, so the damping is on before any of them can break. An element a crack
+// splits, or whose covers it changes, is on from the split (coupling/fracture.cpp).
+// Elements waiting in an adaptive zone take the same rule on the same stress and
+// strength, so a conversion changes nothing here either (coupling/adaptive.hpp).
+//
+// Which elements are on depends on the model's state alone (the flags are checkpointed),
+// so restarts and thread counts give the same bits.
+#include <cstdint>
+#include <vector>
+
+#include "coupling/model.hpp"
+
+namespace nmmkit::coupling {
+
+/// The PNMM and adaptive-waiting elements whose fracture damping comes on now, ascending,
+/// marked in PnmmState::damped: those not yet on whose stress reaches `trigger` (in
+/// [0, 1]; 0: every one) times their weakest strength. `scratch` spares the allocation.
+std::vector<Id> damping_onsets(Model& m, double trigger, std::vector<std::uint8_t>& scratch);
+
+/// Of `elements`, the PNMM and waiting ones not yet on, switched on now (ascending if
+/// `elements` is): a subcycled step needs its fine region damped (coupling/fine_region.hpp).
+std::vector<Id> switch_on(Model& m, const std::vector<Id>& elements);
+
+/// The elements whose fracture damping is on (PNMM or waiting ones).
+Id n_damped(const Model& m);
+
+}  // namespace nmmkit::coupling
