@@ -203,6 +203,58 @@ TEST(Tunnel, UnbreakableCoupledNearFieldEqualsPureNmm) {
   EXPECT_EQ(coupled.h.at("broken").back(), 0);
 }
 
+// Coupled against full PNMM on the same covers (a small model: L = 5 m, 0.1 m particles
+// on 0.2 m covers everywhere; the coupled near field is the ring r <= 2a, the full one
+// the whole model), rock that breaks (no Weibull draw, so a PNMM element of either
+// model is its NMM element). Until the first link breaks the two must agree to rounding:
+// measured 6e-14 of each history's largest value (the in-situ states differ by 5e-14,
+// the solver's rounding of two equal systems), bound 1e-10. The fracture damping comes
+// on only where the stress reaches the strength (fracture_damping_trigger = 1), as no
+// element of either model gets there before the first break. With the default trigger
+// 0 it damps every PNMM element from the start, and the full model's far field then
+// damps the pulse along its path: its wall velocity departs from the coupled model's by
+// more than 1 % of its peak before the first break (measured 7.6 %). Both first breaks
+// come at the same step (measured 1.116 ms).
+TEST(Tunnel, CoupledEqualsFullPnmmOnTheSameCoversUntilTheFirstBreak) {
+  std::map<std::string, std::string> params{{"size", "small"}, {"L", "5"},          {"h", "0.2"}, {"m", "0"},
+                                            {"time", "1.25e-3"}, {"fracture_damping_trigger", "1"}};
+  params["ring"] = "2";
+  const Histories coupled = run_all_stages(params);
+  params["ring"] = "7.2";  // beyond the corners: PNMM everywhere
+  const Histories full = run_all_stages(params);
+  params["fracture_damping_trigger"] = "0";
+  const Histories full_damped = run_all_stages(params);
+  ASSERT_EQ(coupled.time.size(), full.time.size());
+  ASSERT_EQ(coupled.time.size(), full_damped.time.size());
+  auto first_break = [](const Histories& r) {
+    const auto& b = r.h.at("broken");
+    return static_cast<size_t>(std::find_if(b.begin(), b.end(), [](double n) { return n > 0; }) - b.begin());
+  };
+  const size_t end = first_break(full);
+  ASSERT_LT(end, full.time.size()) << "the pulse must break links before the stage ends";
+  EXPECT_EQ(first_break(coupled), end);
+  auto difference = [end](const Histories& x, const Histories& y, const char* name) {
+    const auto& u = x.h.at(name);
+    const auto& v = y.h.at(name);
+    double scale = 0, diff = 0;
+    for (size_t i = 0; i < end; ++i) {
+      scale = std::max(scale, std::abs(v[i]));
+      diff = std::max(diff, std::abs(u[i] - v[i]));
+    }
+    EXPECT_GT(scale, 0) << name;
+    return diff / scale;
+  };
+  for (const char* name : {"hoop_right", "hoop_left", "hoop_crown", "sxx_free", "vx_left_wall", "Ek"}) {
+    const double d = difference(coupled, full, name);
+    std::printf("coupled vs full PNMM to the first break (%.4g ms): %-12s %.2g of its largest value\n",
+                1e3 * full.time[end], name, d);
+    EXPECT_LE(d, 1e-10) << name;
+  }
+  const double damped = difference(full_damped, coupled, "vx_left_wall");
+  std::printf("full PNMM damped everywhere (trigger 0) vs coupled: wall velocity %.3g of its peak\n", damped);
+  EXPECT_GT(damped, 1e-2);
+}
+
 // The pulse through the far field: the half sine of peak P0 = 50 MPa and T = 0.4 ms
 // entered on the left viscous boundary (x = −10 m) reaches the free-field point (−4, −4)
 // (off the tunnel's shadow; the wall's reflection comes back 1 ms after the peak) with
