@@ -8,14 +8,23 @@
 // waves the model carries: ξ = β_f ω / 2 is 0.05 at 10 elements per wavelength, so a full
 // PNMM tunnel model damped on every element took 126 kJ/m from a pulse that the same
 // rock as NMM covers carried undamped (16 kJ/m in the coupled model's ring), and broke
-// 24 % fewer links. So an element's damping comes on, and stays on, once its stress
-// reaches `trigger` × its strength: the rate-free screen of pnmm/strength.hpp
+// 24 % fewer links. So with a trigger an element's damping comes on, and stays on, once
+// its stress reaches `trigger` × its strength: the rate-free screen of pnmm/strength.hpp
 // (pnmm::may_fail, principal criterion) of the element's stress σ̄_e against the weakest
 // strength of its particles (PnmmState::element_strength), an upper bound of its links'
 // static ratios, so the damping is on before any of them can break. An element a crack
 // splits, or whose covers it changes, is on from the split (coupling/fracture.cpp).
 // Elements waiting in an adaptive zone take the same rule on the same stress and
-// strength, so a conversion changes nothing here either (coupling/adaptive.hpp).
+// strength, so a conversion changes nothing here either (coupling/adaptive.hpp). And a
+// subcycled step's fine region must be damped (the halo's drift is weakly unstable
+// without: coupling/fine_region.hpp), so a step that finds undamped PNMM elements there
+// is taken as one step for all and switches them on (switch_on).
+//
+// Why every element is on from the start by default (trigger 0): a sudden load needs its
+// ringing damped where no strength is near. The spalling bar's jump front, undamped
+// along the bar until the reflection loads it, broke it 0.017 m from its free end
+// instead of the closed form's 0.1 m with trigger 0.5 (docs/deck.md, "Where the fracture
+// damping acts").
 //
 // Which elements are on depends on the model's state alone (the flags are checkpointed),
 // so restarts and thread counts give the same bits.
