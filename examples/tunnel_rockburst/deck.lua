@@ -11,13 +11,13 @@
 -- production (0.025 m particles in a ring of 3.4 a, about 330 000 of them, in a 100 m x
 -- 100 m far field: covers 0.125 m within 15 m of the tunnel, graded to 0.2 m beyond).
 -- Other parameters: -D P0=<pulse peak> (Pa), -D T=<pulse duration> (s), -D ring=<near
--- field outer radius / a>, -D L=<half width of the model> (m), -D hp=<particle size> (m),
+-- field outer radius / a; 3>, -D L=<half width of the model> (m), -D hp=<particle size> (m),
 -- -D h=<far-field cover size> (m), -D time=<dynamic stage duration> (s), -D dt=<time step>
 -- (s; explicit: at most the critical step, default "auto"), -D vtk_interval=<s between VTK
 -- frames>, -D ejection_speed=<m/s>, -D m=<Weibull shape> (0: uniform),
 -- -D scheme=newmark|explicit, -D pnmm=0 (no near field: pure NMM), -D excavate=1 (below), -D tensile=<link
 -- tensile strength> (Pa), -D cohesion=<Pa>, -D fracture_damping=<ratio>,
--- -D fracture_damping_trigger=<fraction of the strength: damped from there on>, -D seed=<Weibull
+-- -D fracture_damping_trigger=<fraction of the strength: damped from there on; 0.5>, -D seed=<Weibull
 -- seed>, -D stages=static (the in-situ stage only), -D adaptive=1 (below), -D subcycle=0
 -- (explicit: one step for every dof).
 local cases = { a = {20e6, 10e6}, b = {10e6, 1e6}, c = {20e6, 2e6} }
@@ -33,7 +33,10 @@ local production = size == "production"
 local hp = param.hp or sizes[size]               -- near-field particle size, m
 
 local a = 1.0                                    -- tunnel radius, m
-local ring = param.ring or (production and 3.4 or 2.0)  -- near field: a <= r <= ring * a
+-- The near field a <= r <= 3a: a 2a ring stopped cracks at its edge in cases b, c and d,
+-- and across Weibull seeds its ejected mass scattered tenfold, where the 3a ring's
+-- followed the full PNMM model's (README, "Coupled against full PNMM").
+local ring = param.ring or (production and 3.4 or 3.0)  -- near field: a <= r <= ring * a
 local L = param.L or (production and 50.0 or 10.0)     -- model half width: boundaries 4.5 D from the wall
 local h = param.h or (production and 0.2 or 0.125)     -- far-field cover size, m: 15 per pulse wavelength
 -- Production: 0.125 m covers within r_mid = 15 m (15 per wavelength where the pulse meets
@@ -134,6 +137,8 @@ if param.scheme == "newmark" then
 else
   -- The explicit step from the critical one ("auto": 0.9 of it at the stage start, cut into
   -- sub-steps where fragments and contacts need them): a history row every step.
+  -- The fracture damping where the rock nears failure only (half its strength): the rest
+  -- of the ring carries the pulse undamped, as the NMM far field does.
   model.solve{ time = time, dt = param.dt or "auto", scheme = "explicit", fracture_damping = param.fracture_damping,
-                fracture_damping_trigger = param.fracture_damping_trigger, subcycle = (param.subcycle or 1) == 1 }
+                fracture_damping_trigger = param.fracture_damping_trigger or 0.5, subcycle = (param.subcycle or 1) == 1 }
 end

@@ -258,22 +258,48 @@ TEST(Tunnel, CoupledEqualsFullPnmmOnTheSameCoversUntilTheFirstBreak) {
 // The pulse through the far field: the half sine of peak P0 = 50 MPa and T = 0.4 ms
 // entered on the left viscous boundary (x = −10 m) reaches the free-field point (−4, −4)
 // (off the tunnel's shadow; the wall's reflection comes back 1 ms after the peak) with
-// its peak σxx − σxx,in-situ within 2 % of −P0 at 6 m / c_p + T/2 within 1 % (the
-// issue's tolerances). The default far field (covers 0.125 m, 15 per wavelength c_p T =
-// 1.9 m) measured +0.4 % and +0.5 %; 0.25 m covers overshoot by 6.5 % (dispersion).
+// its peak σxx − σxx,in-situ within 2 % of −P0, centred (half-amplitude crossings) at
+// (x_e + 10 m) / c_p + T/2 within 1 % (the issue asks 2 % for both), x_e the centroid
+// of the element the probe reads: an order-0 element's stress is constant, so it follows
+// the pulse at its centroid. (The row of the extreme at the probe point moved from
+// +0.5 % to +1.4 % with the mesh, as the 3 a ring's refinement remade it.) The default
+// far field (covers 0.125 m, 15 per wavelength c_p T = 1.9 m) measured +0.3 % and
+// +0.3 %; 0.25 m covers overshoot by 6.5 % (dispersion).
 // Pure NMM (-D pnmm=0): the near field is not what is tested.
 TEST(Tunnel, PulseArrivesInTheFreeFieldWithTheInputAmplitude) {
-  const Histories r = run_all_stages({{"pnmm", "0"}, {"time", "1.8e-3"}});
+  Histories r;
+  double x_probe = 0;  // the centroid of the element the probe reads (its stress is constant)
+  (void)run_deck_stages(source_path("examples/tunnel_rockburst/deck.lua"), {{"pnmm", "0"}, {"time", "1.8e-3"}}, true,
+                        [&](const Solved& sv) {
+                          r.time.push_back(sv.model->time);
+                          for (const auto& p : sv.model->probes) {
+                            r.h[p.name].push_back(sv.stepper->probe(p));
+                            if (p.name == "sxx_free") x_probe = sv.model->element_centroid(p.element).x();
+                          }
+                        });
   const auto& s = r.h.at("sxx_free");
   size_t peak = 0;
   for (size_t i = 0; i < s.size(); ++i)
     if (s[i] < s[peak]) peak = i;
   const double cp = std::sqrt(E * (1 - nu) / ((1 + nu) * (1 - 2 * nu)) / 2650.0);
-  const double amplitude = s[peak] - s.front(), expected_time = 6.0 / cp + 0.2e-3;
-  std::printf("tunnel free field: pulse %.4g MPa (input -50), peak at %.4g ms (expected %.4g ms)\n",
-              amplitude / 1e6, 1e3 * r.time[peak], 1e3 * expected_time);
+  const double amplitude = s[peak] - s.front(), expected_time = (x_probe + 10.0) / cp + 0.2e-3;
+  // The pulse's time: the middle of its half-amplitude crossings (linear between rows).
+  // Its top is flat to 0.1 % over ±2 rows, so the row of the extreme alone moves by
+  // 10 µs (0.7 %) with the mesh.
+  auto crossing = [&](size_t i, size_t j) {
+    const double h = s.front() + amplitude / 2, f = (h - s[i]) / (s[j] - s[i]);
+    return r.time[i] + f * (r.time[j] - r.time[i]);
+  };
+  size_t up = 0, down = peak;
+  while (up + 1 < peak && !(s[up + 1] <= s.front() + amplitude / 2)) ++up;
+  while (down + 1 < s.size() && s[down + 1] <= s.front() + amplitude / 2) ++down;
+  ASSERT_LT(down + 1, s.size()) << "the pulse must have passed the probe";
+  const double middle = 0.5 * (crossing(up, up + 1) + crossing(down, down + 1));
+  std::printf("tunnel free field: pulse %.4g MPa (input -50), centred at %.4g ms (its extreme row %.4g ms; expected "
+              "%.4g ms at x = %.4g m)\n",
+              amplitude / 1e6, 1e3 * middle, 1e3 * r.time[peak], 1e3 * expected_time, x_probe);
   EXPECT_NEAR(amplitude, -50e6, 0.02 * 50e6);
-  EXPECT_NEAR(r.time[peak], expected_time, 0.01 * expected_time);
+  EXPECT_NEAR(middle, expected_time, 0.01 * expected_time);
 }
 
 }  // namespace
