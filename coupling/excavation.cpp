@@ -1,5 +1,7 @@
 #include "coupling/excavation.hpp"
 
+#include "pnmm/strength.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -145,7 +147,16 @@ void excavate(Simulation& sim, int index, const Logger& log) {
       z.strain_rate[p] = zo.strain_rate[q];
     }
     refresh_link_strengths(m);
-    for (Id e = 0; e < m.n_elements(); ++e) refresh_pnmm_element(m, e);
+    for (Id e = 0; e < m.n_elements(); ++e) {
+      refresh_pnmm_element(m, e);
+      // The weakest strength of the carried particles (the build took the new draw's),
+      // and the fracture damping where it was on (coupling/damping_onset.hpp).
+      if (e < static_cast<Id>(z.element_strength.size()) && z.particles.end(e) > z.particles.begin(e))
+        z.element_strength[e] = pnmm::weakest_strength(z.strength, z.particles.begin(e), z.particles.end(e));
+      const Id e_old = element_old[e];
+      if (e < static_cast<Id>(z.damped.size()) && e_old >= 0 && e_old < static_cast<Id>(zo.damped.size()))
+        z.damped[e] = zo.damped[e_old];
+    }
   }
   m.time = old.time;
 

@@ -144,6 +144,27 @@ TEST(Tunnel, ExcavatedTunnelEqualsTheTunnelBuiltWithItsHole) {
   EXPECT_LE(dp, 1e-10 * smax);
 }
 
+// With the Weibull draw the excavated rock keeps its particles' strengths, so each PNMM
+// element's weakest strength (PnmmState::element_strength: what the fracture damping's
+// onset and an adaptive trigger take the element's stress against) is that of the
+// particles it carries, exactly, not that of the draw the new model's build made.
+TEST(Tunnel, ExcavatedTunnelKeepsItsElementsWeakestStrengths) {
+  const Solved ex = solve_deck(source_path("examples/tunnel_rockburst/deck.lua"),
+                               {{"size", "small"}, {"h", "0.5"}, {"stages", "static"}, {"excavate", "1"}});
+  const auto& z = ex.model->pnmm;
+  long checked = 0;
+  for (Id e = 0; e < ex.model->n_elements(); ++e) {
+    const auto& ids = z.topology.element_particles[e];
+    if (ex.model->element_method[e] != 1 || ids.empty()) continue;
+    double tensile = 1e300, cohesion = 1e300;
+    for (Id p : ids) tensile = std::min(tensile, z.strength[p].tensile), cohesion = std::min(cohesion, z.strength[p].cohesion);
+    EXPECT_EQ(z.element_strength[e].tensile, tensile) << e;
+    EXPECT_EQ(z.element_strength[e].cohesion, cohesion) << e;
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+}
+
 // A static stage whose fracture cascade frees blocks has no equilibrium: refused with
 // what to do (run it dynamically or raise the strength), not "add bc.fix". Case c's
 // sidewalls carry 14 MPa of hoop tension; links of 5 MPa break there.
