@@ -4,15 +4,11 @@
 #include "pnmm/strength.hpp"
 
 namespace nmmkit::coupling {
-namespace {
 
-/// A PNMM element, or one waiting in an adaptive zone: those the fracture damping may damp.
 bool dampable(const Model& m, Id e) {
   const auto& waiting = m.pnmm.adaptive.zone;
   return m.element_method[e] == 1 || (e < static_cast<Id>(waiting.size()) && waiting[e] >= 0);
 }
-
-}  // namespace
 
 std::vector<Id> damping_onsets(Model& m, double trigger, std::vector<std::uint8_t>& scratch) {
   PnmmState& z = m.pnmm;

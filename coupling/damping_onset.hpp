@@ -35,6 +35,9 @@
 
 namespace nmmkit::coupling {
 
+/// A PNMM element, or one waiting in an adaptive zone: those the fracture damping may damp.
+bool dampable(const Model& m, Id e);
+
 /// The PNMM and adaptive-waiting elements whose fracture damping comes on now, ascending,
 /// marked in PnmmState::damped: those not yet on whose stress reaches `trigger` (in
 /// [0, 1]; 0: every one) times their weakest strength. `scratch` spares the allocation.

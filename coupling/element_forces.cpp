@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "common/parallel.hpp"
+#include "coupling/damping_onset.hpp"
 
 namespace nmmkit::coupling {
 
@@ -62,10 +63,8 @@ void ElementForces::pack_element(const Model& m, Id e) {
   // Damped by the fracture damping: PNMM elements and those waiting in an adaptive zone
   // whose damping is on (coupling/damping_onset.hpp), the same rule for both so that a
   // conversion does not change the damping (coupling/adaptive.hpp: it changes nothing).
-  const auto& waiting = m.pnmm.adaptive.zone;
   const auto& on = m.pnmm.damped;
-  damped_mark_[e] = (m.element_method[e] == 1 || (e < static_cast<Id>(waiting.size()) && waiting[e] >= 0)) &&
-                    e < static_cast<Id>(on.size()) && on[e];
+  damped_mark_[e] = dampable(m, e) && e < static_cast<Id>(on.size()) && on[e];
   // NMM elements share the few distinct material matrices; a PNMM element has its
   // own particle mean D̄ (Weibull makes each different), so no search for those.
   if (m.element_method[e] == 0)

@@ -1,7 +1,5 @@
 #include "coupling/excavation.hpp"
 
-#include "pnmm/strength.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,6 +8,7 @@
 #include "common/input_error.hpp"
 #include "coupling/pnmm_build.hpp"
 #include "geometry/polygon.hpp"
+#include "pnmm/strength.hpp"
 
 namespace nmmkit::coupling {
 namespace {
