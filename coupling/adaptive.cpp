@@ -34,6 +34,16 @@ void append_material(const From& from, Id p, To& to) {
   to.strength.push_back(from.strength[p]);
 }
 
+/// D̄ = Σ D_r A_r / Σ A_r over element e's waiting particles (Pa): summed in the order
+/// refresh_pnmm_element sums them once they convert, so the same bits.
+Eigen::Matrix3d reserve_mean_stiffness(const AdaptiveZones& A, Id e) {
+  const pnmm::Particles& R = A.reserve;
+  Eigen::Matrix3d DA = Eigen::Matrix3d::Zero();
+  double area = 0;
+  for (Id r = R.begin(e); r < R.end(e); ++r) DA += A.D[r] * R.area[r], area += R.area[r];
+  return DA / area;
+}
+
 }  // namespace
 
 void set_aside_waiting(Model& m, const std::vector<Id>& waiting, const std::vector<int>& zone) {
@@ -80,6 +90,13 @@ void set_aside_waiting(Model& m, const std::vector<Id>& waiting, const std::vect
   z.stress = std::move(kept.stress);
   z.strain.assign(static_cast<size_t>(P.size()), Eigen::Vector3d::Zero());
   z.strain_rate.assign(static_cast<size_t>(P.size()), Eigen::Vector3d::Zero());
+  refresh_waiting_stiffness(m);
+}
+
+void refresh_waiting_stiffness(Model& m) {
+  const AdaptiveZones& A = m.pnmm.adaptive;
+  for (Id e : A.waiting)
+    if (A.reserve.end(e) > A.reserve.begin(e)) m.element_D[e] = reserve_mean_stiffness(A, e);
 }
 
 std::vector<Id> triggered_elements(const Model& m, const Eigen::VectorXd* velocity) {
@@ -235,14 +252,11 @@ Id convert_elements(Model& m, const std::vector<Id>& seeds, const Eigen::VectorX
   for (Id e : queue) {
     const Eigen::Vector3d eps = m.space->strain(e, d_total);
     const Eigen::Vector3d rate = velocity ? m.space->strain(e, *velocity) : Eigen::Vector3d::Zero();
-    // The particles' mean stiffness D̄ = Σ D_p A_p / A: each particle takes
-    // σ_p = σ_e + (D_p − D̄) ε_e, the spread about the mean that a particle zone drawn in
-    // advance has (σ_p − σ̄ = (D_p − D̄) ε for an elastic history), while the mean
-    // Σ σ_p A_p / A stays σ_e, so the force does not jump. Homogeneous: σ_p = σ_e.
-    Eigen::Matrix3d DA = Eigen::Matrix3d::Zero();
-    double area = 0;
-    for (Id r = R.begin(e); r < R.end(e); ++r) DA += A.D[r] * R.area[r], area += R.area[r];
-    const Eigen::Matrix3d D_mean = DA / area;
+    // The particles' mean stiffness D̄ = Σ D_p A_p / A (the waiting element's own D
+    // already): each particle takes σ_p = σ_e + (D_p − D̄) ε_e, the spread about the mean
+    // that a particle zone drawn in advance has (σ_p − σ̄ = (D_p − D̄) ε for an elastic
+    // history), while the mean Σ σ_p A_p / A stays σ_e, so the force does not jump.
+    const Eigen::Matrix3d D_mean = reserve_mean_stiffness(A, e);
     auto& ids = topo.element_particles[e];
     for (Id r = R.begin(e); r < R.end(e); ++r) {
       ids.push_back(P.size());

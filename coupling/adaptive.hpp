@@ -13,14 +13,19 @@
 //   particles' strengths, reaches `trigger`, or when a broken link touches one of its
 //   covers (the crack would otherwise stop there). `buffer` rings of waiting neighbours
 //   (elements sharing a cover) convert with it, so a crack always has particles ahead.
+// * A waiting element's stiffness is its particles' mean D̄_e = Σ D_p A_p / A_e from the
+//   build on (with Weibull heterogeneity it is not the material's D): the stiffness a PNMM
+//   element of a zone drawn in advance has, so the waiting model is that model's elastic
+//   twin. (With the material's D the two parted from the first step: a bar's first break
+//   came 1.6 % late and the tunnel's adaptive ring ejected 2.5 times the mass.)
 // * A converted particle takes its element's strain ε_e (at the total displacement),
-//   strain rate (B v) and stress σ_p = σ_e + (D_p − D̄_e) ε_e, D̄_e = Σ D_p A_p / A_e:
-//   the mean is σ_e, so the force does not jump, and the spread about it is the one a
-//   zone drawn in advance has. With homogeneous particles the element is unchanged:
-//   D̄_e = D_e, σ_p = σ_e, and the particle-sum mass and gravity are the element's
-//   (pnmm/particle_integrals.hpp): a conversion changes the solution by rounding only.
-//   With Weibull heterogeneity D̄_e ≠ D_e; the elastic energy the element's strain would
-//   store changes by ½ εᵀ(D̄_e − D_e) ε A_e t, summed in `stiffness_energy_change`.
+//   strain rate (B v) and stress σ_p = σ_e + (D_p − D̄_e) ε_e: the mean is σ_e, so the
+//   force does not jump, and the spread about it is the one a zone drawn in advance has
+//   (σ_p − σ̄ = (D_p − D̄) ε for an elastic history). The element keeps D̄_e, and the
+//   particle-sum mass and gravity are the element's (pnmm/particle_integrals.hpp): a
+//   conversion changes the solution by rounding only, heterogeneous or not. The change
+//   of the stored energy ½ εᵀ(D̄_e − D_e) ε A_e t over the conversions is summed in
+//   `stiffness_energy_change` (zero but for an element whose D something else set).
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
@@ -71,8 +76,13 @@ struct AdaptiveZones {
 
 /// At the build (coupling/pnmm_build.cpp): moves the particles of the elements `waiting`
 /// (ascending; zone[i] the zone.adaptive of waiting[i]) and their per-particle arrays out
-/// of Model::pnmm into its AdaptiveZones, which then waits with them.
+/// of Model::pnmm into its AdaptiveZones, which then waits with them; each waiting
+/// element takes its particles' mean stiffness (refresh_waiting_stiffness).
 void set_aside_waiting(Model& m, const std::vector<Id>& waiting, const std::vector<int>& zone);
+
+/// Each waiting element's D (Model::element_D) = D̄_e, the mean of its waiting particles'
+/// moduli, as the element of a zone drawn in advance has it (pnmm_build.cpp).
+void refresh_waiting_stiffness(Model& m);
 
 /// The waiting elements whose failure indicator reaches their zone's trigger at the
 /// model's current stress, with `velocity` for the strain rate (nullptr: static, rate 0).

@@ -6,6 +6,7 @@
 
 #include "common/format.hpp"
 #include "common/input_error.hpp"
+#include "coupling/adaptive.hpp"
 #include "coupling/pnmm_build.hpp"
 #include "geometry/polygon.hpp"
 #include "pnmm/strength.hpp"
@@ -42,18 +43,65 @@ std::vector<Id> old_elements(const Model& old, const Model& neu) {
   return out;
 }
 
-/// The old particle of element `e_old` whose triangle holds x (the nearest centroid if
-/// rounding puts x on no triangle).
-Id old_particle(const PnmmState& z, Id e_old, const Vec2& x) {
+/// Of the particles `ids` of `P` (their nodes on `vertices`), the one whose triangle holds
+/// x (the nearest centroid if rounding puts x on no triangle; -1 if none).
+template <class Ids>
+Id particle_at(const pnmm::Particles& P, const std::vector<Vec2>& vertices, const Ids& ids, const Vec2& x) {
   Id best = -1;
   double best_d2 = std::numeric_limits<double>::infinity();
-  for (Id p : z.topology.element_particles[e_old]) {
-    const auto& n = z.particles.nodes[p];
-    if (in_triangle(x, z.particles.vertices[n[0]], z.particles.vertices[n[1]], z.particles.vertices[n[2]])) return p;
-    const double d2 = (z.particles.centroid[p] - x).squaredNorm();
+  for (Id p : ids) {
+    const auto& n = P.nodes[p];
+    if (in_triangle(x, vertices[n[0]], vertices[n[1]], vertices[n[2]])) return p;
+    const double d2 = (P.centroid[p] - x).squaredNorm();
     if (d2 < best_d2) best = p, best_d2 = d2;
   }
   return best;
+}
+
+/// The old particle of element `e_old` whose triangle holds x.
+Id old_particle(const PnmmState& z, Id e_old, const Vec2& x) {
+  return particle_at(z.particles, z.particles.vertices, z.topology.element_particles[e_old], x);
+}
+
+/// The ids begin..end − 1.
+struct IdRange {
+  Id b, e;
+  struct It {
+    Id i;
+    Id operator*() const { return i; }
+    It& operator++() { return ++i, *this; }
+    bool operator!=(const It& o) const { return i != o.i; }
+  };
+  It begin() const { return {b}; }
+  It end() const { return {e}; }
+};
+
+/// The excavated model's waiting particles (zone.adaptive) take the draws (modulus,
+/// strength) of the rock they were part of: the old model's waiting particle there, or
+/// its particle if that element had converted; then each waiting element's D̄ and
+/// weakest strength follow them (a new build draws by particle index, and the hole
+/// shifts the indices).
+void carry_waiting_draws(const PnmmState& zo, const std::vector<Id>& element_old, Model& m) {
+  AdaptiveZones& A = m.pnmm.adaptive;
+  const AdaptiveZones& Ao = zo.adaptive;
+  pnmm::Particles& R = A.reserve;
+  for (Id r = 0; r < R.size(); ++r) {
+    const Id e_old = element_old[R.element[r]];
+    const Vec2 x = R.centroid[r];
+    const bool waited = e_old < static_cast<Id>(Ao.zone.size()) && Ao.zone[e_old] >= 0;
+    if (waited) {
+      const Id q = particle_at(Ao.reserve, zo.particles.vertices, IdRange{Ao.reserve.begin(e_old), Ao.reserve.end(e_old)}, x);
+      if (q < 0) continue;
+      A.D[r] = Ao.D[q], A.E[r] = Ao.E[q], A.rho[r] = Ao.rho[q], A.strength[r] = Ao.strength[q];
+    } else {
+      const Id q = zo.topology.element_particles[e_old].empty() ? -1 : old_particle(zo, e_old, x);
+      if (q < 0) continue;
+      A.D[r] = zo.D[q], A.E[r] = zo.E[q], A.rho[r] = zo.rho[q], A.strength[r] = zo.strength[q];
+    }
+  }
+  for (Id e : A.waiting)
+    if (R.end(e) > R.begin(e)) m.pnmm.element_strength[e] = pnmm::weakest_strength(A.strength, R.begin(e), R.end(e));
+  refresh_waiting_stiffness(m);
 }
 
 double total_area(const Model& m) {
@@ -156,6 +204,7 @@ void excavate(Simulation& sim, int index, const Logger& log) {
       if (e < static_cast<Id>(z.damped.size()) && e_old >= 0 && e_old < static_cast<Id>(zo.damped.size()))
         z.damped[e] = zo.damped[e_old];
     }
+    if (z.adaptive.any_waiting()) carry_waiting_draws(zo, element_old, m);
   }
   m.time = old.time;
 

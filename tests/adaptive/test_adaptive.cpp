@@ -11,8 +11,8 @@
 //    stress, at the same time, along the same links as the bar drawn all PNMM in
 //    advance (2 % asked; measured equal to rounding, since the elements convert at 0.8 of
 //    their strength before any link can fail), with under half the particle work.
-//  * With Weibull heterogeneity the runs differ (the converted particles' mean stress
-//    followed the element's D until they converted): reported, and bounded.
+//  * With Weibull heterogeneity too: a waiting element has its particles' mean stiffness,
+//    so the adaptive bar equals the drawn one until its first break.
 //  * A crack that reaches an NMM element outside every adaptive range stops there with
 //    one log line naming the place and the deck line; one that reaches an adaptive
 //    range converts it and runs on.
@@ -192,29 +192,44 @@ TEST(Adaptive, BreaksAtTheSameLoadAlongTheSamePathAsTheZoneDrawnInAdvance) {
   EXPECT_LT(std::abs(adaptive.closing), 0.01 * adaptive.largest);
 }
 
-TEST(Adaptive, WeibullHeterogeneityIsReportedAndBounded) {
-  // The converted particles' mean stress followed the element's D (not their own D̄)
-  // until they converted, so the runs part: measured first break 1.6 % later, 100
-  // against 89 broken links, and the peak axial stress at the band (reached at 0.8 ms,
-  // after the first breaks, while the fragments press on each other) 3.5 % lower at the
-  // deck's 1 µs grid, 2.4–2.5 % lower with a 0.25 or 0.125 µs grid. (It was 0.8 % higher
-  // while the contacts' penalty cap counted every candidate pair in the search margin,
-  // which softened nearly all the bar's contacts; it now counts the points near closing,
-  // and the contacts keep the deck's kn.) Bounds: the first break within 5 % and the
-  // peak within 5 % (converted particles that all took σ_e, without the spread
-  // (D_p − D̄) ε, measured −2.6 % and −7.8 % on the probe's σxx), the energy budget
-  // closing within 1 % of its largest term, and a stiffness change that is reported.
+TEST(Adaptive, WithWeibullHeterogeneityTheWaitingModelIsTheDrawnModelsElasticTwin) {
+  // A waiting element takes its particles' mean stiffness D̄ from the build on, as the
+  // element of a zone drawn in advance has it, so with Weibull moduli (m = 6: a particle's
+  // E spreads by 20 %) the adaptive bar moves as the drawn one until the first link breaks
+  // (1e-10 of each history's range, the elastic equality's bound; measured 3e-15), breaks
+  // at the same step, and no conversion changes the stored energy. (With the material's D instead, the
+  // runs parted from the first step: the first break came 1.6 % late, the peak axial
+  // stress 3.5 % low.) After the first break they part: a link between a converted and a
+  // waiting element exists in the adaptive bar only once both have converted. The peak
+  // (at the probe, after the first break: measured −1.8 %) is bounded by the 2 %.
   const BarRun drawn = run({{"mode", "pnmm"}, {"weibull", "6"}});
   const BarRun adaptive = run({{"mode", "adaptive"}, {"weibull", "6"}});
+  ASSERT_GT(drawn.first_break_time, 0);
+  ASSERT_GT(adaptive.adaptive.converted, 0);
+  ASSERT_EQ(adaptive.rows.size(), drawn.rows.size());
+  // The steps before the first break in either run (column "broken").
+  const size_t broken = std::find(drawn.names.begin(), drawn.names.end(), "broken") - drawn.names.begin();
+  ASSERT_LT(broken, drawn.names.size());
+  size_t intact = 0;
+  while (intact < drawn.rows.size() && drawn.rows[intact][broken] == 0 && adaptive.rows[intact][broken] == 0) ++intact;
+  ASSERT_GT(intact, 10U);
+  BarRun a = adaptive, d = drawn;
+  a.rows.resize(intact), d.rows.resize(intact);
+  // The motion (the band's stress probe reads a particle's own stress in the drawn bar and
+  // the element's mean in a waiting element: they differ by the particle's (D_p − D̄) ε
+  // until the element converts, 10 % of the probe's range here).
+  const double before = history_difference(a, d, {"ux_mid", "vy_mid", "Ek"});
   const double change = adaptive.adaptive.stiffness_energy_change;
-  std::printf("Weibull m = 6: first break %.6g s (drawn %.6g s), peak %.6g Pa (drawn %.6g Pa), broken %zu (drawn %zu), "
+  std::printf("Weibull m = 6: %.3g of each history's range over the %zu steps before the first break; first break "
+              "%.6g s (drawn %.6g s), peak %.6g Pa (drawn %.6g Pa), broken %zu (drawn %zu), %ld elements converted, "
               "stiffness energy change %.3g J (largest budget term %.3g J)\n",
-              adaptive.first_break_time, drawn.first_break_time, adaptive.peak_axial, drawn.peak_axial,
-              adaptive.broken_midpoints.size(), drawn.broken_midpoints.size(), change, adaptive.largest);
-  EXPECT_TRUE(std::isfinite(change));
-  EXPECT_NE(change, 0.0);
-  EXPECT_LT(std::abs(adaptive.first_break_time / drawn.first_break_time - 1), 0.05);
-  EXPECT_LT(std::abs(adaptive.peak_axial / drawn.peak_axial - 1), 0.05);
+              before, intact, adaptive.first_break_time, drawn.first_break_time, adaptive.peak_axial, drawn.peak_axial,
+              adaptive.broken_midpoints.size(), drawn.broken_midpoints.size(), adaptive.adaptive.converted, change,
+              adaptive.largest);
+  EXPECT_LT(before, 1e-10);
+  EXPECT_EQ(adaptive.first_break_time, drawn.first_break_time) << "the first break at the same step";
+  EXPECT_LT(std::abs(change), 1e-12 * adaptive.largest) << "a conversion stores no energy";
+  EXPECT_LT(std::abs(adaptive.peak_axial / drawn.peak_axial - 1), 0.02);
   EXPECT_LT(std::abs(adaptive.closing), 0.01 * adaptive.largest);
   EXPECT_LT(std::abs(drawn.closing), 0.01 * drawn.largest);
 }

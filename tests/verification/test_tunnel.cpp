@@ -165,6 +165,44 @@ TEST(Tunnel, ExcavatedTunnelKeepsItsElementsWeakestStrengths) {
   EXPECT_GT(checked, 100);
 }
 
+// The same with the near field left to a zone.adaptive: the excavated model's waiting
+// particles keep the draws of the rock they were part of (the pre-excavation model's, at
+// the same place), and each waiting element's stiffness is their mean D̄ and its weakest
+// strength their least, exactly (coupling/adaptive.hpp: the waiting model is the drawn
+// model's elastic twin).
+TEST(Tunnel, ExcavatedAdaptiveTunnelKeepsItsWaitingParticlesDraws) {
+  std::map<std::pair<double, double>, std::pair<double, double>> before;  // centroid -> (E, tensile)
+  const Solved ex = run_deck_stages(
+      source_path("examples/tunnel_rockburst/deck.lua"),
+      {{"size", "small"}, {"h", "0.5"}, {"stages", "static"}, {"excavate", "1"}, {"adaptive", "1"}}, false,
+      [&](const Solved& s) {
+        if (!before.empty()) return;  // the first static stage: the rock before the excavation
+        const auto& A = s.model->pnmm.adaptive;
+        for (Id r = 0; r < A.reserve.size(); ++r)
+          before[{A.reserve.centroid[r].x(), A.reserve.centroid[r].y()}] = {A.E[r], A.strength[r].tensile};
+      });
+  const auto& A = ex.model->pnmm.adaptive;
+  ASSERT_GT(before.size(), 100U) << "the model before the excavation was seen";
+  ASSERT_GT(A.waiting.size(), 100U);
+  long carried = 0;
+  for (Id r = 0; r < A.reserve.size(); ++r) {
+    const auto it = before.find({A.reserve.centroid[r].x(), A.reserve.centroid[r].y()});
+    if (it == before.end()) continue;  // a particle the hole's edge remeshed
+    EXPECT_EQ(A.E[r], it->second.first) << r;
+    EXPECT_EQ(A.strength[r].tensile, it->second.second) << r;
+    ++carried;
+  }
+  EXPECT_GT(carried, static_cast<long>(A.reserve.size()) / 2);
+  for (Id e : A.waiting) {
+    Eigen::Matrix3d DA = Eigen::Matrix3d::Zero();
+    double area = 0, tensile = 1e300;
+    for (Id r = A.reserve.begin(e); r < A.reserve.end(e); ++r)
+      DA += A.D[r] * A.reserve.area[r], area += A.reserve.area[r], tensile = std::min(tensile, A.strength[r].tensile);
+    EXPECT_EQ(ex.model->element_D[e], DA / area) << e;
+    EXPECT_EQ(ex.model->pnmm.element_strength[e].tensile, tensile) << e;
+  }
+}
+
 // A static stage whose fracture cascade frees blocks has no equilibrium: refused with
 // what to do (run it dynamically or raise the strength), not "add bc.fix". Case c's
 // sidewalls carry 14 MPa of hoop tension; links of 5 MPa break there.
