@@ -7,7 +7,8 @@
 #   CASE=c bash bench/tunnel_tradeoff.sh                       (another in-situ case; default a)
 #   SWEEP=particles bash bench/tunnel_tradeoff.sh              (only the particle sizes, ring 2, far 0.125 m)
 #   THREADS=1 LIMIT=900 bash bench/tunnel_tradeoff.sh          (one thread per run; a run's time limit in s)
-# The runs are sequential; the whole sweep takes about an hour on 2 cores.
+#   NEWMARK=0 bash bench/tunnel_tradeoff.sh                    (without the Newmark point)
+# The runs are sequential; the whole sweep takes about half an hour here with one thread.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$root/build/release}"
@@ -37,22 +38,24 @@ if [ "${SWEEP:-all}" = particles ]; then
   exit 0
 fi
 
-# The reference first: the finest particles, the widest ring, the finest far field.
-run finest          size=fine ring=2.5 h=0.125
+# The reference first: the finest particles in the deck's ring (3 a), the finest far field.
+run finest          size=fine ring=3 h=0.125
+# The deck's default (particles 0.05 m, ring 3 a, covers 0.125 m), then each knob from it.
+run default         size=default
 # Near-field particle size.
-run hp_0.05         size=default ring=2.5 h=0.125
-run hp_0.1          size=small ring=2.5 h=0.125
-# Ring radius (with the default particles).
-run ring_2.0        size=default ring=2.0 h=0.125
-run ring_1.5        size=default ring=1.5 h=0.125
+run hp_0.1          size=small ring=3 h=0.125
+# Ring radius.
+run ring_2.5        size=default ring=2.5
+run ring_2.0        size=default ring=2.0
 # Far-field cover size.
-run far_0.25        size=default ring=2.0 h=0.25
-run far_0.5         size=default ring=2.0 h=0.5
-# Time step: half the automatic one (the default is 0.9 of the critical step).
-run dt_half         size=default ring=2.0 h=0.25 dt=3e-6
-# The run.sh size.
-run small_default   size=small ring=2.0 h=0.25
-# Time scheme: Newmark (implicit, average acceleration) at the particle-crossing step.
-run newmark_small   size=small ring=2.0 h=0.25 scheme=newmark
+run far_0.25        size=default h=0.25
+run far_0.5         size=default h=0.5
+# Time step: half the automatic one (0.9 of the critical step, 4.57e-6 s).
+run dt_half         size=default dt=2.3e-6
+# The cheapest: coarse particles and far field.
+run small_coarse    size=small h=0.25
+# Time scheme: Newmark (implicit, average acceleration) at the particle-crossing step
+# (about 15 minutes alone; NEWMARK=0 leaves it out).
+if [ "${NEWMARK:-1}" != 0 ]; then run newmark_small size=small h=0.25 scheme=newmark; fi
 
 /usr/bin/python3 "$root/bench/tunnel_tradeoff.py" "$out" "$out/pareto.png" | tee "$out/table.md"

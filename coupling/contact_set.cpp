@@ -271,7 +271,7 @@ double ContactSet::skin_for_call(const Model& m, const Eigen::VectorXd& d, doubl
 
 long ContactSet::explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen::VectorXd& v, double t,
                                  double damping, const Eigen::VectorXd& mass, double omega2_cap, Eigen::VectorXd& R,
-                                 Eigen::VectorXd* rows, nmm::ExplicitTotals& totals) {
+                                 Eigen::VectorXd* rows, nmm::ExplicitTotals& totals, std::vector<Id>* row_dofs) {
   auto& z = m.pnmm;
   std::fill(z.wall_force.begin(), z.wall_force.end(), Vec2(0, 0));
   const long np = static_cast<long>(points_.size());
@@ -357,6 +357,7 @@ long ContactSet::explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen
     if (reach_[i] == Reach::Near) {
       capped += scale < 1;
       if (rows) add_point_rows(*rows, g.dofs, g.wa, g.wb, pair, c.area, scale * law_.kn, scale * law_.ks, c.n);
+      if (row_dofs) row_dofs->insert(row_dofs->end(), g.dofs.begin(), g.dofs.begin() + (pair ? 12 : 6));
       if (cap)
         for (int k = 0; k < (pair ? 12 : 6); ++k) raw_rows_[g.dofs[k]] = 0;  // back to zero for the next call
     }

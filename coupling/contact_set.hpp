@@ -101,8 +101,9 @@ class ContactSet {
   /// dashpot of `damping` × the critical one (kn · area on the lighter particle). Also the
   /// walls' forces (PnmmState::wall_force), the energies into totals, and the Gershgorin
   /// row bound of each contact that is closed or open within kContactSkin particle sizes
-  /// into *rows (N/m per dof; left out when null): the others cannot close before the
-  /// next call, which tests them again.
+  /// into *rows (N/m per dof; left out when null), and the dofs it added to into *row_dofs
+  /// (repeats and all): the others cannot close before the next call, which tests them
+  /// again.
   /// An open point farther than the skin (kContactSkin particle sizes, or kSkinMotion
   /// times the largest move of a jump since the last call if more) is only tested with
   /// pnmm::contact_gap, not evaluated: the law would leave it open with no force. In the
@@ -121,7 +122,7 @@ class ContactSet {
   /// number of near points capped.
   long explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen::VectorXd& v, double t, double damping,
                        const Eigen::VectorXd& mass, double omega2_cap, Eigen::VectorXd& R, Eigen::VectorXd* rows,
-                       nmm::ExplicitTotals& totals);
+                       nmm::ExplicitTotals& totals, std::vector<Id>* row_dofs = nullptr);
 
   /// Checkpoints: the points, their states and the search's memory (the Verlet list, the
   /// displacement it was made at, the pairs' initial overlaps). Caches are made again.

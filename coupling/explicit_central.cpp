@@ -110,7 +110,24 @@ void Stepper::explicit_masses(double max_added_mass) {
     piece_rows_.setZero(n);
     pieces_.add_rows(m_, piece_rows_);
   }
+  refresh_spring_dofs();
   explicit_.invalidate();
+}
+
+void Stepper::refresh_spring_dofs() {
+  const Id n = m_.n_dofs();
+  auto nonzeros = [n](const Eigen::VectorXd& rows, std::vector<Id>& out) {
+    out.clear();
+    for (Id i = 0; i < std::min<Id>(n, static_cast<Id>(rows.size())); ++i)
+      if (rows[i] != 0) out.push_back(i);
+  };
+  nonzeros(piece_rows_, piece_dofs_);
+  nonzeros(contact_rows_, contact_dofs_);
+  element_ratio_ = -1;
+  if (static_cast<Id>(element_rows_.size()) == n && static_cast<Id>(mexp_.size()) == n) {
+    element_ratio_ = 0;
+    for (Id i = 0; i < n; ++i) element_ratio_ = std::max(element_ratio_, element_rows_[i] / mexp_[i]);
+  }
 }
 
 double Stepper::explicit_omega2() const {
@@ -120,26 +137,31 @@ double Stepper::explicit_omega2() const {
   // e_i + s_i). The first wins where a dof's own rows are light; the second where the
   // elements' largest rows and the springs' lie on different dofs, as after a split
   // (the shattered Brazilian disc: a 5 % larger step, enough for half the sub-steps).
-  const Id n = m_.n_dofs();
-  const bool rows = static_cast<Id>(element_rows_.size()) == n;
-  double extra = 0, sum = 0;
-  for (Id i = 0; i < n; ++i) {
+  // Over the springs' dofs alone: elsewhere s_i = 0 adds nothing to the first bound, and
+  // (e_i + 0) / m_i = e_i / m_i ≤ element_ratio_ to the second (the same bits as a pass
+  // over every dof).
+  const bool rows = element_ratio_ >= 0;
+  double extra = 0, sum = rows ? element_ratio_ : 0;
+  auto visit = [&](Id i) {
     const double s = piece_rows_[i] + contact_rows_[i];
     extra = std::max(extra, s / mexp_[i]);
     if (rows) sum = std::max(sum, (element_rows_[i] + s) / mexp_[i]);
-  }
+  };
+  for (Id i : piece_dofs_) visit(i);
+  for (Id i : contact_dofs_) visit(i);
   return rows && extra > 0 ? std::min(omega_el2_ + extra, std::max(sum, omega_el2_)) : omega_el2_ + extra;
 }
 
 void Stepper::explicit_interface_forces(double t, Eigen::VectorXd& R) {
   explicit_totals_ = {};
-  contact_rows_.setZero();
+  for (Id i : contact_dofs_) contact_rows_[i] = 0;  // the last call's, the only nonzeros
+  contact_dofs_.clear();
   if (!has_interfaces()) return;
   const Eigen::VectorXd& d = force_displacement();
   const double zeta = m_.scene->contact.damping;
   pieces_.explicit_forces(m_, d, m_.velocity, zeta, R, explicit_totals_);
   const long capped = contacts_.explicit_forces(m_, d, m_.velocity, t, zeta, mexp_, kContactCap * omega_el2_, R,
-                                               &contact_rows_, explicit_totals_);
+                                               &contact_rows_, explicit_totals_, &contact_dofs_);
   max_capped_contacts_ = std::max(max_capped_contacts_, capped);
 }
 

@@ -348,6 +348,13 @@ class Stepper {
   Eigen::VectorXd piece_rows_;     // Gershgorin rows of the interface pieces, N/m
   long max_capped_contacts_ = 0;   // explicit: most contact points capped in one step
   Eigen::VectorXd contact_rows_;   // ... of the contacts of the current step, N/m
+  // explicit_omega2's inputs, so that it reads the springs' dofs alone (a pass over every
+  // dof at each sub-step was 4 % of the default tunnel's burst): the dofs where
+  // piece_rows_ and contact_rows_ may be nonzero, and max_i e_i / m_i of the elements'
+  // rows (1/s², -1: none), all made with the masses (refresh_spring_dofs).
+  std::vector<Id> piece_dofs_, contact_dofs_;
+  double element_ratio_ = -1;
+  void refresh_spring_dofs();
   double omega_el2_ = -1;          // (rad/s)², from kel0 and mexp_
   MassScaling scaling_;
   // Of mexp_, kept across fracture events. One cache serves both modes: a switch remakes

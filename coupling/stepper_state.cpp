@@ -129,6 +129,7 @@ void Stepper::load_state(ArchiveReader& in) {
   explicit_.invalidate();
   in.get(mexp_), in.get(piece_rows_), in.get(contact_rows_), in.get(element_rows_);
   element_level_.clear();  // derived from element_rows_ and mexp_ at the next subcycled step
+  refresh_spring_dofs();
   in.get(max_capped_contacts_), in.get(omega_el2_);
   in.get(scaling_.mass), in.get(scaling_.added), in.get(scaling_.target_dt), in.get(scaling_.scaled_dofs);
   in.get(explicit_totals_), in.get(budget_);
