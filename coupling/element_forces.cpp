@@ -116,32 +116,36 @@ void ElementForces::index_slots(const Model& m) {
   index_damped(m);
 }
 
-void ElementForces::damp(const Model& m, const std::vector<Id>& elements) {
-  if (elements.empty()) return;
-  for (Id e : elements) damped_mark_[e] = 1;
-  index_damped(m);
+void ElementForces::damp(const std::vector<Id>& elements) {
+  std::vector<Id> fresh, fresh_dofs;
+  for (Id e : elements)
+    if (!damped_mark_[e]) damped_mark_[e] = 1, fresh.push_back(e);
+  if (fresh.empty()) return;
+  for (Id e : fresh)
+    for (Id d : dofs_[e])
+      if (!damped_dof_mark_[d]) damped_dof_mark_[d] = 1, fresh_dofs.push_back(d);
+  auto merge_in = [](std::vector<Id>& into, std::vector<Id>& more) {
+    std::sort(more.begin(), more.end());
+    const auto mid = static_cast<std::ptrdiff_t>(into.size());
+    into.insert(into.end(), more.begin(), more.end());
+    std::inplace_merge(into.begin(), into.begin() + mid, into.end());
+  };
+  merge_in(damped_, fresh);
+  merge_in(damped_dofs_, fresh_dofs);
 }
 
 void ElementForces::index_damped(const Model& m) {
   const Id ne = m.n_elements(), n = m.n_dofs();
   damped_.clear();
+  damped_dof_mark_.assign(static_cast<size_t>(n), 0);
   for (Id e = 0; e < ne; ++e)
-    if (damped_mark_[e]) damped_.push_back(e);
-  // The damped slots, marked from their elements and read back in slot order (dof by dof,
-  // element order within): a scan of every slot's element was a quarter of this setup.
-  damped_slot_.assign(slot_force_.size(), 0);
-  for (Id e : damped_)
-    for (int k = 0; k < 6; ++k) damped_slot_[slot_position_[6 * static_cast<size_t>(e) + k]] = 1;
+    if (damped_mark_[e]) {
+      damped_.push_back(e);
+      for (Id d : dofs_[e]) damped_dof_mark_[d] = 1;
+    }
   damped_dofs_.clear();
-  damped_start_.assign(1, 0);
-  damped_slots_.clear();
-  for (Id d = 0; d < n; ++d) {
-    for (int q = dof_start_[d]; q < dof_start_[d + 1]; ++q)
-      if (damped_slot_[q]) damped_slots_.push_back(q);
-    if (static_cast<int>(damped_slots_.size()) == damped_start_.back()) continue;
-    damped_dofs_.push_back(d);
-    damped_start_.push_back(static_cast<int>(damped_slots_.size()));
-  }
+  for (Id d = 0; d < n; ++d)
+    if (damped_dof_mark_[d]) damped_dofs_.push_back(d);
 }
 
 inline void ElementForces::refresh_element(const Model& m, Id e) const {
@@ -266,9 +270,11 @@ void ElementForces::subtract_pnmm_viscous_force(const Eigen::VectorXd& v, double
   const auto n = static_cast<Id>(damped_dofs_.size());
 #pragma omp parallel for schedule(static) if (n >= parallel_min())
   for (Id i = 0; i < n; ++i) {
+    const Id d = damped_dofs_[i];
     double sum = 0;
-    for (int q = damped_start_[i]; q < damped_start_[i + 1]; ++q) sum += slots[damped_slots_[q]];
-    out[damped_dofs_[i]] -= sum;
+    for (int q = dof_start_[d]; q < dof_start_[d + 1]; ++q)
+      if (damped_mark_[dof_slots_[q] / 6]) sum += slots[q];
+    out[d] -= sum;
   }
 }
 

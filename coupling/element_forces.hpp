@@ -57,7 +57,7 @@ class ElementForces {
   /// The listed elements are damped from now on (their damping came on:
   /// coupling/damping_onset.hpp). Their force slots hold their elastic force until the
   /// next viscous pass.
-  void damp(const Model& m, const std::vector<Id>& elements);
+  void damp(const std::vector<Id>& elements);
   /// R −= β ∫ Bᵀ D B v dA·t over the damped elements (N): the PNMM elements and those
   /// waiting in zone.adaptive ranges whose fracture damping is on (PnmmState::damped at
   /// the setup, and those damp() added since): Kelvin–Voigt damping of the fracture zone
@@ -124,15 +124,15 @@ class ElementForces {
   mutable std::vector<double> slot_force_;
   std::vector<int> dof_start_, dof_slots_;  // dof_slots_[q] = 6 e + k of position q
   std::vector<int> slot_position_;
-  // The damped elements alone, and their dofs with their slots in element
-  // order: the fracture damping's pass costs the near field, not the whole model (a
-  // gather over every dof of the far field took 6 % of the default tunnel's run).
+  // The damped elements alone (ascending), and their dofs (ascending): the fracture
+  // damping's pass costs the near field, not the whole model (a gather over every dof of
+  // the far field took 6 % of the default tunnel's run). Kept by merging as damping comes
+  // on (a rebuild over every slot at each onset was 2 % of the tunnel's burst).
   std::vector<Id> damped_;
-  std::vector<char> damped_mark_;  // 1 for an element the fracture damping damps
+  std::vector<char> damped_mark_;      // 1 for an element the fracture damping damps
   std::vector<Id> damped_dofs_;
-  std::vector<int> damped_start_, damped_slots_;  // positions in slot_force_
-  std::vector<char> damped_slot_;                 // setup's scratch: 1 for a damped slot
-  std::vector<int> fill_;                         // setup's scratch: the next slot of each dof
+  std::vector<char> damped_dof_mark_;  // 1 for a dof in damped_dofs_
+  std::vector<int> fill_;              // setup's scratch: the next slot of each dof
 };
 
 }  // namespace nmmkit::coupling

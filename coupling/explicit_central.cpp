@@ -213,7 +213,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   // With trigger 0 every element is on from the stage start (split ones from their split).
   auto damping_onsets_now = [&](bool start) {
     if (beta_f == 0 || (!start && stage.fracture_damping_trigger == 0)) return;
-    elements_.damp(m_, damping_onsets(m_, stage.fracture_damping_trigger, onset_scratch_));
+    elements_.damp(damping_onsets(m_, stage.fracture_damping_trigger, onset_scratch_));
   };
   if (!resume) damping_onsets_now(true);
   const double t0 = run_.t0;
@@ -435,7 +435,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
           // the end of this step on (their force slots then hold the damping force that
           // the next subcycled step's halo reads). The default tunnel with trigger 0.5
           // took 2400 of its 2821 steps for all, 1.5 times the run's cost, without this.
-          if (beta_f != 0) elements_.damp(m_, switch_on(m_, fine_region_.active_elements()));
+          if (beta_f != 0) elements_.damp(switch_on(m_, fine_region_.active_elements()));
         }
         // A whole coarse step, or (after one that ended early) what is left of it: the
         // coarse dofs take Hc = n_fine h_f, and the next step is on the coarse grid again.
