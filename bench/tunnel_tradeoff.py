@@ -8,7 +8,8 @@ SWEEP_DIR holds one folder per run (its nmmkit output) and runs.txt, one line pe
 "<name> <peak RSS kB> <the -D parameters>"; the first line is the reference (the finest).
 
 Errors, each against the reference run:
-- hoop: the wall hoop stress histories (crown, both sidewalls) before the reference's
+- hoop: the wall hoop stress histories (crown, both sidewalls; the deck's disc means
+  hoop_*_disc where both runs have them, else its point probes) before the reference's
   first broken link, the largest difference over that window relative to the largest
   |value| there (the run's history interpolated to the reference's times);
 - broken links, failure depth (the largest over the sectors), ejected mass and their
@@ -68,7 +69,12 @@ def main():
         s, h = load(os.path.join(sweep, name))
         m = measures(s)
         hoop = 0.0
-        for key in ("hoop_right", "hoop_left", "hoop_crown"):
+        # The disc means (the rock 0 to 0.2 m from the wall) where the deck has them: a
+        # point probe reads one particle, whose place moves with the particle size.
+        keys = ("hoop_right_disc", "hoop_left_disc", "hoop_crown_disc")
+        if not all(k in ref_h and k in h for k in keys):
+            keys = ("hoop_right", "hoop_left", "hoop_crown")
+        for key in keys:
             ref = ref_h[key][window]
             mine = np.interp(ref_h["time"][window], h["time"], h[key])
             hoop = max(hoop, np.max(np.abs(mine - ref)) / np.max(np.abs(ref)))
@@ -95,17 +101,20 @@ def main():
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        fig, ax = plt.subplots(figsize=(8, 5))
+        fig, ax = plt.subplots(figsize=(8, 5.5))
+        floor = 0.1  # %: an error of zero is drawn here (log axis)
         for key, label, marker in (("hoop", "wall hoop history before fracture", "o"),
-                                   ("e_broken", "broken links", "s"), ("e_ejected_mass", "ejected mass", "^")):
+                                   ("e_depth", "failure depth", "D"), ("e_broken", "broken links", "s"),
+                                   ("e_ejected_mass", "ejected mass", "^")):
             xs = [r["wall"] / ref_wall for r in rows[1:]]
-            ys = [100 * r[key] for r in rows[1:]]
+            ys = [max(floor, 100 * r[key]) for r in rows[1:]]
             ax.scatter(xs, ys, marker=marker, label=label)
         for r in rows[1:]:
-            ax.annotate(r["name"], (r["wall"] / ref_wall, 100 * r["e_broken"]), fontsize=7, xytext=(3, 3),
+            ax.annotate(r["name"], (r["wall"] / ref_wall, max(floor, 100 * r["hoop"])), fontsize=7, xytext=(3, -9),
                         textcoords="offset points")
         ax.legend(fontsize=8)
         ax.set_xscale("log")
+        ax.set_yscale("log")
         ax.set_xlabel("wall time / the finest run's")
         ax.set_ylabel("error against the finest run (%)")
         ax.set_title("tunnel rockburst: cost against error (bench/tunnel_tradeoff.sh)")

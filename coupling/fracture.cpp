@@ -211,8 +211,18 @@ FractureChange apply_fracture(Model& m, const std::vector<Id>& broken) {
         if (children.count(list[i]))
           for (Id c : children.at(list[i])) list.push_back(c);
     }
-    for (auto& probe : m.probes)
+    for (auto& probe : m.probes) {
       if (probe.element >= 0 && children.count(probe.element)) probe.element = owner(probe.element, probe.point);
+      // A disc's elements: the split ones' children too (PNMM: read by their particles).
+      const size_t n0 = probe.disc_elements.size();
+      for (size_t i = 0; i < n0; ++i)
+        if (children.count(probe.disc_elements[i]))
+          for (Id c : children.at(probe.disc_elements[i])) {
+            probe.disc_elements.push_back(c);
+            probe.disc_centroid.push_back(probe.disc_centroid[i]);
+            probe.disc_area.push_back(0);
+          }
+    }
     // Joint pieces on a split element: the child nearest to the piece's midpoint.
     for (Id i = 0; i < m.n_joint_interfaces; ++i) {
       auto& piece = m.interfaces[i];

@@ -8,6 +8,7 @@
 
 #include "common/clock.hpp"
 #include "common/format.hpp"
+#include "coupling/disc_probe.hpp"
 #include "coupling/groups.hpp"
 #include "coupling/model_size.hpp"
 #include "coupling/initial_stress.hpp"
@@ -302,7 +303,9 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log, const 
     log(LogLevel::Info, "joint interfaces: " + std::to_string(m.interfaces.size()) + " pieces");
 
   for (const auto& h : scene.histories) {
-    HistoryProbe probe{h.name, h.quantity, Vec2(0, 0), -1, -1};
+    HistoryProbe probe;
+    probe.name = h.name;
+    probe.quantity = h.quantity;
     for (size_t w = 0; w < scene.walls.size(); ++w)
       if (!h.target.empty() && scene.walls[w].name == h.target) probe.wall = static_cast<Id>(w);
     if (h.point) {
@@ -320,6 +323,10 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log, const 
         throw InputError("history '" + h.name + "': the point " + fmt_point(*h.point) +
                              " is outside the domain (or in a hole); move it into the rock",
                          h.line);
+      if (h.radius > 0) {
+        probe.radius = h.radius;
+        for (Id e = 0; e < m.n_elements(); ++e) add_disc_element(m, probe, e);
+      }
     }
     m.probes.push_back(std::move(probe));
   }

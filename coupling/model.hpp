@@ -68,6 +68,13 @@ struct HistoryProbe {
   Vec2 point{0, 0};
   Id element = -1;  // for point quantities
   Id wall = -1;     // for wall_force_x|y: index into Scene::walls
+  // stress_* over a disc (History::radius > 0): the elements that may hold a particle or
+  // a centroid inside it (those whose bounding box meets the disc's, and the elements
+  // fracture splits off them), with each one's centroid and area (m, m²).
+  double radius = 0;
+  std::vector<Id> disc_elements;
+  std::vector<Vec2> disc_centroid;
+  std::vector<double> disc_area;
 };
 
 struct PhaseTimes {

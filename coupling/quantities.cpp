@@ -2,6 +2,7 @@
 #include <stdexcept>
 
 #include "coupling/adaptive.hpp"
+#include "coupling/disc_probe.hpp"
 #include "coupling/external_force.hpp"
 #include "coupling/fracture.hpp"
 #include "coupling/stepper.hpp"
@@ -55,9 +56,12 @@ double Stepper::probe(const HistoryProbe& p) const {
     if (q == "velocity_x" || q == "velocity_y") return component(m_.velocity);
     if (q == "acceleration_x" || q == "acceleration_y") return component(m_.acceleration);
     if (q.rfind("stress_", 0) == 0) {
-      // A PNMM element: the stress of the particle holding the point (the nearest).
+      // Over a disc: the mean of the particles and elements in it (disc_probe.hpp). At
+      // the point: a PNMM element's particle holding the point (the nearest).
+      const std::optional<Eigen::Vector3d> mean =
+          p.radius > 0 ? disc_mean_stress(m_, p) : std::optional<Eigen::Vector3d>();
       const Id particle = m_.element_method[p.element] == 1 ? nearest_particle(m_, p.element, p.point) : -1;
-      const Eigen::Vector3d& sigma = particle >= 0 ? m_.pnmm.stress[particle] : m_.stress[p.element];
+      const Eigen::Vector3d& sigma = mean ? *mean : particle >= 0 ? m_.pnmm.stress[particle] : m_.stress[p.element];
       if (q == "stress_xx") return sigma[0];
       if (q == "stress_yy") return sigma[1];
       if (q == "stress_xy") return sigma[2];

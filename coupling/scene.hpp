@@ -134,6 +134,7 @@ struct History {
   std::optional<Vec2> point;  // for point quantities
   std::string target;         // for wall quantities
   int line = 0;
+  double radius = 0;          // m, stress_*: the mean over the disc of this radius (0: at the point)
 };
 
 struct VtkOutput {

@@ -25,7 +25,7 @@ bool in(const std::vector<std::string>& list, const std::string& s) {
 }
 
 int history_add(lua_State* L, Builder& b) {
-  check_arg_count(L, 2, 3, "history.add(\"crown_uy\", \"displacement_y\", {0, 1.05})");
+  check_arg_count(L, 2, 4, "history.add(\"crown_uy\", \"displacement_y\", {0, 1.05})");
   coupling::History h;
   h.name = to_string(L, 1, "argument 1 (the column name)");
   // The name becomes a history.csv column.
@@ -39,7 +39,20 @@ int history_add(lua_State* L, Builder& b) {
       fail(fmt::format("history '{}' is already recorded (line {}); give this one another name",
                        h.name, other.line));
   h.quantity = to_string(L, 2, "argument 2 (the quantity)");
-  const bool has_third = lua_gettop(L) == 3;
+  const bool has_third = lua_gettop(L) >= 3;
+  if (lua_gettop(L) == 4) {
+    // stress_* over a disc: { radius = ρ }.
+    if (h.quantity.rfind("stress_", 0) != 0)
+      fail(fmt::format("{} takes no fourth argument (a {{ radius = ... }} is for stress_xx, stress_yy and "
+                       "stress_xy, the mean over a disc): remove it",
+                       h.quantity));
+    TableArg t(L, 4, "argument 4", {"radius"});
+    h.radius = t.number("radius", "the disc's radius in m, e.g. { radius = 0.1 }");
+    if (!(h.radius > 0))
+      fail(fmt::format("radius = {} m: the disc's radius must be > 0 (leave argument 4 out for the stress at "
+                       "the point)",
+                       h.radius));
+  }
   if (in(kPointQuantities, h.quantity)) {
     if (!has_third)
       fail(

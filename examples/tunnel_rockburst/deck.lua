@@ -103,6 +103,13 @@ local r = 1.05 * a
 history.add("hoop_right", "stress_yy", {r, 0.0})
 history.add("hoop_left", "stress_yy", {-r, 0.0})
 history.add("hoop_crown", "stress_xx", {0.0, r})
+-- The same over discs of radius 0.1 m centred at r = 1.1 a (the rock 0 to 0.2 m from the
+-- wall): the mean of the particles and elements in them, which follows the field where
+-- one particle's stress follows where the mesh put it (compare runs of different
+-- particle sizes with these).
+history.add("hoop_right_disc", "stress_yy", {1.1 * a, 0.0}, { radius = 0.1 })
+history.add("hoop_left_disc", "stress_yy", {-1.1 * a, 0.0}, { radius = 0.1 })
+history.add("hoop_crown_disc", "stress_xx", {0.0, 1.1 * a}, { radius = 0.1 })
 history.add("sxx_free", "stress_xx", {-4.0, -4.0})
 history.add("vx_left_wall", "velocity_x", {-r, 0.0})
 history.add("broken", "broken_links")

@@ -77,6 +77,8 @@ const BadDeck kBadDecks[] = {
     {"fracture_damping_range", 8, "fracture_damping must be in [0, 1)"},
     {"fracture_damping_trigger_range", 8, "fracture_damping_trigger must be in [0, 1]"},
     {"adaptive_trigger", 6, "trigger must be in (0, 1]"},
+    {"history_disc_radius", 6, "the disc's radius must be > 0"},
+    {"history_disc_not_stress", 6, "displacement_x takes no fourth argument"},
     {"checkpoint_every", 6, "every must be > 0"},
     {"checkpoint_nothing", 6, "give every (s of model time between checkpoints), wall"},
     {"adaptive_buffer", 6, "buffer must be a whole number of element rings in [0, 8]"},

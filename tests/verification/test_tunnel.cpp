@@ -144,6 +144,70 @@ TEST(Tunnel, ExcavatedTunnelEqualsTheTunnelBuiltWithItsHole) {
   EXPECT_LE(dp, 1e-10 * smax);
 }
 
+// Kirsch's Cartesian stress (Pa, tension positive) at (x, y): σrr, σθθ, σrθ of the hole
+// under the far field Sx = −PH, Sy = −PV, rotated to x, y.
+Eigen::Vector3d kirsch_xy(const Case& c, double x, double y) {
+  const double Sx = -c.PH, Sy = -c.PV, r = std::hypot(x, y), t = std::atan2(y, x);
+  const double q = a * a / (r * r), m = (Sx + Sy) / 2, d = (Sx - Sy) / 2;
+  const double srr = m * (1 - q) + d * (1 - 4 * q + 3 * q * q) * std::cos(2 * t);
+  const double stt = m * (1 + q) - d * (1 + 3 * q * q) * std::cos(2 * t);
+  const double srt = -d * (1 + 2 * q - 3 * q * q) * std::sin(2 * t);
+  const double ct = std::cos(t), st = std::sin(t);
+  return {srr * ct * ct + stt * st * st - 2 * srt * st * ct, srr * st * st + stt * ct * ct + 2 * srt * st * ct,
+          (srr - stt) * st * ct + srt * (ct * ct - st * st)};
+}
+
+// The deck's disc probes (history.add(..., { radius = 0.1 }) at r = 1.1 a: the mean of
+// the particles in the rock 0 to 0.2 m from the wall; coupling/disc_probe.hpp) follow the
+// field, not the mesh: at three particle sizes (0.1, 0.05, 0.025 m) the in-situ disc means
+// agree with each other to 1 % of the largest wall stress |PV − 3 PH| (measured 0.5 %)
+// and with Kirsch's mean over the same disc to 3 % (the in-situ test's tolerance;
+// measured 1.8 % at the crown: the particles straddling the disc's edge). The point
+// probes at r = 1.05 a read one particle each and spread by 2.8 MPa (5.6 %) at the crown.
+TEST(Tunnel, DiscProbesFollowTheFieldNotTheMesh) {
+  const Case& c = kCases[0];
+  const double scale = std::abs(c.PV - 3 * c.PH);
+  // Kirsch's mean over each disc (midpoint rule on a 400 × 400 grid, the rock part).
+  struct Disc {
+    const char* name;
+    double x, y;
+    int component;  // 0: σxx (the crown's hoop), 1: σyy (the sidewalls')
+  };
+  const Disc discs[] = {{"hoop_right_disc", 1.1, 0, 1}, {"hoop_left_disc", -1.1, 0, 1}, {"hoop_crown_disc", 0, 1.1, 0}};
+  std::map<std::string, double> kirsch;
+  for (const Disc& d : discs) {
+    double sum = 0;
+    long n = 0;
+    for (int i = 0; i < 400; ++i)
+      for (int j = 0; j < 400; ++j) {
+        const double dx = -0.1 + 0.2 * (i + 0.5) / 400, dy = -0.1 + 0.2 * (j + 0.5) / 400;
+        const double x = d.x + dx, y = d.y + dy;
+        if (dx * dx + dy * dy > 0.01 || std::hypot(x, y) < a) continue;
+        sum += kirsch_xy(c, x, y)[d.component];
+        ++n;
+      }
+    kirsch[d.name] = sum / static_cast<double>(n);
+  }
+  std::map<std::string, std::vector<double>> disc, point;
+  for (const char* size : {"small", "default", "fine"}) {
+    const Solved s = solve_deck(source_path("examples/tunnel_rockburst/deck.lua"),
+                                {{"case", c.name}, {"stages", "static"}, {"size", size}});
+    for (const Disc& d : discs) {
+      const double v = s.probe(d.name);
+      std::printf("size %-7s %s %.4g MPa (Kirsch's disc mean %.4g MPa)\n", size, d.name, v / 1e6, kirsch[d.name] / 1e6);
+      EXPECT_NEAR(v, kirsch[d.name], 0.03 * scale) << size << " " << d.name;
+      disc[d.name].push_back(v);
+    }
+    point["hoop_crown"].push_back(s.probe("hoop_crown"));
+  }
+  for (const auto& [name, values] : disc) {
+    const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+    EXPECT_LT(*hi - *lo, 0.01 * scale) << name << ": the disc means of three particle sizes";
+  }
+  const auto [lo, hi] = std::minmax_element(point["hoop_crown"].begin(), point["hoop_crown"].end());
+  std::printf("point probe hoop_crown spread over the sizes: %.3g MPa\n", (*hi - *lo) / 1e6);
+}
+
 // With the Weibull draw the excavated rock keeps its particles' strengths, so each PNMM
 // element's weakest strength (PnmmState::element_strength: what the fracture damping's
 // onset and an adaptive trigger take the element's stress against) is that of the
