@@ -418,7 +418,21 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
         const Id nd = m_.n_dofs();
         if (static_cast<Id>(element_level_.size()) != nd) {
           element_level_.resize(static_cast<size_t>(nd));
-          for (Id i = 0; i < nd; ++i) element_level_[i] = level_for(critical_of(element_rows_[i] / mexp_[i]));
+          // Most dofs (the far field) are at level 0: below w0, the largest ω² found at
+          // level 0 by bisection (the level rises with ω²), less a margin far above the
+          // rounding of critical_of, they are 0 without their two square roots (those
+          // were 6 % of the production tunnel's burst, at each fracture event).
+          double lo = 0, hi = 4 / (dt * dt);
+          while (level_for(critical_of(hi)) == 0 && hi < 1e300) hi *= 4;
+          for (int it = 0; it < 200 && hi - lo > 1e-12 * hi; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (level_for(critical_of(mid)) == 0 ? lo : hi) = mid;
+          }
+          const double w0 = lo * (1 - 1e-9);
+          for (Id i = 0; i < nd; ++i) {
+            const double w2 = element_rows_[i] / mexp_[i];
+            element_level_[i] = w2 < w0 ? 0 : level_for(critical_of(w2));
+          }
         }
         dof_level_.resize(static_cast<size_t>(nd));
         for (Id i = 0; i < nd; ++i) dof_level_[i] = std::min(level, element_level_[i]);
