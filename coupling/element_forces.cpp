@@ -1,6 +1,7 @@
 #include "coupling/element_forces.hpp"
 
 #include <algorithm>
+#include <functional>
 
 #include "common/parallel.hpp"
 #include "coupling/damping_onset.hpp"
@@ -36,20 +37,93 @@ void ElementForces::update(const Model& m, const std::vector<Id>& changed) {
   dofs_.resize(ne);
   pack_.resize(ne);
   damped_mark_.resize(ne);
+  std::vector<std::array<Id, 6>> dofs_before;
+  dofs_before.reserve(changed.size());
   for (Id e : changed) {
     const bool existed = e < old_ne;
     const Pack before = existed ? pack_[e] : Pack{};
-    const std::array<Id, 6> dofs_before = existed ? dofs_[e] : std::array<Id, 6>{};
+    std::array<Id, 6> old_dofs;
+    old_dofs.fill(-1);
+    if (existed) old_dofs = dofs_[e];
+    dofs_before.push_back(old_dofs);
     const Eigen::Matrix3d D_before = existed ? D_[before.d] : Eigen::Matrix3d::Zero();
     pack_element(m, e);
     if (tracking_) {
       old_D_.assign(1, D_before);
       Pack q = before;
       q.d = 0;
-      track(e, existed ? &q : nullptr, existed ? &dofs_before : nullptr, old_D_);
+      track(e, existed ? &q : nullptr, existed ? &old_dofs : nullptr, old_D_);
     }
   }
-  index_slots(m);
+  if (!reindex_slots(m, changed, dofs_before)) return index_slots(m);
+  index_damped(m);
+}
+
+bool ElementForces::reindex_slots(const Model& m, const std::vector<Id>& changed,
+                                  const std::vector<std::array<Id, 6>>& dofs_before) {
+  const Id n = m.n_dofs(), ne = m.n_elements();
+  if (dof_begin_.empty() || static_cast<Id>(dof_begin_.size()) > n) return false;
+  if (std::adjacent_find(changed.begin(), changed.end(), std::greater_equal<Id>()) != changed.end())
+    return false;  // each element once, ascending
+  for (size_t i = 0; i < changed.size(); ++i) {
+    stale_elements_.push_back(changed[i]);
+    for (Id d : dofs_before[i])
+      if (d >= 0) stale_dofs_.push_back(d);
+  }
+  // Room: the arrays may grow to twice the live slots (and a margin) before index_slots
+  // packs them again.
+  const size_t limit = 2 * 6 * static_cast<size_t>(ne) + 4096;
+  // New dofs: empty lists without room (the first slot moves them to the end).
+  const auto top = static_cast<int>(dof_slots_.size());
+  dof_begin_.resize(static_cast<size_t>(n), top);
+  dof_end_.resize(static_cast<size_t>(n), top);
+  dof_room_.resize(static_cast<size_t>(n), top);
+  slot_position_.resize(6 * static_cast<size_t>(ne), -1);
+  // 1. The changed elements' slots leave their old dofs' lists (the rest keep their order).
+  for (size_t i = 0; i < changed.size(); ++i)
+    for (int k = 0; k < 6; ++k) {
+      const Id d = dofs_before[i][k];
+      if (d < 0) continue;
+      const int slot = 6 * static_cast<int>(changed[i]) + k;
+      const int q = slot_position_[slot];
+      for (int r = q; r + 1 < dof_end_[d]; ++r) {
+        dof_slots_[r] = dof_slots_[r + 1];
+        slot_force_[r] = slot_force_[r + 1];
+        slot_position_[dof_slots_[r]] = r;
+      }
+      --dof_end_[d];
+    }
+  // 2. ... and join their new dofs' lists at their place in element order.
+  for (Id e : changed)
+    for (int k = 0; k < 6; ++k) {
+      const Id d = dofs_[e][k];
+      if (dof_end_[d] == dof_room_[d]) {
+        // Full: the list moves to the end of the arrays with room for four more.
+        const int len = dof_end_[d] - dof_begin_[d];
+        const auto at = static_cast<int>(dof_slots_.size());
+        if (static_cast<size_t>(at + len + 4) > limit) return false;
+        dof_slots_.resize(static_cast<size_t>(at + len + 4), -1);
+        slot_force_.resize(dof_slots_.size(), 0.0);
+        for (int r = 0; r < len; ++r) {
+          dof_slots_[at + r] = dof_slots_[dof_begin_[d] + r];
+          slot_force_[at + r] = slot_force_[dof_begin_[d] + r];
+          slot_position_[dof_slots_[at + r]] = at + r;
+        }
+        dof_begin_[d] = at, dof_end_[d] = at + len, dof_room_[d] = at + len + 4;
+      }
+      const int slot = 6 * static_cast<int>(e) + k;
+      int q = dof_end_[d];
+      for (; q > dof_begin_[d] && dof_slots_[q - 1] / 6 > e; --q) {
+        dof_slots_[q] = dof_slots_[q - 1];
+        slot_force_[q] = slot_force_[q - 1];
+        slot_position_[dof_slots_[q]] = q;
+      }
+      dof_slots_[q] = slot;
+      slot_force_[q] = 0.0;
+      slot_position_[slot] = q;
+      ++dof_end_[d];
+    }
+  return true;
 }
 
 void ElementForces::pack_element(const Model& m, Id e) {
@@ -96,14 +170,17 @@ void ElementForces::track(Id e, const Pack* before, const std::array<Id, 6>* dof
 
 void ElementForces::index_slots(const Model& m) {
   const Id ne = m.n_elements();
-  // dof → slots, in element order (a counting sort).
+  // dof → slots, in element order (a counting sort), packed without room.
   const Id n = m.n_dofs();
-  dof_start_.assign(static_cast<size_t>(n) + 1, 0);
+  dof_begin_.assign(static_cast<size_t>(n) + 1, 0);
   for (const auto& dofs : dofs_)
-    for (Id d : dofs) ++dof_start_[static_cast<size_t>(d) + 1];
-  for (Id d = 0; d < n; ++d) dof_start_[d + 1] += dof_start_[d];
+    for (Id d : dofs) ++dof_begin_[static_cast<size_t>(d) + 1];
+  for (Id d = 0; d < n; ++d) dof_begin_[d + 1] += dof_begin_[d];
+  dof_end_.assign(dof_begin_.begin() + 1, dof_begin_.end());
+  dof_room_ = dof_end_;
   dof_slots_.resize(6 * static_cast<size_t>(ne));
-  fill_.assign(dof_start_.begin(), dof_start_.end() - 1);
+  fill_.assign(dof_begin_.begin(), dof_begin_.end() - 1);
+  dof_begin_.pop_back();
   slot_position_.resize(6 * static_cast<size_t>(ne));
   for (Id e = 0; e < ne; ++e)
     for (int k = 0; k < 6; ++k) {
@@ -113,6 +190,7 @@ void ElementForces::index_slots(const Model& m) {
     }
   // Every pass writes its slots before it reads them: no zeroing needed.
   slot_force_.resize(6 * static_cast<size_t>(ne));
+  all_stale_ = true;
   index_damped(m);
 }
 
@@ -211,7 +289,7 @@ void ElementForces::gather_active(const std::vector<Id>& dofs, const std::vector
   const double* slots = slot_force_.data();
   for (Id d : dofs) {
     double sum = 0;
-    for (int q = dof_start_[d]; q < dof_start_[d + 1]; ++q)
+    for (int q = dof_begin_[d]; q < dof_end_[d]; ++q)
       if (active[dof_slots_[q] / 6]) sum += slots[q];
     out[d] = sum;
   }
@@ -221,7 +299,7 @@ void ElementForces::gather_dofs(const std::vector<Id>& dofs, Eigen::VectorXd& ou
   const double* slots = slot_force_.data();
   for (Id d : dofs) {
     double sum = 0;
-    for (int q = dof_start_[d]; q < dof_start_[d + 1]; ++q) sum += slots[q];
+    for (int q = dof_begin_[d]; q < dof_end_[d]; ++q) sum += slots[q];
     out[d] = sum;
   }
 }
@@ -233,7 +311,7 @@ void ElementForces::gather(double scale, Eigen::VectorXd& out_vec, bool add) con
 #pragma omp parallel for schedule(static) if (n >= parallel_min())
   for (Id d = 0; d < n; ++d) {
     double sum = 0;
-    for (int q = dof_start_[d]; q < dof_start_[d + 1]; ++q) sum += slots[q];
+    for (int q = dof_begin_[d]; q < dof_end_[d]; ++q) sum += slots[q];
     out[d] = add ? out[d] + scale * sum : scale * sum;
   }
 }
@@ -272,7 +350,7 @@ void ElementForces::subtract_pnmm_viscous_force(const Eigen::VectorXd& v, double
   for (Id i = 0; i < n; ++i) {
     const Id d = damped_dofs_[i];
     double sum = 0;
-    for (int q = dof_start_[d]; q < dof_start_[d + 1]; ++q)
+    for (int q = dof_begin_[d]; q < dof_end_[d]; ++q)
       if (damped_mark_[dof_slots_[q] / 6]) sum += slots[q];
     out[d] -= sum;
   }
@@ -286,13 +364,13 @@ void ElementForces::subtract_pnmm_viscous_force_on(const Eigen::VectorXd& v, dou
   for (Id e : elements) viscous_pass(e, x, beta);
   for (Id d : dofs) {
     double sum = 0;
-    for (int q = dof_start_[d]; q < dof_start_[d + 1]; ++q)
+    for (int q = dof_begin_[d]; q < dof_end_[d]; ++q)
       if (damped_mark_[dof_slots_[q] / 6]) sum += slots[q];
     R[d] -= sum;
   }
 }
 
-void ElementForces::internal_force(const Model& m, Eigen::VectorXd& f_int) const {
+void ElementForces::internal_force(const Model& m, Eigen::VectorXd& f_int) {
   // The step's own kernel (slots from the stress, then the gather): the same force the
   // element pass gives, in a fraction of the generic integration's time (it took 4 % of
   // the default tunnel's run, once per fracture event).
@@ -300,6 +378,25 @@ void ElementForces::internal_force(const Model& m, Eigen::VectorXd& f_int) const
 #pragma omp parallel for schedule(static) if (ne >= parallel_min())
   for (Id e = 0; e < ne; ++e) refresh_element(m, e);
   gather(1, f_int, false);
+  all_stale_ = false;
+  stale_elements_.clear();
+  stale_dofs_.clear();
+}
+
+void ElementForces::internal_force_after_update(const Model& m, Eigen::VectorXd& f_int) {
+  if (all_stale_ || f_int.size() != m.n_dofs()) return internal_force(m, f_int);
+  std::vector<Id>& dofs = stale_dofs_;
+  auto refresh = [&](Id e) {
+    refresh_element(m, e);
+    dofs.insert(dofs.end(), dofs_[e].begin(), dofs_[e].end());
+  };
+  for (Id e : stale_elements_) refresh(e);
+  for (Id e : damped_) refresh(e);
+  std::sort(dofs.begin(), dofs.end());
+  dofs.erase(std::unique(dofs.begin(), dofs.end()), dofs.end());
+  gather_dofs(dofs, f_int);
+  stale_elements_.clear();
+  stale_dofs_.clear();
 }
 
 }  // namespace nmmkit::coupling

@@ -64,7 +64,14 @@ class ElementForces {
   /// (the stress β D ε̇ damps, it does not load the links); no allocation.
   void subtract_pnmm_viscous_force(const Eigen::VectorXd& v, double beta, Eigen::VectorXd& R) const;
   /// f = ∫ Bᵀ σ dA·t (N) of the model's current stress; no allocation.
-  void internal_force(const Model& m, Eigen::VectorXd& f) const;
+  void internal_force(const Model& m, Eigen::VectorXd& f);
+  /// The same after an update, where f holds the internal force before it (the last
+  /// pass's gather, zero on new dofs): only the updated and the damped elements' slots
+  /// are made again (the viscous pass left the damped ones' holding their damping), and
+  /// only their dofs and the updated elements' old ones gathered, the same bits as
+  /// internal_force (which it is after a full index_slots). The whole model's pass after
+  /// each fracture event was 7 % of the production tunnel's burst.
+  void internal_force_after_update(const Model& m, Eigen::VectorXd& f);
 
   const std::array<Id, 6>& dofs(Id e) const { return dofs_[e]; }
 
@@ -82,8 +89,8 @@ class ElementForces {
   /// The changes of the setups since the last call (those before tracking began aside).
   std::vector<Change> take_changes() { return std::exchange(changes_, {}); }
   /// The slots 6 e + k of the elements on dof d (k: d's place in e's dofs), in element order.
-  const int* slots_begin(Id d) const { return dof_slots_.data() + dof_start_[d]; }
-  const int* slots_end(Id d) const { return dof_slots_.data() + dof_start_[d + 1]; }
+  const int* slots_begin(Id d) const { return dof_slots_.data() + dof_begin_[d]; }
+  const int* slots_end(Id d) const { return dof_slots_.data() + dof_end_[d]; }
 
  private:
   struct Pack {
@@ -97,6 +104,14 @@ class ElementForces {
   void track(Id e, const Pack* before, const std::array<Id, 6>* dofs_before, const std::vector<Eigen::Matrix3d>& D_before);
   /// The dof → slot lists and the damped lists from dofs_ and damped_mark_.
   void index_slots(const Model& m);
+  /// The same after the elements `changed` (ascending; the new ones among them) got new
+  /// dofs (`dofs_before[i]` of changed[i], all −1 for a new element): their slots leave
+  /// their old dofs' lists and join their new ones' in element order, so every list is
+  /// what index_slots would make, in a fraction of its time (index_slots at each fracture
+  /// event was 5 % of the production tunnel's burst). The slots of the changed elements
+  /// hold nothing until their next pass. False (nothing done) when the lists' spare room
+  /// has run out: index_slots then.
+  bool reindex_slots(const Model& m, const std::vector<Id>& changed, const std::vector<std::array<Id, 6>>& dofs_before);
   /// The damped lists from damped_mark_ and the slots.
   void index_damped(const Model& m);
   /// out[d] = Σ of dof d's slots, in element order (the same bits for any thread count).
@@ -118,12 +133,17 @@ class ElementForces {
   bool tracking_ = false;
   std::vector<Change> changes_;
   // 6 per element: its force entries (N), stored by dof: dof d's are slot_force_[
-  // dof_start_[d] .. dof_start_[d + 1]), in element order, so the gather streams through
+  // dof_begin_[d] .. dof_end_[d]), in element order, so the gather streams through
   // them; element e's entry k is at slot_position_[6 e + k]. (Stored by element, the
-  // gather's scattered reads took as long as the element pass itself.)
+  // gather's scattered reads took as long as the element pass itself.) Each dof's list
+  // has room up to dof_room_[d]; a list that outgrows it moves to the end of the arrays.
   mutable std::vector<double> slot_force_;
-  std::vector<int> dof_start_, dof_slots_;  // dof_slots_[q] = 6 e + k of position q
+  std::vector<int> dof_begin_, dof_end_, dof_room_, dof_slots_;  // dof_slots_[q] = 6 e + k of position q
   std::vector<int> slot_position_;
+  // Since the last internal_force: every slot stale (a full index_slots), or the updated
+  // elements' and the dofs whose lists changed.
+  bool all_stale_ = true;
+  std::vector<Id> stale_elements_, stale_dofs_;
   // The damped elements alone (ascending), and their dofs (ascending): the fracture
   // damping's pass costs the near field, not the whole model (a gather over every dof of
   // the far field took 6 % of the default tunnel's run). Kept by merging as damping comes

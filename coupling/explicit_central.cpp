@@ -630,7 +630,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
         if (sub ? fracture_after_step(h, &fine_region_.active_mark(), hf) : fracture_after_step(h)) {
           offset_zero_ = reset_offset_.isZero(0);
           explicit_masses(stage.max_added_mass);
-          update_internal_force();  // the split elements' stresses (work vectors were remade)
+          update_internal_force_after_event();  // the split elements' stresses
           // The loads and the fixity pull at this instant on the new covers: the next
           // step's trapezoid work then starts from them. (Zero-extended, a pull that moved
           // onto new covers under a bc.displacement read as a jump in P at fixed D:

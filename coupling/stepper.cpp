@@ -159,6 +159,16 @@ void Stepper::update_internal_force() {
   fint_valid_ = true;
 }
 
+void Stepper::update_internal_force_after_event() {
+  // Without a pattern the work vectors are only grown at an event (setup_system), so
+  // fint_ still holds the step's gather; with one they were zeroed.
+  if (pattern_free_)
+    elements_.internal_force_after_update(m_, fint_);
+  else
+    elements_.internal_force(m_, fint_);
+  fint_valid_ = true;
+}
+
 // ---------------------------------------------------------------------------------------
 // Stages
 

@@ -309,6 +309,8 @@ class Stepper {
   /// d += dd and σ_e += D_e B_e dd_e, and the internal force of the new stress.
   void apply_increment(const Eigen::VectorXd& dd);
   void update_internal_force();
+  /// The same after a fracture or conversion event (ElementForces::internal_force_after_update).
+  void update_internal_force_after_event();
   /// y += s · C x with C = α M + β K + C_dashpot (+ β_c K_contact).
   void damping_times_add(bool lumped, double alpha, double beta, const Eigen::VectorXd& x, Eigen::VectorXd& y,
                          double s) const;

@@ -153,7 +153,8 @@ TEST(ElementRows, EqualTheAssembledBoundsThroughASplit) {
 // against setup (every element afresh), through two splits in a row, along lines at 27°
 // and −61°: the dofs, the dof → slot lists, the changes ElementRows reads, and the forces
 // of every pass that reads the packing (the internal force from random stresses, the
-// fracture damping's from random velocities) are the same bits.
+// fracture damping's from random velocities, and the internal force made again after the
+// event from the one before it for the changed elements alone) are the same bits.
 TEST(ElementForces, UpdatedThroughSplitsEqualsSetupAfresh) {
   auto scene = std::make_unique<coupling::Scene>(
       io::load_deck(std::string(NMMKIT_SOURCE_DIR) + "/tests/pnmm_model/decks/plate.lua", {}, {}));
@@ -182,13 +183,20 @@ TEST(ElementForces, UpdatedThroughSplitsEqualsSetupAfresh) {
       }
     }
     ASSERT_GT(broken.size(), 20u) << angle;
+    // The internal force before the event (the updated pass's, as a step leaves it).
+    for (auto& sigma : m.stress) sigma = 1e6 * Eigen::Vector3d(uniform(), uniform(), uniform());
+    Eigen::VectorXd before(m.n_dofs());
+    updated.internal_force(m, before);
     const Id elements0 = m.n_elements();
     const coupling::FractureChange change = coupling::apply_fracture(m, broken);
     ASSERT_GT(m.n_elements(), elements0) << angle;
     ASSERT_LT(change.changed_elements.size(), static_cast<size_t>(m.n_elements()) / 2) << "a local change";
     updated.take_changes();
     afresh.take_changes();
-    updated.update(m, change.changed_elements);
+    std::vector<Id> changed = change.changed_elements;  // ascending, each once: as the stepper passes them
+    std::sort(changed.begin(), changed.end());
+    changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+    updated.update(m, changed);
     afresh.setup(m);
 
     const auto cu = updated.take_changes(), ca = afresh.take_changes();
@@ -201,6 +209,16 @@ TEST(ElementForces, UpdatedThroughSplitsEqualsSetupAfresh) {
     for (Id d = 0; d < m.n_dofs(); ++d)
       ASSERT_TRUE(std::equal(updated.slots_begin(d), updated.slots_end(d), afresh.slots_begin(d), afresh.slots_end(d)))
           << "dof " << d;
+    // After the event: only the changed elements' slots and dofs made again, from the
+    // pass before (zero on the new dofs), the same bits as the whole model's pass.
+    {
+      Eigen::VectorXd fp = before, fa0(m.n_dofs());
+      fp.conservativeResize(m.n_dofs());
+      fp.tail(m.n_dofs() - before.size()).setZero();
+      updated.internal_force_after_update(m, fp);
+      afresh.internal_force(m, fa0);
+      expect_same(fp, fa0, "internal force after the update");
+    }
     for (auto& sigma : m.stress) sigma = 1e6 * Eigen::Vector3d(uniform(), uniform(), uniform());
     Eigen::VectorXd fu(m.n_dofs()), fa(m.n_dofs());
     updated.internal_force(m, fu);
@@ -215,6 +233,20 @@ TEST(ElementForces, UpdatedThroughSplitsEqualsSetupAfresh) {
     EXPECT_GT(fa.norm(), 0);
     expect_same(fu, fa, "fracture damping force");
   }
+  // An update of undamped elements alone (as a conversion makes): their slots are made
+  // again from their new stress, the rest kept.
+  std::vector<Id> undamped;
+  for (Id e = 0; e < m.n_elements() && undamped.size() < 5; e += 7)
+    if (!updated.damped(e)) undamped.push_back(e);
+  ASSERT_FALSE(undamped.empty());
+  Eigen::VectorXd fp(m.n_dofs()), fa(m.n_dofs());
+  updated.internal_force(m, fp);
+  for (Id e : undamped) m.stress[e] = 1e6 * Eigen::Vector3d(uniform(), uniform(), uniform());
+  updated.update(m, undamped);
+  updated.internal_force_after_update(m, fp);
+  afresh.setup(m);
+  afresh.internal_force(m, fa);
+  expect_same(fp, fa, "internal force after an update of undamped elements");
 }
 
 }  // namespace
