@@ -106,13 +106,13 @@ int fix(lua_State* L, Builder& b) {
   const std::string c = to_string(L, 2, "argument 2 (the fixed components)");
   if (c != "x" && c != "y" && c != "xy")
     fail(fmt::format("the fixed components must be \"x\", \"y\" or \"xy\", got \"{}\"", c));
-  b.scene.fixes.push_back({r, c != "y", c != "x", b.line});
+  b.scene.fixes.push_back({r, c != "y", c != "x", b.line, {}});
   return push_handle(L, b, ConditionKind::Fix, b.scene.fixes.size() - 1);
 }
 
 int displacement(lua_State* L, Builder& b) {
   check_arg_count(L, 2, 2, "bc.displacement(range.boundary(\"left\"), { x = 0 })");
-  coupling::PrescribedDisplacement d{to_boundary(L, 1, b, "argument 1"), {}, {}, b.line};
+  coupling::PrescribedDisplacement d{to_boundary(L, 1, b, "argument 1"), {}, {}, b.line, {}};
   TableArg t(L, 2, "argument 2", {"x", "y"});
   if (!t.has("x") && !t.has("y"))
     fail("give at least one component: { x = ... }, { y = ... } or both (m)");
@@ -130,7 +130,7 @@ int traction(lua_State* L, Builder& b) {
   check_arg_count(L, 2, 2, "bc.traction(range.boundary(\"top\"), {0, -1e6})");
   const coupling::Range r = to_boundary(L, 1, b, "argument 1");
   auto [tx, ty] = to_vector_value(L, 2, b, "the traction (Pa)", Position::Allowed);
-  b.scene.tractions.push_back({r, std::move(tx), std::move(ty), b.line});
+  b.scene.tractions.push_back({r, std::move(tx), std::move(ty), b.line, {}});
   return push_handle(L, b, ConditionKind::Traction, b.scene.tractions.size() - 1);
 }
 
@@ -151,7 +151,7 @@ int stress(lua_State* L, Builder& b) {
   check_arg_count(L, 2, 2, "bc.stress(range.boundary(\"right\"), { sxx = -5e6 })");
   const coupling::Range r = to_boundary(L, 1, b, "argument 1");
   auto s = stress_components(L, b, Position::Allowed);
-  b.scene.boundary_stresses.push_back({r, s[0], s[1], s[2], b.line});
+  b.scene.boundary_stresses.push_back({r, s[0], s[1], s[2], b.line, {}});
   return push_handle(L, b, ConditionKind::Stress, b.scene.boundary_stresses.size() - 1);
 }
 
@@ -159,7 +159,7 @@ int pressure(lua_State* L, Builder& b) {
   check_arg_count(L, 2, 2, "bc.pressure(range.boundary(\"tunnel\"), 1e6)");
   const coupling::Range r = to_boundary(L, 1, b, "argument 1");
   b.scene.pressures.push_back(
-      {r, to_value(L, 2, b, "the pressure (Pa)", Position::Allowed), b.line});
+      {r, to_value(L, 2, b, "the pressure (Pa)", Position::Allowed), b.line, {}});
   return push_handle(L, b, ConditionKind::Pressure, b.scene.pressures.size() - 1);
 }
 

@@ -124,7 +124,7 @@ int zone_method(lua_State* L, Builder& b) {
   check_arg_count(L, 2, 3,
                   "zone.method(\"pnmm\", range.group(\"near\"), { particle_size = 0.05 })");
   coupling::ZoneMethod z{to_string(L, 1, "argument 1 (the method)"), to_area(L, 2, b, "argument 2"),
-                         0, b.line};
+                         0, b.line, {}};
   if (z.method != "pnmm" && z.method != "nmm")
     fail(fmt::format("the method must be \"pnmm\" or \"nmm\", got \"{}\"{}", z.method,
                      did_you_mean(z.method, {"pnmm", "nmm"})));
@@ -148,7 +148,7 @@ int zone_method(lua_State* L, Builder& b) {
 
 int zone_adaptive(lua_State* L, Builder& b) {
   check_arg_count(L, 2, 2, "zone.adaptive(range.circle{...}, { particle_size = 0.05, trigger = 0.8 })");
-  coupling::ZoneMethod z{"adaptive", to_area(L, 1, b, "argument 1"), 0, b.line};
+  coupling::ZoneMethod z{"adaptive", to_area(L, 1, b, "argument 1"), 0, b.line, {}};
   TableArg t(L, 2, "argument 2", {"particle_size", "refine", "trigger", "buffer"});
   z.particle_size = t.number("particle_size", "the particle edge length in m, e.g. particle_size = 0.05");
   check_positive(z.particle_size, "particle_size", " (m)");

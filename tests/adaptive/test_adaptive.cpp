@@ -60,7 +60,7 @@ struct BarRun {
 BarRun run(const Params& params) {
   BarRun r;
   const auto t0 = std::chrono::steady_clock::now();
-  auto s = run_deck_stages(
+  auto solved = run_deck_stages(
       kDeck, params, true,
       [&r](const Solved& s) {
         std::vector<double> row;
@@ -79,17 +79,17 @@ BarRun run(const Params& params) {
       },
       r.log.logger());
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const auto& z = s.model->pnmm;
+  const auto& z = solved.model->pnmm;
   for (Id l = 0; l < z.links.size(); ++l)
     if (!z.links.intact(l)) r.broken_midpoints.push_back(0.5 * (z.links.p[l] + z.links.q[l]));
   std::sort(r.broken_midpoints.begin(), r.broken_midpoints.end(),
             [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
   r.adaptive = z.adaptive;
-  const auto& E = s.reports.back().budget;
+  const auto& E = solved.reports.back().budget;
   r.closing = E.closing;
   r.largest = std::max({E.kinetic, std::abs(E.internal), E.external, E.damping, E.contact_dashpots});
-  r.n_elements = s.model->n_elements();
-  const io::ElementFrame frame = io::element_frame(*s.model);
+  r.n_elements = solved.model->n_elements();
+  const io::ElementFrame frame = io::element_frame(*solved.model);
   r.frame_has_converted_at = !frame.converted_at.empty();
   for (size_t c = 0; c < frame.converted_at.size(); ++c)
     if (frame.converted_at[c] >= 0) ++r.frame_converted, r.frame_converted_not_pnmm += frame.method[c] != 1;
@@ -264,14 +264,14 @@ TEST(Adaptive, WallsPushOnTheSameParticlesAsWithTheZoneDrawnInAdvance) {
     Run r;
     Params params = {{"adaptive", adaptive}, {"scheme", "explicit"}, {"time", "2e-4"}};
     if (contact_damping) params["contact_damping"] = contact_damping, params["subcycle"] = "0";
-    auto s = run_deck_stages(disc, params, true,
+    auto solved = run_deck_stages(disc, params, true,
                              [&r](const Solved& s) {
                                for (const auto& p : s.model->probes)
                                  if (p.name == "F_top") r.force.push_back(s.stepper->probe(p));
                                r.converted.push_back(s.model->pnmm.adaptive.converted);
                              });
-    r.waiting = static_cast<long>(s.model->pnmm.adaptive.waiting.size());
-    r.particles = s.model->pnmm.particles.size();
+    r.waiting = static_cast<long>(solved.model->pnmm.adaptive.waiting.size());
+    r.particles = solved.model->pnmm.particles.size();
     return r;
   };
   const Run drawn = run_disc("0");

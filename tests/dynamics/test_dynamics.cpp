@@ -70,6 +70,9 @@ DeckRun run_deck(const std::string& deck, const Params& params = {},
       case Stage::Kind::ResetDisplacement:
         r.stepper->reset_displacement();
         break;
+      case Stage::Kind::Excavate:
+        ADD_FAILURE() << "this runner does not excavate (tests/verification/pipeline.hpp does)";
+        break;
       case Stage::Kind::Dynamic:
         if (before_dynamic) before_dynamic(r);
         r.reports.push_back(r.stepper->dynamic_stage(stage, [&](const coupling::StepInfo&) { r.record(); }));
