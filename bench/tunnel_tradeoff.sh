@@ -8,7 +8,7 @@
 #   SWEEP=particles bash bench/tunnel_tradeoff.sh              (only the particle sizes, ring 2, far 0.125 m)
 #   THREADS=1 LIMIT=900 bash bench/tunnel_tradeoff.sh          (one thread per run; a run's time limit in s)
 #   NEWMARK=0 bash bench/tunnel_tradeoff.sh                    (without the Newmark point)
-# The runs are sequential; the whole sweep takes about half an hour here with one thread.
+# The runs are sequential; the whole sweep takes about 8 minutes here with one thread.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$root/build/release}"
