@@ -86,18 +86,17 @@ void carry_waiting_draws(const PnmmState& zo, const std::vector<Id>& element_old
   const AdaptiveZones& Ao = zo.adaptive;
   pnmm::Particles& R = A.reserve;
   for (Id r = 0; r < R.size(); ++r) {
+    // AdaptiveZones and PnmmState hold the draws under the same names.
+    auto take = [&](const auto& from, Id q) {
+      if (q < 0) return;
+      A.D[r] = from.D[q], A.E[r] = from.E[q], A.rho[r] = from.rho[q], A.strength[r] = from.strength[q];
+    };
     const Id e_old = element_old[R.element[r]];
     const Vec2 x = R.centroid[r];
-    const bool waited = e_old < static_cast<Id>(Ao.zone.size()) && Ao.zone[e_old] >= 0;
-    if (waited) {
-      const Id q = particle_at(Ao.reserve, zo.particles.vertices, IdRange{Ao.reserve.begin(e_old), Ao.reserve.end(e_old)}, x);
-      if (q < 0) continue;
-      A.D[r] = Ao.D[q], A.E[r] = Ao.E[q], A.rho[r] = Ao.rho[q], A.strength[r] = Ao.strength[q];
-    } else {
-      const Id q = zo.topology.element_particles[e_old].empty() ? -1 : old_particle(zo, e_old, x);
-      if (q < 0) continue;
-      A.D[r] = zo.D[q], A.E[r] = zo.E[q], A.rho[r] = zo.rho[q], A.strength[r] = zo.strength[q];
-    }
+    if (e_old < static_cast<Id>(Ao.zone.size()) && Ao.zone[e_old] >= 0)
+      take(Ao, particle_at(Ao.reserve, zo.particles.vertices, IdRange{Ao.reserve.begin(e_old), Ao.reserve.end(e_old)}, x));
+    else if (!zo.topology.element_particles[e_old].empty())
+      take(zo, old_particle(zo, e_old, x));
   }
   for (Id e : A.waiting)
     if (R.end(e) > R.begin(e)) m.pnmm.element_strength[e] = pnmm::weakest_strength(A.strength, R.begin(e), R.end(e));
