@@ -86,6 +86,7 @@ double Stepper::probe(const HistoryProbe& p) const {
   if (q == "broken_links_shear") return m_.pnmm.empty() ? 0.0 : static_cast<double>(m_.pnmm.links.count(pnmm::LinkState::Shear));
   if (q == "broken_links")
     return m_.pnmm.empty() ? 0.0 : static_cast<double>(m_.pnmm.links.size() - m_.pnmm.links.count(pnmm::LinkState::Intact));
+  if (q == "crack_length") return m_.pnmm.empty() ? 0.0 : m_.pnmm.links.broken_length();
   // zone.adaptive: the near field's extent.
   if (q == "pnmm_area") return pnmm_area(m_);
   if (q == "converted_elements") return static_cast<double>(m_.pnmm.adaptive.converted);

@@ -83,6 +83,7 @@ Json counts_json(const coupling::Model& m) {
       .set("links", static_cast<long>(m.pnmm.links.size()))
       .set("broken_links_tension", static_cast<long>(m.pnmm.empty() ? 0 : m.pnmm.n_broken(pnmm::LinkState::Tension)))
       .set("broken_links_shear", static_cast<long>(m.pnmm.empty() ? 0 : m.pnmm.n_broken(pnmm::LinkState::Shear)))
+      .set("crack_length_m", m.pnmm.empty() ? 0.0 : m.pnmm.links.broken_length())
       .set("pnmm_elements_split", m.pnmm.splits_elements)
       .set("pnmm_covers_split", m.pnmm.splits_covers)
       .set("pnmm_blocks", static_cast<long>(m.pnmm.n_blocks))

@@ -14,6 +14,13 @@ Id Links::count(LinkState s) const {
   return static_cast<Id>(std::count(state.begin(), state.end(), s));
 }
 
+double Links::broken_length() const {
+  double sum = 0;
+  for (Id l = 0; l < size(); ++l)
+    if (!intact(l)) sum += length[l];
+  return sum;
+}
+
 namespace {
 
 /// True when the particle edge p-q lies on one of `faces`: both end points within

@@ -33,6 +33,9 @@ struct Links {
   /// The other particle of link l seen from particle i (i must be a or b of l).
   Id other(Id l, Id i) const { return a[l] == i ? b[l] : a[l]; }
   Id count(LinkState s) const;  // links in state s
+  /// The summed facet length of the broken links (m; × thickness: the crack area). Unlike
+  /// the count, it does not grow as the particles shrink along a crack of fixed length.
+  double broken_length() const;
 };
 
 /// The links of `particles` (made by make_particles from a particle mesh of `cut`): every

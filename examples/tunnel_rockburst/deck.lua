@@ -115,6 +115,7 @@ history.add("vx_left_wall", "velocity_x", {-r, 0.0})
 history.add("broken", "broken_links")
 history.add("broken_tension", "broken_links_tension")
 history.add("broken_shear", "broken_links_shear")
+history.add("crack_length", "crack_length")
 history.add("Ek", "kinetic_energy")
 output.vtk{ interval = param.vtk_interval or (production and 2e-3 or 0.5e-3) }
 output.fragments{ ejection_speed = param.ejection_speed or 1.0, surface = "tunnel", sectors = 8 }

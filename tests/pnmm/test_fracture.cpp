@@ -205,6 +205,12 @@ TEST(Links, DamageIsTheBrokenFraction) {
   EXPECT_EQ(links.count(LinkState::Tension), 1);
   EXPECT_EQ(links.count(LinkState::Shear), 1);
   EXPECT_EQ(links.count(LinkState::Intact), links.size() - 2);
+  // With all three of its links broken, the crack is the particle's perimeter (its
+  // three edges are interior, so each is one link's facet): exact up to rounding.
+  links.state[links.link_ids[links.link_start[i] + 2]] = LinkState::Tension;
+  double perimeter = 0;
+  for (int k = 0; k < 3; ++k) perimeter += (p.vertices[p.nodes[i][(k + 1) % 3]] - p.vertices[p.nodes[i][k]]).norm();
+  EXPECT_NEAR(links.broken_length(), perimeter, 1e-14 * perimeter);
   Links none;
   none.link_start = {0, 0};
   EXPECT_EQ(damage(none, 0), 0.0);
