@@ -13,7 +13,8 @@ Errors, each against the reference run:
   first broken link, the largest difference over that window relative to the largest
   |value| there (the run's history interpolated to the reference's times);
 - broken links, crack length (the broken links' summed facet length, which does not
-  grow with the link count along a crack of fixed length), failure depth (the largest
+  grow with the link count along a crack of fixed length), damaged area (the particles
+  with a broken link), failure depth (the largest
   over the sectors), ejected mass and their kinetic energy at the end: relative
   differences.
 """
@@ -40,6 +41,7 @@ def measures(s):
     return {
         "broken": c["broken_links_tension"] + c["broken_links_shear"],
         "crack": c.get("crack_length_m", 0.0),
+        "damaged": c.get("damaged_area_m2", 0.0),
         "depth": fr.get("failure_depth_m", {}).get("max", 0.0),
         "ejected_mass": ej.get("mass_kg", 0.0),
         "ejected_ke": ej.get("kinetic_energy_j", 0.0),
@@ -89,16 +91,16 @@ def main():
     print(f"reference: {runs[0][0]} ({runs[0][2]}); hoop window: t <= {t_break * 1e3:.3f} ms "
           f"(the reference's first broken link)\n")
     print("| run | -D parameters | wall s | cost / finest | peak MB | dofs | particles | hoop err | broken "
-          "(err) | crack length m (err) | failure depth m (err) | ejected kg (err) | ejected KE J (err) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "(err) | crack length m (err) | damaged area m² (err) | failure depth m (err) | ejected kg (err) | ejected KE J (err) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r['name']} | `{r['params']}` | {r['wall']:.1f} | {r['wall'] / ref_wall:.3f} | {r['rss']:.0f} | "
               f"{r['dofs']} | {r['particles']} | {100 * r['hoop']:.1f} % | {r['broken']} ({100 * r['e_broken']:.0f} %) | "
-              f"{r['crack']:.2f} ({100 * r['e_crack']:.0f} %) | "
+              f"{r['crack']:.2f} ({100 * r['e_crack']:.0f} %) | {r['damaged']:.2f} ({100 * r['e_damaged']:.0f} %) | "
               f"{r['depth']:.2f} ({100 * r['e_depth']:.0f} %) | {r['ejected_mass']:.1f} "
               f"({100 * r['e_ejected_mass']:.0f} %) | {r['ejected_ke']:.4g} ({100 * r['e_ejected_ke']:.0f} %) |")
     for name, params in unfinished:
-        print(f"| {name} | `{params}` | did not finish (see {name}.log) | | | | | | | | | | |")
+        print(f"| {name} | `{params}` | did not finish (see {name}.log) | | | | | | | | | | | |")
     if len(sys.argv) == 3:
         import matplotlib
 
@@ -108,7 +110,7 @@ def main():
         fig, ax = plt.subplots(figsize=(8, 5.5))
         floor = 0.1  # %: an error of zero is drawn here (log axis)
         for key, label, marker in (("hoop", "wall hoop history before fracture", "o"),
-                                   ("e_depth", "failure depth", "D"), ("e_broken", "broken links", "s"), ("e_crack", "crack length", "v"),
+                                   ("e_depth", "failure depth", "D"), ("e_broken", "broken links", "s"), ("e_crack", "crack length", "v"), ("e_damaged", "damaged area", "P"),
                                    ("e_ejected_mass", "ejected mass", "^")):
             xs = [r["wall"] / ref_wall for r in rows[1:]]
             ys = [max(floor, 100 * r[key]) for r in rows[1:]]

@@ -319,7 +319,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
     report.initial_acceleration = "solved";
     report.energy_start = total_energy();
     E = {};
-    E.start = kinetic_energy() + explicit_totals_.stored + spring_energy();
+    E.start = kinetic_energy() + explicit_totals_.stored + explicit_totals_.fracture + spring_energy();
   }
   // The fixity springs' energy ½ (D − ū)ᵀ K (D − ū) (spring_energy) counts their pull and
   // the force they held through reset_displacement; bc.displacement works on them by
@@ -683,6 +683,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   report.energy_end = total_energy();
   E.kinetic = kinetic_energy();
   E.contact = explicit_totals_.stored;
+  E.fracture = explicit_totals_.fracture;
   E.fixity = spring_energy();
   E.closing = energy_error();
   report.budget = E;

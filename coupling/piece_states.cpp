@@ -60,6 +60,11 @@ double PieceStates::omega(const Model& m, size_t i) const {
 nmm::InterfaceLaw PieceStates::law_of(const Model& m, size_t i) const {
   nmm::InterfaceLaw law = m.interface_laws[m.interfaces[i].curve];
   if (i < scale_.size()) law.kn *= scale_[i], law.ks *= scale_[i];
+  // A broken link's crack softens from the link's (static) tensile strength.
+  if (const Id l = i < m.interface_link.size() ? m.interface_link[i] : -1; l >= 0) {
+    const pnmm::Strength& s = m.pnmm.link_strength[l];
+    if (s.fracture_energy > 0 && s.tensile > 0) law.fracture_energy = s.fracture_energy, law.cohesive_tensile = s.tensile;
+  }
   return law;
 }
 
@@ -104,9 +109,11 @@ void PieceStates::add_rows(const Model& m, Eigen::VectorXd& rows) const {
     const nmm::InterfaceLaw law = law_of(m, i);
     const nmm::InterfaceFrame fr = nmm::interface_frame(p);
     const auto dofs = nmm::interface_dofs(*m.space, p);
+    // A crack with fracture energy has kn in the slip too (its cohesion's rise).
+    const double ks = law.fracture_energy > 0 ? std::max(law.ks, law.kn) : law.ks;
     for (const Vec2& x : nmm::interface_gauss_points(p))
       add_point_rows(rows, dofs, m.space->weights(p.element_a, x), m.space->weights(p.element_b, x), true,
-                     thick * fr.length / 2, law.kn, law.ks, fr.n);
+                     thick * fr.length / 2, law.kn, ks, fr.n);
   }
 }
 

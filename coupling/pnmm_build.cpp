@@ -26,6 +26,7 @@ pnmm::Strength mean(const pnmm::Strength& a, const pnmm::Strength& b) {
   s.tan_friction = (a.tan_friction + b.tan_friction) / 2;
   s.jhb_C = (a.jhb_C + b.jhb_C) / 2;
   s.ref_rate = std::sqrt(a.ref_rate * b.ref_rate);
+  s.fracture_energy = (a.fracture_energy + b.fracture_energy) / 2;
   // A link between materials with different criteria uses the principal one.
   s.criterion = a.criterion == b.criterion ? a.criterion : pnmm::Criterion::Principal;
   return s;
@@ -215,6 +216,7 @@ void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log) {
     s.jhb_C = mat.jhb_C;
     s.ref_rate = mat.ref_rate;
     s.criterion = mat.facet_criterion ? pnmm::Criterion::Facet : pnmm::Criterion::Principal;
+    s.fracture_energy = mat.fracture_energy;  // not drawn: the Weibull draw moves T, so δc = 2 G_f / T
     // Initial stress at the particle centroid (the last stress.initial holding it).
     const Vec2 x = z.particles.centroid[p];
     for (const auto& si : scene.initial_stresses)

@@ -41,7 +41,8 @@ double Stepper::energy_error() const {
   const StageReport::Energy& E = budget_;
   if (!explicit_mode_) return E.closing;  // the last explicit stage's, as it ended
   return E.start + E.external -
-         (kinetic_energy() + E.internal + explicit_totals_.stored + spring_energy() + E.friction + E.contact_dashpots +
+         (kinetic_energy() + E.internal + explicit_totals_.stored + explicit_totals_.fracture + spring_energy() +
+          E.friction + E.contact_dashpots +
           E.damping + E.radiated);
 }
 
@@ -78,6 +79,7 @@ double Stepper::probe(const HistoryProbe& p) const {
   if (q == "internal_work") return budget_.internal;
   if (q == "contact_energy") return explicit_mode_ ? explicit_totals_.stored : budget_.contact;
   if (q == "friction_work") return budget_.friction;
+  if (q == "fracture_work") return explicit_mode_ ? explicit_totals_.fracture : budget_.fracture;
   if (q == "dashpot_work") return budget_.contact_dashpots;
   if (q == "damping_work") return budget_.damping;
   if (q == "radiated_work") return budget_.radiated;
@@ -87,6 +89,7 @@ double Stepper::probe(const HistoryProbe& p) const {
   if (q == "broken_links")
     return m_.pnmm.empty() ? 0.0 : static_cast<double>(m_.pnmm.links.size() - m_.pnmm.links.count(pnmm::LinkState::Intact));
   if (q == "crack_length") return m_.pnmm.empty() ? 0.0 : m_.pnmm.links.broken_length();
+  if (q == "damaged_area") return m_.pnmm.empty() ? 0.0 : pnmm::damaged_area(m_.pnmm.links, m_.pnmm.particles);
   // zone.adaptive: the near field's extent.
   if (q == "pnmm_area") return pnmm_area(m_);
   if (q == "converted_elements") return static_cast<double>(m_.pnmm.adaptive.converted);

@@ -18,7 +18,23 @@ void Stepper::check_stage(const Stage& deck_stage) {
                            std::to_string(stage.line) + " needs a density: give it rho (kg/m^3)",
                        mat.line);
   }
-  if (stage.scheme != "explicit" || stage.dt_auto || !stage.scheme_given) return;
+  if (stage.scheme != "explicit") {
+    // The cracks' softening (nmm/cohesive_law.hpp) is an explicit law: the open-close
+    // iteration of the implicit scheme has no state for a softening branch.
+    // Any PNMM element, or one an adaptive zone may convert (its particles wait).
+    const auto& zone = m_.pnmm.adaptive.zone;
+    auto waiting = [&](Id e) { return e < static_cast<Id>(zone.size()) && zone[e] >= 0; };
+    for (Id e = 0; e < m_.n_elements(); ++e)
+      if (const Material* mat = m_.element_material[e];
+          mat->fracture_energy > 0 && (m_.element_method[e] == 1 || waiting(e)))
+        throw InputError("the dynamic stage at line " + std::to_string(stage.line) + " uses scheme = \"" +
+                             stage.scheme + "\", but material '" + mat->name + "' (line " + std::to_string(mat->line) +
+                             ") gives its links a fracture_energy, which the explicit scheme alone carries: use "
+                             "scheme = \"explicit\" or remove fracture_energy",
+                         stage.line);
+    return;
+  }
+  if (stage.dt_auto || !stage.scheme_given) return;
   // A deck that names the explicit scheme and a dt gets that dt or a refusal (a dt it
   // left to the stepper is the output grid, cut into stable sub-steps as needed).
   const CriticalStep c = critical_time_step(stage.damping_beta, stage.max_added_mass);

@@ -96,6 +96,9 @@ struct StageReport {
     double kinetic = 0, internal = 0, contact = 0, fixity = 0;
     double friction = 0, contact_dashpots = 0, damping = 0, external = 0, start = 0;
     double radiated = 0;  // J: through the viscous boundaries (their dashpots' work; not in damping)
+    // J: what the cracks' softening has dissipated (nmm/cohesive_law.hpp), in all at the
+    // end; `start` holds its value at the stage start, as it holds the springs' energy.
+    double fracture = 0;
     double closing = 0;  // J
   } budget;
   int max_open_close = 0;         // most open-close iterations of one step (static: of the stage)

@@ -25,7 +25,7 @@ int material_define(lua_State* L, Builder& b) {
                      m.name, it->second.line));
   TableArg t(L, 2, "argument 2",
              {"E", "nu", "rho", "tensile", "cohesion", "friction", "jhb_C", "ref_rate", "weibull_m",
-              "seed", "criterion"});
+              "seed", "criterion", "fracture_energy"});
   m.E = t.number("E", "Young's modulus in Pa, e.g. E = 60e9");
   check_positive(m.E, "E", " (Young's modulus, Pa)");
   m.nu = t.number("nu", "Poisson's ratio, e.g. nu = 0.25");
@@ -57,6 +57,10 @@ int material_define(lua_State* L, Builder& b) {
   check_non_negative(m.jhb_C, "jhb_C", " (rate constant C)");
   m.ref_rate = t.number_or("ref_rate", m.ref_rate);
   check_positive(m.ref_rate, "ref_rate", " (reference strain rate, 1/s)");
+  m.fracture_energy = t.number_or("fracture_energy", 0);
+  check_non_negative(m.fracture_energy, "fracture_energy", " (J/m^2, the links' Mode I fracture energy G_f; 0: brittle)");
+  if (m.fracture_energy > 0 && !m.tensile)
+    fail("fracture_energy softens a crack from the link's tensile strength: add tensile = ... (Pa)");
   m.weibull_m = t.opt_number("weibull_m");
   if (m.weibull_m) check_positive(*m.weibull_m, "weibull_m", " (Weibull shape)");
   if (t.has("seed") && !m.weibull_m) fail("seed applies only with weibull_m: remove it");

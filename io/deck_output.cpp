@@ -15,8 +15,8 @@ const std::vector<std::string> kPointQuantities = {
     "displacement_x", "displacement_y", "velocity_x", "velocity_y", "acceleration_x",
     "acceleration_y", "stress_xx",      "stress_yy",  "stress_xy"};
 const std::vector<std::string> kModelQuantities = {
-    "kinetic_energy", "strain_energy", "broken_links", "broken_links_tension", "broken_links_shear", "crack_length",
-    "external_work",  "internal_work", "contact_energy", "friction_work",      "dashpot_work",
+    "kinetic_energy", "strain_energy", "broken_links", "broken_links_tension", "broken_links_shear", "crack_length", "damaged_area",
+    "external_work",  "internal_work", "contact_energy", "friction_work", "fracture_work",      "dashpot_work",
     "damping_work",   "radiated_work", "energy_error", "pnmm_area",          "converted_elements"};
 const std::vector<std::string> kWallQuantities = {"wall_force_x", "wall_force_y"};
 

@@ -84,6 +84,7 @@ Json counts_json(const coupling::Model& m) {
       .set("broken_links_tension", static_cast<long>(m.pnmm.empty() ? 0 : m.pnmm.n_broken(pnmm::LinkState::Tension)))
       .set("broken_links_shear", static_cast<long>(m.pnmm.empty() ? 0 : m.pnmm.n_broken(pnmm::LinkState::Shear)))
       .set("crack_length_m", m.pnmm.empty() ? 0.0 : m.pnmm.links.broken_length())
+      .set("damaged_area_m2", m.pnmm.empty() ? 0.0 : pnmm::damaged_area(m.pnmm.links, m.pnmm.particles))
       .set("pnmm_elements_split", m.pnmm.splits_elements)
       .set("pnmm_covers_split", m.pnmm.splits_covers)
       .set("pnmm_blocks", static_cast<long>(m.pnmm.n_blocks))
@@ -518,13 +519,15 @@ RunSummary run(const RunOptions& options, const Logger& log) {
       // initial stress can be the only source: start and external work both zero).
       const double scale = std::max({std::abs(e.start) + std::abs(e.external), std::abs(e.kinetic),
                                      std::abs(e.internal), std::abs(e.contact) + std::abs(e.fixity),
-                                     e.friction + e.contact_dashpots + e.damping + e.radiated, 1e-300});
+                                     e.friction + e.contact_dashpots + e.damping + e.radiated + e.fracture, 1e-300});
       info(fmt::format("dynamic stage (line {}): energy (J): start {:.6g} + external work {:.6g} = kinetic {:.6g} + "
                        "internal {:.6g} + contact springs {:.6g} + fixity springs {:.6g} + friction {:.6g} + contact "
-                       "dashpots {:.6g} + damping {:.6g} + radiated through viscous boundaries {:.6g} + closing "
+                       "dashpots {:.6g} + damping {:.6g} + radiated through viscous boundaries {:.6g}{} + closing "
                        "error {:.3g} ({:.2g} % of the largest term)",
                        stage.line, e.start, e.external, e.kinetic, e.internal, e.contact, e.fixity, e.friction,
-                       e.contact_dashpots, e.damping, e.radiated, e.closing, 100 * e.closing / scale));
+                       e.contact_dashpots, e.damping, e.radiated,
+                       e.fracture > 0 ? fmt::format(" + fracture work {:.6g}", e.fracture) : std::string(),
+                       e.closing, 100 * e.closing / scale));
     }
     if (r.scheme == "explicit" && r.scaled_dofs > 0)
       info(fmt::format("dynamic stage (line {}): mass scaling added {:.3g} % of the mass on {} dofs of small covers",
@@ -575,6 +578,7 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                                     .set("contact_dashpots", r.budget.contact_dashpots)
                                     .set("damping", r.budget.damping)
                                     .set("radiated", r.budget.radiated)
+                                    .set("fracture_work", r.budget.fracture)
                                     .set("closing_error", r.budget.closing));
     st.set("factorizations", r.factorizations)
         .set("factor_reused", r.factor_reused)

@@ -147,6 +147,10 @@ struct InterfaceLaw {
   /// true: a point loses its cohesion and tensile strength once it opens or slides
   /// (then only friction remains); false: the strengths stay for good.
   bool bonded_until_failure = true;
+  /// The crack pieces of broken PNMM links with a fracture energy (nmm/cohesive_law.hpp):
+  /// G_f (J/m², 0: none, the facet is traction-free once open) and the strength T (Pa)
+  /// its opening softens from. The explicit scheme only (explicit_interface_force).
+  double fracture_energy = 0, cohesive_tensile = 0;
 };
 
 /// A traction-free crack: normal contact with penalty kn; with ks > 0 and a friction
@@ -169,6 +173,9 @@ struct InterfaceState {
   /// Slide: τ (Pa) found by update_state at the trial displacement, sign included; used
   /// by interface_terms when slide_sign is set.
   std::array<double, 2> slide_tau{0.0, 0.0};
+  /// The largest effective separation δmax (m) each point reached: the cohesive law's
+  /// damage (nmm/cohesive_law.hpp).
+  std::array<double, 2> max_separation{0.0, 0.0};
 };
 
 /// A sliding point whose trial τ changes by more than this fraction of itself between
@@ -254,9 +261,14 @@ ExplicitPoint explicit_point(const InterfaceLaw& law, double dashpot, double dn,
 /// The explicit internal force f = t ∫ Nᵀ ((σn + σd) n + τ s) ds of one piece (N) at total
 /// displacement d and velocity v, its two points updated in `state` (explicit_point).
 /// stored += the spring energy (J), dissipated_power += the dashpot's power (W), and
-/// friction_work += τ · slip · weight (J) of sliding points.
+/// friction_work += τ · slip · weight (J) of sliding points. With law.fracture_energy >
+/// 0, every point also carries the cohesive traction of nmm/cohesive_law.hpp on its
+/// opening (when open) and slip (its ½ σ δ into stored), and fracture += the work its
+/// softening has dissipated so far (J, a function of the state: the total over the
+/// points, not an increment).
 struct ExplicitTotals {
   double stored = 0, dashpot_power = 0, friction_work = 0;
+  double fracture = 0;
 };
 Vector12d explicit_interface_force(const CoverSpace& space, const InterfacePiece& piece, const InterfaceLaw& law,
                                    InterfaceState& state, const Eigen::VectorXd& d, const Eigen::VectorXd& v,

@@ -1,9 +1,11 @@
 // The explicit interface law (nmm/interface.hpp, explicit_point): the interface and
 // contact points of the explicit scheme take their traction from the current jump.
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
+#include "nmm/cohesive_law.hpp"
 #include "nmm/interface.hpp"
 
 namespace nmmkit::nmm {
@@ -63,6 +65,18 @@ Vector12d explicit_interface_force(const CoverSpace& space, const InterfacePiece
                                            state.mode[g], state.shear_slip[g], failed, state.slide_sign[g],
                                            state.slide_tau[g]);
     state.failed[g] = failed;
+    if (law.fracture_energy > 0) {
+      // The cohesion of the separation: opening (if open) and slip (nmm/cohesive_law.hpp).
+      const double open = std::max(fr.n.dot(delta), 0.0), slip = fr.s.dot(delta);
+      const double sep = std::hypot(open, slip);
+      const CohesivePoint c = cohesive_point(law.cohesive_tensile, law.kn, law.fracture_energy, sep, state.max_separation[g]);
+      totals.fracture += w * c.dissipated;
+      if (c.traction > 0) {
+        const Vec2 t = (c.traction / sep) * (open * fr.n + slip * fr.s);
+        f.noalias() += w * (N.transpose() * t);
+        totals.stored += w * c.stored;
+      }
+    }
     if (state.mode[g] == InterfaceState::Open) continue;
     const Vec2 traction = (p.sigma_n + p.sigma_d) * fr.n + (p.tau + p.tau_d) * fr.s;
     f.noalias() += w * N.transpose() * traction;

@@ -145,6 +145,17 @@ Id append_links(Links& links, const Particles& particles, const geometry::CutRes
   return links.size() - before;
 }
 
+double damaged_area(const Links& links, const Particles& particles) {
+  double sum = 0;
+  for (Id i = 0; i < particles.size(); ++i)
+    for (Id k = links.link_start[i]; k < links.link_start[i + 1]; ++k)
+      if (!links.intact(links.link_ids[k])) {
+        sum += particles.area[i];
+        break;
+      }
+  return sum;
+}
+
 double damage(const Links& links, Id i) {
   const Id begin = links.link_start[i], end = links.link_start[i + 1];
   if (end == begin) return 0.0;

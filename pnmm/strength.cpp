@@ -112,6 +112,7 @@ Strength weakest_strength(const std::vector<Strength>& s, Id begin, Id end) {
     w.tan_friction = std::min(w.tan_friction, s[p].tan_friction);
     w.jhb_C = std::min(w.jhb_C, s[p].jhb_C);
     w.ref_rate = std::max(w.ref_rate, s[p].ref_rate);
+    w.fracture_energy = std::min(w.fracture_energy, s[p].fracture_energy);
   }
   w.criterion = Criterion::Principal;
   return w;

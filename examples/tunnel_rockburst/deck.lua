@@ -73,6 +73,7 @@ cover.mesh{ size = h, refine = refine }
 local weibull_m = param.m or 10                  -- Weibull shape of strength and modulus (0: uniform)
 material.define("granite", { E = E, nu = nu, rho = rho,
                              tensile = param.tensile or 25e6, cohesion = param.cohesion or 40e6, friction = 40,
+                             fracture_energy = param.Gf,
                              weibull_m = weibull_m > 0 and weibull_m or nil,
                              seed = weibull_m > 0 and (param.seed or 1) or nil })
 material.assign(range.all(), "granite")
@@ -116,6 +117,7 @@ history.add("broken", "broken_links")
 history.add("broken_tension", "broken_links_tension")
 history.add("broken_shear", "broken_links_shear")
 history.add("crack_length", "crack_length")
+history.add("damaged_area", "damaged_area")
 history.add("Ek", "kinetic_energy")
 output.vtk{ interval = param.vtk_interval or (production and 2e-3 or 0.5e-3) }
 output.fragments{ ejection_speed = param.ejection_speed or 1.0, surface = "tunnel", sectors = 8 }

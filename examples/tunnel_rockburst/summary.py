@@ -21,7 +21,7 @@ def main():
              f"  model: {c['particles']} particles in the near field, {c['elements']} elements, {c['dofs']} dofs; "
              f"{s['timings_s']['total']:.0f} s",
              f"  broken links: {c['broken_links_tension']} in tension, {c['broken_links_shear']} in shear "
-             f"({c.get('crack_length_m', 0):.1f} m of crack)"]
+             f"({c.get('crack_length_m', 0):.1f} m of crack, {c.get('damaged_area_m2', 0):.2f} m² of damaged rock)"]
     depth = fr.get("failure_depth_m")
     if depth:
         n = len(depth["sectors"])

@@ -84,6 +84,8 @@ const BadDeck kBadDecks[] = {
     {"adaptive_buffer", 6, "buffer must be a whole number of element rings in [0, 8]"},
     {"adaptive_no_strength", 4, "is used in a PNMM zone, where links need a strength: add tensile", true},
     {"fracture_damping_newmark", 8, "fracture_damping belongs to the explicit scheme"},
+    {"fracture_energy_negative", 4, "fracture_energy must be >= 0"},
+    {"fracture_energy_no_tensile", 4, "fracture_energy softens a crack from the link's tensile strength: add tensile"},
     {"fracture_damping_trigger_newmark", 8, "fracture_damping_trigger belongs to the explicit scheme"},
     {"remove_before_solve", 7, "bc.fix (line 6) is removed before any model.solve uses it"},
     {"remove_reaction_of_load", 9, "bc.traction carries no reaction: remove it with :remove()"},

@@ -211,6 +211,10 @@ TEST(Links, DamageIsTheBrokenFraction) {
   double perimeter = 0;
   for (int k = 0; k < 3; ++k) perimeter += (p.vertices[p.nodes[i][(k + 1) % 3]] - p.vertices[p.nodes[i][k]]).norm();
   EXPECT_NEAR(links.broken_length(), perimeter, 1e-14 * perimeter);
+  // The damaged area: that particle and its three neighbours (one broken link each).
+  double area = p.area[i];
+  for (Id k = links.link_start[i]; k < links.link_start[i + 1]; ++k) area += p.area[links.other(links.link_ids[k], i)];
+  EXPECT_NEAR(damaged_area(links, p), area, 1e-14 * area);
   Links none;
   none.link_start = {0, 0};
   EXPECT_EQ(damage(none, 0), 0.0);

@@ -21,6 +21,7 @@
 #include <string>
 
 #include "coupling/fracture.hpp"
+#include "common/input_error.hpp"
 #include "common/parallel.hpp"
 #include "coupling/model.hpp"
 #include "coupling/stepper.hpp"
@@ -304,6 +305,83 @@ TEST(PnmmBarTension, FragmentingRunIsBitIdenticalWithOneAndTwoThreads) {
   EXPECT_EQ(rows[0], rows[1]);  // exact equality of every history value
   ASSERT_EQ(d[0].size(), d[1].size());
   EXPECT_TRUE(d[0] == d[1]);
+}
+
+// The links' fracture energy (nmm/cohesive_law.hpp), G_f = 2000 J/m²: the broken
+// facets soften linearly to free at the separation δc = 2 G_f / σt = 0.4 mm. Under the
+// end displacement u, the bar carries σ with u = σ L / E + w, w the crack's separation
+// along the load, so it is stable (no snap-back) when δc > σt L / E = 0.167 mm, and it
+// carries nothing from the moment w = δc, i.e. u = δc: at t = δc / (ε̇ L) = 40 ms,
+// whatever the path the crack took through the particles. Closed forms checked:
+//   - the first link breaks at σt (2 %, as the brittle bar: the law changes nothing
+//     before a break);
+//   - the stress falls below 2 % of σt, for good, at u = δc within 3 % (measured 0.8 %
+//     early: the law's last 2 % of σt go in the last 2 % of δc);
+//   - the work the cracks dissipated is G_f times their area, which is at least the
+//     bar's section H t and at most G_f × the broken facets' length: measured 1.19 H t
+//     (the zig-zag of a crack along particle facets; the peak stress, 1.17 σt, rises by
+//     about the same factor, since each facet holds σt along the jump);
+//   - the energy budget closes through the fracture: its error changes by under 1 % of
+//     the fracture work from the first break to the end (measured 1.8 J, 0.38 %).
+// The brittle bar, by contrast, separates within a few steps of the first break, and the
+// bar's 167 J of strain energy go into the damping of its release waves.
+TEST(PnmmBarTension, WithAFractureEnergyTheCrackSoftensAndTakesGfPerArea) {
+  const double gf = 2000, sigma_t = 10e6, rate = 0.01, L = 1.0, H = 0.2, t = 1.0;
+  const double dc = 2 * gf / sigma_t;
+  BarRun r;
+  r.scene = std::make_unique<coupling::Scene>(
+      io::load_deck(std::string(NMMKIT_SOURCE_DIR) + "/tests/pnmm_fracture/decks/bar.lua",
+                    {{"scheme", "explicit"}, {"Gf", "2000"}, {"T", "0.045"}}, {}));
+  r.model = coupling::build_model(*r.scene, {});
+  r.stepper = std::make_unique<coupling::Stepper>(*r.model, Logger{});
+  const auto& probes = r.model->probes;  // sxx, broken, fracture_work, external_work, energy_error, crack_length
+  ASSERT_EQ(probes.size(), 6u);
+  double first_break_stress = 0, error_at_break = 0, peak = 0, free_since = -1;
+  r.stepper->dynamic_stage(r.scene->stages.at(0), [&](const coupling::StepInfo& info) {
+    const double sxx = r.stepper->probe(probes[0]);
+    peak = std::max(peak, sxx);
+    if (first_break_stress == 0 && r.stepper->probe(probes[1]) > 0) {
+      first_break_stress = sxx;
+      error_at_break = r.stepper->probe(probes[4]);
+    }
+    if (first_break_stress > 0 && std::abs(sxx) < 0.02 * sigma_t) {
+      if (free_since < 0) free_since = info.time;
+    } else {
+      free_since = -1;
+    }
+  });
+  const double fracture_work = r.stepper->probe(probes[2]);
+  const double error_change = r.stepper->probe(probes[4]) - error_at_break;
+  const double crack_length = r.stepper->probe(probes[5]);
+  std::printf("first break %.4g MPa, peak %.4g MPa, free from t = %.4g s (closed form %.4g s), fracture work %.4g J "
+              "= %.4g G_f H t (broken facets %.4g m), budget error change %.3g J\n",
+              first_break_stress / 1e6, peak / 1e6, free_since, dc / (rate * L), fracture_work,
+              fracture_work / (gf * H * t), crack_length, error_change);
+  EXPECT_NEAR(first_break_stress / sigma_t, 1.0, 0.02);
+  ASSERT_GT(free_since, 0) << "the bar still carries stress at the end";
+  EXPECT_NEAR(free_since / (dc / (rate * L)), 1.0, 0.03);
+  EXPECT_GE(fracture_work, gf * H * t);
+  EXPECT_LE(fracture_work, gf * crack_length * t);
+  EXPECT_LT(std::abs(error_change), 0.01 * fracture_work);
+  EXPECT_LT(peak, 1.25 * sigma_t);  // the zig-zag's factor, about that of the work
+}
+
+// The softening is an explicit law: a Newmark stage on links with a fracture energy is
+// refused before it runs, naming the stage, the material and the cure.
+TEST(PnmmBarTension, ANewmarkStageRefusesLinksWithAFractureEnergy) {
+  const coupling::Scene scene =
+      io::load_deck(std::string(NMMKIT_SOURCE_DIR) + "/tests/pnmm_fracture/decks/bar.lua", {{"Gf", "100"}}, {});
+  const auto model = coupling::build_model(scene, {});
+  coupling::Stepper stepper(*model, Logger{});
+  try {
+    stepper.check_stage(scene.stages.at(0));
+    FAIL() << "the Newmark stage was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), scene.stages.at(0).line);
+    EXPECT_NE(std::string(e.what()).find("material 'strong'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("use scheme = \"explicit\" or remove fracture_energy"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
