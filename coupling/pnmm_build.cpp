@@ -32,6 +32,36 @@ pnmm::Strength mean(const pnmm::Strength& a, const pnmm::Strength& b) {
   return s;
 }
 
+/// What sets the size of the cracked zone (docs/deck.md "Fracture energy"), once per
+/// material with links: brittle links give it no length scale, so it follows the
+/// particles; with G_f the crack's length scale is l_ch = E G_f / T² (Hillerborg's
+/// characteristic length), and the damage converges with the particle size only where
+/// the particles are finer than about l_ch.
+void log_crack_length_scale(const PnmmState& z, double particle_size, const Logger& log) {
+  std::vector<const Material*> seen;
+  auto visit = [&](const Material* mat) {
+    if (!mat || std::find(seen.begin(), seen.end(), mat) != seen.end()) return;
+    seen.push_back(mat);
+    char buf[400];
+    if (!(mat->fracture_energy > 0)) {
+      std::snprintf(buf, sizeof buf,
+                    "material '%s': brittle links (no fracture_energy), so the cracked zone has no length scale "
+                    "and grows as the particles shrink (docs/deck.md \"Fracture energy\")",
+                    mat->name.c_str());
+    } else {
+      const double T = mat->tensile.value_or(0), lch = mat->E * mat->fracture_energy / (T * T);
+      std::snprintf(buf, sizeof buf,
+                    "material '%s': fracture_energy %.4g J/m^2 gives cracks the length scale l_ch = E G_f / T^2 = "
+                    "%.3g m, %.2g times the particle size %.3g m%s",
+                    mat->name.c_str(), mat->fracture_energy, lch, lch / particle_size, particle_size,
+                    lch < particle_size ? ": the damage converges only with particles finer than about l_ch" : "");
+    }
+    log(LogLevel::Info, buf);
+  };
+  for (const Material* mat : z.material) visit(mat);
+  for (const Material* mat : z.adaptive.material) visit(mat);
+}
+
 void require_strength(const Material& mat) {
   auto need = [&](const std::optional<double>& v, const char* key, const char* example) {
     if (!v)
@@ -279,6 +309,7 @@ void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log) {
   z.wall_force.assign(z.walls.size(), Vec2(0, 0));
   if (log) {
     log(LogLevel::Info, "PNMM links: " + std::to_string(z.links.size()) + ", blocks: " + std::to_string(z.n_blocks));
+    log_crack_length_scale(z, size, log);
   }
 }
 

@@ -27,10 +27,10 @@ void Stepper::check_stage(const Stage& deck_stage) {
     for (Id e = 0; e < m_.n_elements(); ++e)
       if (const Material* mat = m_.element_material[e];
           mat->fracture_energy > 0 && (m_.element_method[e] == 1 || waiting(e)))
-        throw InputError("the dynamic stage at line " + std::to_string(stage.line) + " uses scheme = \"" +
-                             stage.scheme + "\", but material '" + mat->name + "' (line " + std::to_string(mat->line) +
-                             ") gives its links a fracture_energy, which the explicit scheme alone carries: use "
-                             "scheme = \"explicit\" or remove fracture_energy",
+        throw InputError("scheme = \"" + stage.scheme + "\" cannot carry the fracture_energy of material '" +
+                             mat->name + "' (line " + std::to_string(mat->line) +
+                             "): its cracks soften by an explicit law; use scheme = \"explicit\" or remove "
+                             "fracture_energy",
                          stage.line);
     return;
   }
