@@ -8,6 +8,8 @@
 #   SWEEP=particles bash bench/tunnel_tradeoff.sh              (only the particle sizes, ring 2, far 0.125 m)
 #   THREADS=1 LIMIT=900 bash bench/tunnel_tradeoff.sh          (one thread per run; a run's time limit in s)
 #   NEWMARK=0 bash bench/tunnel_tradeoff.sh                    (without the Newmark point)
+#   SWEEP=sizes EXTRA="Gf=1000" bash bench/tunnel_tradeoff.sh  (the three particle sizes in the 3 a ring, each
+#                                                               run with the extra -D parameters EXTRA)
 # The runs are sequential; the whole sweep takes about 8 minutes here with one thread.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -21,13 +23,13 @@ mkdir -p "$out"
 run() {  # run <name> <-D parameters...>
   local name="$1"; shift
   local args=()
-  for p in "$@"; do args+=(-D "$p"); done
+  for p in "$@" ${EXTRA:-}; do args+=(-D "$p"); done
   echo "== $name: $*" >&2
   rm -rf "${out:?}/$name"
   # A run that does not finish within LIMIT seconds (default 1200) is listed as such.
   /usr/bin/time -f "%M" -o "$out/$name.rss" timeout "${LIMIT:-1200}" "$build/nmmkit" run "$deck" --out "$out/$name" ${THREADS:+--threads "$THREADS"} \
     -D "case=$case_" "${args[@]}" > "$out/$name.log" 2>&1 || true
-  echo "$name $(grep -E '^[0-9]+$' "$out/$name.rss" | tail -n 1 || echo 0) $*" >> "$out/runs.txt"
+  echo "$name $(grep -E '^[0-9]+$' "$out/$name.rss" | tail -n 1 || echo 0) $* ${EXTRA:-}" >> "$out/runs.txt"
 }
 
 if [ "${SWEEP:-all}" = particles ]; then
@@ -35,6 +37,14 @@ if [ "${SWEEP:-all}" = particles ]; then
   run hp_0.05       size=default ring=2.0 h=0.125
   run hp_0.1        size=small ring=2.0 h=0.125
   /usr/bin/python3 "$root/bench/tunnel_tradeoff.py" "$out" "$out/pareto.png" | tee "$out/table.md"
+  exit 0
+fi
+
+if [ "${SWEEP:-all}" = sizes ]; then
+  run finest        size=fine ring=3 h=0.125
+  run default       size=default
+  run hp_0.1        size=small ring=3 h=0.125
+  /usr/bin/python3 "$root/bench/tunnel_tradeoff.py" "$out" | tee "$out/table.md"
   exit 0
 fi
 
