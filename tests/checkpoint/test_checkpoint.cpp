@@ -11,6 +11,7 @@
 //    breaking, elements and covers splitting, crack contacts, explicit; restarted from
 //    every checkpoint, alternately with 1 and 2 threads;
 //  * the spalling bar under Newmark: open-close iterations, step cuts, fracture;
+//  * a bar whose crack softens under a fracture energy (the cohesive state), explicit;
 //  * the tunnel, small, with an excavation: static, excavation, static, then the pulse
 //    through viscous boundaries, explicit, with checkpoints between stages and inside;
 //  * a PNMM block sliding on a wall inclined at 30° (friction, slip memory);
@@ -151,6 +152,19 @@ TEST(Checkpoint, AdaptiveBarWithTheDampingSwitchedOnByStress) {
   const long damped = std::stol(text.substr(at + 19));
   EXPECT_GT(damped, 0) << "some elements must be damped";
   EXPECT_GT(last_value(dir / "full/history.csv", "broken"), 10);
+  fs::remove_all(dir);
+}
+
+// Cracks with a fracture energy (nmm/cohesive_law.hpp): each Gauss point's largest
+// separation is state, and so is the fracture work the budget carries. The bar of
+// tests/pnmm_fracture under G_f = 2000 J/m², checkpointed while its crack softens
+// (16.7 to 40 ms).
+TEST(Checkpoint, BarWhoseCrackSoftensUnderAFractureEnergy) {
+  const fs::path dir = scratch("cohesive_bar");
+  const fs::path deck = deck_copy("tests/pnmm_fracture/decks/bar.lua", dir, "output.checkpoint{ every = 4e-3, keep = true }");
+  const Params params{{"scheme", "explicit"}, {"Gf", "2000"}, {"T", "0.03"}};
+  EXPECT_EQ(expect_restarts_identical(deck, dir, params), 7u);
+  EXPECT_GT(last_value(dir / "full/history.csv", "fracture_work"), 100);  // J: softening under way
   fs::remove_all(dir);
 }
 
