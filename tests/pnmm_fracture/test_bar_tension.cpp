@@ -307,6 +307,70 @@ TEST(PnmmBarTension, FragmentingRunIsBitIdenticalWithOneAndTwoThreads) {
   EXPECT_TRUE(d[0] == d[1]);
 }
 
+/// A bar pulled through the softening of its crack, with the history `stress` (a stress
+/// component, sigma_t at failure) and `closing` (the budget's energy_error): the stress at
+/// the first break, its peak, the time from which it stays below 2 % of sigma_t, and at
+/// the end the fracture work, the broken facets' length and how much the closing error
+/// moved after the first break.
+struct Softening {
+  double first_break_stress = 0, peak = 0, free_since = -1;
+  double fracture_work = 0, crack_length = 0, error_change = 0;
+};
+Softening run_softening(const std::string& deck, const Params& params, const std::string& stress,
+                        const std::string& closing, double sigma_t) {
+  const coupling::Scene scene = io::load_deck(std::string(NMMKIT_SOURCE_DIR) + deck, params, {});
+  const auto model = coupling::build_model(scene, {});
+  coupling::Stepper stepper(*model, Logger{});
+  auto probe = [&](const std::string& name) {
+    for (const auto& p : model->probes)
+      if (p.name == name) return stepper.probe(p);
+    ADD_FAILURE() << "no history " << name;
+    return 0.0;
+  };
+  Softening r;
+  double error_at_break = 0;
+  stepper.dynamic_stage(scene.stages.at(0), [&](const coupling::StepInfo& info) {
+    const double s = probe(stress);
+    r.peak = std::max(r.peak, s);
+    if (r.first_break_stress == 0 && model->pnmm.links.count(pnmm::LinkState::Intact) < model->pnmm.links.size()) {
+      r.first_break_stress = s;
+      error_at_break = probe(closing);
+    }
+    if (r.first_break_stress > 0 && std::abs(s) < 0.02 * sigma_t) {
+      if (r.free_since < 0) r.free_since = info.time;
+    } else {
+      r.free_since = -1;
+    }
+  });
+  r.fracture_work = probe("fracture_work");
+  r.error_change = probe(closing) - error_at_break;
+  r.crack_length = model->pnmm.links.broken_length();
+  return r;
+}
+
+/// The closed forms of a bar of height H and thickness t: the first break at σt (2 %),
+/// free from t_free on (3 %), the fracture work between G_f H t (a straight crack) and
+/// G_f × the broken facets' area, a budget that closes through the softening (its error
+/// moves by under 1 % of the fracture work).
+void expect_softening(const Softening& r, double sigma_t, double t_free, double gf, double H, double t) {
+  const double section = H * t;
+  std::printf("first break %.4g MPa, peak %.4g MPa, free from t = %.4g s (closed form %.4g s), fracture work %.4g J "
+              "= %.4g G_f A (broken facets %.4g m), budget error change %.3g J\n",
+              r.first_break_stress / 1e6, r.peak / 1e6, r.free_since, t_free, r.fracture_work,
+              r.fracture_work / (gf * section), r.crack_length, r.error_change);
+  EXPECT_NEAR(r.first_break_stress / sigma_t, 1.0, 0.02);
+  ASSERT_GT(r.free_since, 0) << "the bar still carries stress at the end";
+  EXPECT_NEAR(r.free_since / t_free, 1.0, 0.03);
+  EXPECT_GE(r.fracture_work, gf * section);
+  EXPECT_LE(r.fracture_work, gf * r.crack_length * t);
+  EXPECT_LT(std::abs(r.error_change), 0.01 * r.fracture_work);
+  // Each facet holds at most σt along the jump, so the crack carries at most σt × the area
+  // of its facets, and separating them takes G_f × that area: the peak's excess over σt
+  // is bounded by the work's over G_f H t (measured 1.17 ≤ 1.19 and 1.25 ≤ 1.27; 5 % for
+  // the probe's local stress and the ringing).
+  EXPECT_LT(r.peak / sigma_t, 1.05 * r.fracture_work / (gf * section));
+}
+
 // The links' fracture energy (nmm/cohesive_law.hpp), G_f = 2000 J/m²: the broken
 // facets soften linearly to free at the separation δc = 2 G_f / σt = 0.4 mm. Under the
 // end displacement u, the bar carries σ with u = σ L / E + w, w the crack's separation
@@ -319,51 +383,32 @@ TEST(PnmmBarTension, FragmentingRunIsBitIdenticalWithOneAndTwoThreads) {
 //     early: the law's last 2 % of σt go in the last 2 % of δc);
 //   - the work the cracks dissipated is G_f times their area, which is at least the
 //     bar's section H t and at most G_f × the broken facets' length: measured 1.19 H t
-//     (the zig-zag of a crack along particle facets; the peak stress, 1.17 σt, rises by
-//     about the same factor, since each facet holds σt along the jump);
+//     (the zig-zag of a crack along particle facets); the peak stress, 1.17 σt, rises by
+//     at most the same factor, since each facet holds σt along the jump;
 //   - the energy budget closes through the fracture: its error changes by under 1 % of
 //     the fracture work from the first break to the end (measured 1.8 J, 0.38 %).
 // The brittle bar, by contrast, separates within a few steps of the first break, and the
 // bar's 167 J of strain energy go into the damping of its release waves.
 TEST(PnmmBarTension, WithAFractureEnergyTheCrackSoftensAndTakesGfPerArea) {
   const double gf = 2000, sigma_t = 10e6, rate = 0.01, L = 1.0, H = 0.2, t = 1.0;
-  const double dc = 2 * gf / sigma_t;
-  BarRun r;
-  r.scene = std::make_unique<coupling::Scene>(
-      io::load_deck(std::string(NMMKIT_SOURCE_DIR) + "/tests/pnmm_fracture/decks/bar.lua",
-                    {{"scheme", "explicit"}, {"Gf", "2000"}, {"T", "0.045"}}, {}));
-  r.model = coupling::build_model(*r.scene, {});
-  r.stepper = std::make_unique<coupling::Stepper>(*r.model, Logger{});
-  const auto& probes = r.model->probes;  // sxx, broken, fracture_work, external_work, energy_error, crack_length
-  ASSERT_EQ(probes.size(), 6u);
-  double first_break_stress = 0, error_at_break = 0, peak = 0, free_since = -1;
-  r.stepper->dynamic_stage(r.scene->stages.at(0), [&](const coupling::StepInfo& info) {
-    const double sxx = r.stepper->probe(probes[0]);
-    peak = std::max(peak, sxx);
-    if (first_break_stress == 0 && r.stepper->probe(probes[1]) > 0) {
-      first_break_stress = sxx;
-      error_at_break = r.stepper->probe(probes[4]);
-    }
-    if (first_break_stress > 0 && std::abs(sxx) < 0.02 * sigma_t) {
-      if (free_since < 0) free_since = info.time;
-    } else {
-      free_since = -1;
-    }
-  });
-  const double fracture_work = r.stepper->probe(probes[2]);
-  const double error_change = r.stepper->probe(probes[4]) - error_at_break;
-  const double crack_length = r.stepper->probe(probes[5]);
-  std::printf("first break %.4g MPa, peak %.4g MPa, free from t = %.4g s (closed form %.4g s), fracture work %.4g J "
-              "= %.4g G_f H t (broken facets %.4g m), budget error change %.3g J\n",
-              first_break_stress / 1e6, peak / 1e6, free_since, dc / (rate * L), fracture_work,
-              fracture_work / (gf * H * t), crack_length, error_change);
-  EXPECT_NEAR(first_break_stress / sigma_t, 1.0, 0.02);
-  ASSERT_GT(free_since, 0) << "the bar still carries stress at the end";
-  EXPECT_NEAR(free_since / (dc / (rate * L)), 1.0, 0.03);
-  EXPECT_GE(fracture_work, gf * H * t);
-  EXPECT_LE(fracture_work, gf * crack_length * t);
-  EXPECT_LT(std::abs(error_change), 0.01 * fracture_work);
-  EXPECT_LT(peak, 1.25 * sigma_t);  // the zig-zag's factor, about that of the work
+  const Softening r = run_softening("/tests/pnmm_fracture/decks/bar.lua",
+                                    {{"scheme", "explicit"}, {"Gf", "2000"}, {"T", "0.045"}}, "sxx", "energy_error", sigma_t);
+  expect_softening(r, sigma_t, 2 * gf / sigma_t / (rate * L), gf, H, t);
+}
+
+// The same closed forms on tests/adaptive's bar, inclined at 20° (no facet, load or
+// crack along an axis), drawn all PNMM: 0.6 m × 0.1 m, a weak band of σt = 5 MPa, the far
+// end pulled along the axis as v (t − tr / 2) with v = 0.05 m/s, tr = 0.1 ms, G_f =
+// 500 J/m²: δc = 0.2 mm > σt L / E = 0.05 mm (stable), so the bar is free when the end has
+// moved δc, at t = δc / v + tr / 2 = 4.05 ms. The probe reads σxx = σ cos² 20° of the
+// axial stress σ. Measured: first break at 4.40 MPa (= 5 cos² 20°), free from 4.046 ms
+// (−0.1 %), fracture work 63.6 J = 1.27 G_f H t.
+TEST(PnmmBarTension, WithAFractureEnergyAnInclinedBarSoftensAndTakesGfPerArea) {
+  const double gf = 500, v = 0.05, tr = 1e-4, H = 0.1, t = 1.0;
+  const double c2 = std::pow(std::cos(20 * M_PI / 180), 2), sigma_t = 5e6 * c2;
+  const Softening r = run_softening("/tests/adaptive/decks/bar.lua",
+                                    {{"mode", "pnmm"}, {"Gf", "500"}, {"time", "4.6e-3"}}, "s_band", "closing", sigma_t);
+  expect_softening(r, sigma_t, 2 * gf / 5e6 / v + tr / 2, gf, H, t);
 }
 
 // The softening is an explicit law: a Newmark stage on links with a fracture energy is

@@ -8,7 +8,8 @@
 -- -D load=pull|pulse: the far end pulled along the axis at 0.05 m/s (reached smoothly
 --   over 0.1 ms; the near end held), or a compressive pulse (1 MPa for 20 us) on the near end of a free
 --   bar. -D strong=1: strengths 1e6 times higher (nothing breaks). -D trigger=<fraction>,
---   -D weibull=<m>, -D fd=<fracture_damping>, -D fdt=<fracture_damping_trigger>, -D time=<s>, -D dt=<grid step, s>, -D scheme=newmark.
+--   -D weibull=<m>, -D fd=<fracture_damping>, -D fdt=<fracture_damping_trigger>, -D time=<s>, -D dt=<grid step, s>, -D scheme=newmark,
+--   -D Gf=<the links' fracture_energy, J/m^2>.
 local L, H, theta = 0.6, 0.1, math.rad(20)
 local a = {math.cos(theta), math.sin(theta)}   -- axis
 local n = {-a[2], a[1]}                          -- across
@@ -21,7 +22,7 @@ geom.domain{ polygon = {at(0, 0), at(L, 0), at(L, H), at(0, H)}, edges = {"botto
 cover.mesh{ size = 0.02 }
 local k = (param.strong or 0) == 1 and 1e6 or 1
 local rock = { E = 60e9, nu = 0.2, rho = 2650, tensile = 8e6 * k, cohesion = 30e6 * k, friction = 40,
-               weibull_m = param.weibull, seed = param.weibull and 7 or nil }
+               weibull_m = param.weibull, seed = param.weibull and 7 or nil, fracture_energy = param.Gf }
 local weak = {}
 for key, v in pairs(rock) do weak[key] = v end
 weak.tensile = 5e6 * k
@@ -64,6 +65,7 @@ history.add("area", "pnmm_area")
 history.add("converted", "converted_elements")
 history.add("Ek", "kinetic_energy")
 history.add("closing", "energy_error")
+if param.Gf then history.add("fracture_work", "fracture_work") end
 if param.scheme == "newmark" then  -- -D scheme=newmark: the average acceleration rule
   model.solve{ time = param.time or 1.6e-3, dt = 1e-6, scheme = "newmark", gamma = 0.5, beta = 0.25 }
 else
