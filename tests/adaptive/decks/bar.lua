@@ -8,8 +8,7 @@
 -- -D load=pull|pulse: the far end pulled along the axis at 0.05 m/s (reached smoothly
 --   over 0.1 ms; the near end held), or a compressive pulse (1 MPa for 20 us) on the near end of a free
 --   bar. -D strong=1: strengths 1e6 times higher (nothing breaks). -D trigger=<fraction>,
---   -D weibull=<m>, -D fd=<fracture_damping>, -D fdt=<fracture_damping_trigger>, -D time=<s>, -D dt=<grid step, s>, -D scheme=newmark,
---   -D Gf=<the links' fracture_energy, J/m^2>.
+--   -D weibull=<m>, -D fd=<fracture_damping>, -D fdt=<fracture_damping_trigger>, -D time=<s>, -D dt=<grid step, s>, -D scheme=newmark, -D Gf=<J/m^2>.
 local L, H, theta = 0.6, 0.1, math.rad(20)
 local a = {math.cos(theta), math.sin(theta)}   -- axis
 local n = {-a[2], a[1]}                          -- across
