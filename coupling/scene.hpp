@@ -27,7 +27,7 @@ struct Material {
   std::optional<double> weibull_m;
   int seed = 1;
   bool facet_criterion = false;  // criterion = "facet": links checked on their own facet
-  double fracture_energy = 0;    // J/m²: G_f of a broken link's opening (nmm/cohesive_law.hpp); 0: brittle
+  double fracture_energy = 0;    // J/m²: G_f of a broken link's separation (nmm/cohesive_law.hpp); 0: brittle
   int line = 0;
 };
 

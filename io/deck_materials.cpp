@@ -58,7 +58,7 @@ int material_define(lua_State* L, Builder& b) {
   m.ref_rate = t.number_or("ref_rate", m.ref_rate);
   check_positive(m.ref_rate, "ref_rate", " (reference strain rate, 1/s)");
   m.fracture_energy = t.number_or("fracture_energy", 0);
-  check_non_negative(m.fracture_energy, "fracture_energy", " (J/m^2, the links' Mode I fracture energy G_f; 0: brittle)");
+  check_non_negative(m.fracture_energy, "fracture_energy", " (J/m^2, the links' fracture energy G_f; 0: brittle)");
   if (m.fracture_energy > 0 && !m.tensile)
     fail("fracture_energy softens a crack from the link's tensile strength: add tensile = ... (Pa)");
   m.weibull_m = t.opt_number("weibull_m");

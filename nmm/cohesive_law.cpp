@@ -1,4 +1,4 @@
-// The linear softening law of a crack's opening (nmm/cohesive_law.hpp).
+// The linear softening law of a crack's separation (nmm/cohesive_law.hpp).
 #include "nmm/cohesive_law.hpp"
 
 #include <algorithm>
@@ -34,7 +34,7 @@ double envelope_area(const Shape& s, double d) {
 
 }  // namespace
 
-double cohesive_critical_opening(double tensile, double kn, double gf) { return shape(tensile, kn, gf).dc; }
+double cohesive_critical_separation(double tensile, double kn, double gf) { return shape(tensile, kn, gf).dc; }
 
 CohesivePoint cohesive_point(double tensile, double kn, double gf, double delta, double& max_separation) {
   const Shape s = shape(tensile, kn, gf);

@@ -11,9 +11,9 @@
 //     δ = sqrt(<δn>² + δs²)          (<δn> = max(δn, 0): closing is the crack's contact)
 // and the traction of the potential φ(δ) below, t = φ'(δ) (<δn> n + δs s) / δ: an
 // effective traction σ = φ'(δ) along the jump. So G_f is the energy to separate a facet
-// in any mix of opening and slip (a normal-only law let the tunnel's crack zone separate
-// by sliding along inclined facets at a few µm of opening and no energy), and the shear
-// strength of a crack is its tensile one. The caller forms t; this file is the 1D law.
+// in any mix of opening and slip (with the opening alone, a pulled bar's crack separated
+// by sliding along its inclined facets, open a few µm, dissipating a tenth of G_f × its
+// area), and the shear strength of a crack is its tensile one. The caller forms t; this file is the 1D law.
 //
 // The law, in the separation δ ≥ 0 of one Gauss point (m; effective traction σ in Pa),
 // with T the strength, kn the crack's penalty (Pa/m) and G_f:
@@ -49,7 +49,7 @@ struct CohesivePoint {
 /// place. At delta = 0 the traction and stored energy are 0.
 CohesivePoint cohesive_point(double tensile, double kn, double gf, double delta, double& max_separation);
 
-/// The critical opening δc (m) of the law (traction-free beyond).
-double cohesive_critical_opening(double tensile, double kn, double gf);
+/// The critical separation δc (m) of the law (traction-free beyond).
+double cohesive_critical_separation(double tensile, double kn, double gf);
 
 }  // namespace nmmkit::nmm

@@ -41,8 +41,8 @@ struct Strength {
   double tensile = 0, cohesion = 0, tan_friction = 0;
   double jhb_C = 0, ref_rate = 1;
   Criterion criterion = Criterion::Principal;
-  /// J/m²: the Mode I fracture energy of the crack a broken link leaves (its facet
-  /// softens from `tensile` over the opening, nmm/cohesive_law.hpp); 0: brittle.
+  /// J/m²: the fracture energy of the crack a broken link leaves (its facet softens from
+  /// `tensile` over its separation, nmm/cohesive_law.hpp); 0: brittle.
   double fracture_energy = 0;
 };
 

@@ -40,7 +40,7 @@ double work_along(const std::vector<double>& legs, int n, double& dmax, double t
 // is exact on each linear piece; the kinks at δ0 and δc fall inside one sub-step each,
 // an error below (peak × sub-step) = 10e6 × 8e-9 = 0.08 J/m²: hence 0.1 J/m² (5e-4).
 TEST(CohesiveLaw, OpeningToTheCriticalOpeningTakesTheFractureEnergy) {
-  EXPECT_DOUBLE_EQ(cohesive_critical_opening(kTensile, kKn, kGf), 2 * kGf / kTensile);
+  EXPECT_DOUBLE_EQ(cohesive_critical_separation(kTensile, kKn, kGf), 2 * kGf / kTensile);
   double dmax = 0;
   const double work = work_along({2 * 40e-6}, 10000, dmax);
   EXPECT_NEAR(work, kGf, 0.1);
@@ -113,7 +113,7 @@ TEST(CohesiveLaw, UnloadingAndReloadingFollowTheSecantAndDissipateNothing) {
 // is still G_f. Here kn = 1e11: peak sqrt(2 · 200 · 1e11) = 6.32 MPa < 10 MPa.
 TEST(CohesiveLaw, ASoftPenaltyLowersThePeakAndKeepsTheFractureEnergy) {
   const double kn = 1e11, peak = std::sqrt(2 * kGf * kn), dc = peak / kn;
-  EXPECT_NEAR(cohesive_critical_opening(kTensile, kn, kGf), dc, 1e-18);
+  EXPECT_NEAR(cohesive_critical_separation(kTensile, kn, kGf), dc, 1e-18);
   double dmax = 0;
   EXPECT_NEAR(cohesive_point(kTensile, kn, kGf, 0.999 * dc, dmax).traction, 0.999 * peak, 1e-6 * peak);
   EXPECT_EQ(cohesive_point(kTensile, kn, kGf, 1.001 * dc, dmax).traction, 0.0);
