@@ -50,6 +50,27 @@ std::vector<BoundaryPiece> select_pieces(const Model& m, const GroupResolver& gr
   return pieces;
 }
 
+/// A crack's cohesion rises with the contact stiffness kn, and peaks at sqrt(2 G_f kn)
+/// where that is below the strength T (nmm/cohesive_law.hpp): the energy holds, the
+/// strength of the crack does not. Said once per material, with the cure.
+void warn_soft_cohesion(const PnmmState& z, double kn, const Logger& log) {
+  std::vector<const Material*> seen;
+  auto visit = [&](const Material* mat) {
+    if (!mat || !(mat->fracture_energy > 0) || std::find(seen.begin(), seen.end(), mat) != seen.end()) return;
+    seen.push_back(mat);
+    const double T = mat->tensile.value_or(0), peak = std::sqrt(2 * mat->fracture_energy * kn);
+    if (!(peak < T)) return;
+    log(LogLevel::Warn, "material '" + mat->name + "' (line " + std::to_string(mat->line) + "): the cracks' contact "
+                        "stiffness kn = " + fmt_g(kn) + " Pa/m is too soft for fracture_energy " +
+                        fmt_g(mat->fracture_energy) + " J/m^2 to reach the tensile strength: the cohesion peaks at "
+                        "sqrt(2 G_f kn) = " + fmt_g(peak) + " Pa instead of " + fmt_g(T) + " Pa (the energy holds); "
+                        "give contact.params{ kn = " + fmt_g(T * T / (2 * mat->fracture_energy)) +
+                        " } or more, or a larger fracture_energy");
+  };
+  for (const Material* mat : z.material) visit(mat);
+  for (const Material* mat : z.adaptive.material) visit(mat);
+}
+
 void check_material(const Material& mat) {
   if (!(mat.E > 0)) throw InputError("material '" + mat.name + "': E must be > 0", mat.line);
   if (!(mat.nu > -1 && mat.nu < 0.5))
@@ -298,6 +319,7 @@ std::unique_ptr<Model> build_model(const Scene& scene, const Logger& log, const 
     const double ks = scene.contact.friction > 0 ? scene.contact.ks.value_or(kn) : 0.0;
     m.crack_curve = static_cast<Id>(m.interface_laws.size());
     m.interface_laws.push_back(nmm::crack_law(kn, ks, scene.contact.friction));
+    if (log) warn_soft_cohesion(m.pnmm, kn, log);
   }
   if (log && !m.interfaces.empty())
     log(LogLevel::Info, "joint interfaces: " + std::to_string(m.interfaces.size()) + " pieces");

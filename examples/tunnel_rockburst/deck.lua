@@ -19,7 +19,8 @@
 -- tensile strength> (Pa), -D cohesion=<Pa>, -D fracture_damping=<ratio>,
 -- -D fracture_damping_trigger=<fraction of the strength: damped from there on; 0.5>, -D seed=<Weibull
 -- seed>, -D stages=static (the in-situ stage only), -D adaptive=1 (below), -D subcycle=0
--- (explicit: one step for every dof).
+-- (explicit: one step for every dof), -D Gf=<the links' fracture_energy, J/m²; brittle
+-- without: README "Fracture energy">.
 local cases = { a = {20e6, 10e6}, b = {10e6, 1e6}, c = {20e6, 2e6} }
 local case = param.case or "a"
 assert(cases[case], "-D case must be a, b or c")

@@ -411,6 +411,30 @@ TEST(PnmmBarTension, WithAFractureEnergyAnInclinedBarSoftensAndTakesGfPerArea) {
   expect_softening(r, sigma_t, 2 * gf / 5e6 / v + tr / 2, gf, H, t);
 }
 
+// A penalty too soft for the strength: with G_f = 1 J/m² and the default kn = 10 E / hp
+// = 1.2e13 Pa/m, the cohesion can only peak at sqrt(2 G_f kn) = 4.9 MPa, below both
+// materials' strength; the build says so once per material, with the kn that would do
+// (T² / 2 G_f), and not at all at G_f = 100 (peak 49 MPa).
+TEST(PnmmBarTension, ACohesionTooSoftForTheStrengthIsReportedWithTheCure) {
+  for (const char* gf : {"1", "100"}) {
+    std::vector<std::string> warnings;
+    const Logger log = [&](LogLevel level, const std::string& line) {
+      if (level == LogLevel::Warn && line.find("is too soft for fracture_energy") != std::string::npos)
+        warnings.push_back(line);
+    };
+    const coupling::Scene scene = io::load_deck(std::string(NMMKIT_SOURCE_DIR) + "/tests/pnmm_fracture/decks/bar.lua",
+                                                {{"Gf", gf}, {"scheme", "explicit"}}, {});
+    const auto model = coupling::build_model(scene, log);
+    if (std::string(gf) == "1") {
+      ASSERT_EQ(warnings.size(), 2u);
+      for (const auto& w : warnings) EXPECT_NE(w.find("peaks at sqrt(2 G_f kn) = 4.9e+06 Pa"), std::string::npos) << w;
+      EXPECT_NE(warnings[0].find("kn = 9.8e+13"), std::string::npos) << warnings[0];  // 'strong': 14 MPa
+    } else {
+      EXPECT_TRUE(warnings.empty());
+    }
+  }
+}
+
 // The softening is an explicit law: a Newmark stage on links with a fracture energy is
 // refused before it runs, naming the stage, the material and the cure.
 TEST(PnmmBarTension, ANewmarkStageRefusesLinksWithAFractureEnergy) {
