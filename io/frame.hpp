@@ -47,6 +47,10 @@ struct CrackFrame {
   std::vector<Id> mode;            // 1 = tension, 2 = shear
   std::vector<double> time;        // model time of failure, s
   std::vector<Id> link_id;
+  // How far the crack's softening has gone (fracture_energy): δmax / δc of the cohesive
+  // law, the larger of the facet's two points, 1 once free (nmm/cohesive_law.hpp); 1
+  // for a brittle crack, 0 for a facet not yet separated (its element still whole).
+  std::vector<double> softening;
 };
 
 }  // namespace nmmkit::io

@@ -1,5 +1,6 @@
 #include "io/model_frame.hpp"
 
+#include "nmm/cohesive_law.hpp"
 #include "nmm/elasticity.hpp"
 
 namespace nmmkit::io {
@@ -85,7 +86,7 @@ ParticleFrame particle_frame(const coupling::Model& m) {
   return f;
 }
 
-CrackFrame crack_frame(const coupling::Model& m) {
+CrackFrame crack_frame(const coupling::Model& m, const std::vector<nmm::InterfaceState>& states) {
   CrackFrame f;
   if (m.pnmm.empty()) return f;
   const auto& z = m.pnmm;
@@ -102,6 +103,21 @@ CrackFrame crack_frame(const coupling::Model& m) {
     f.mode.push_back(static_cast<Id>(L.state[l]));
     f.time.push_back(L.failure_time[l]);
     f.link_id.push_back(l);
+    // Brittle: free once a piece exists. With G_f: δmax / δc (the law's kn as built; a
+    // light fragment's capped kn moves δc only where the peak is below T).
+    const Id i = l < static_cast<Id>(z.link_interface.size()) ? z.link_interface[l] : -1;
+    double softening = 0;
+    if (i >= 0 && static_cast<size_t>(i) < states.size()) {
+      const auto& s = z.link_strength[l];
+      softening = 1;
+      if (s.fracture_energy > 0 && s.tensile > 0) {
+        const double dc = nmm::cohesive_critical_separation(s.tensile, m.interface_laws[m.crack_curve].kn,
+                                                            s.fracture_energy);
+        const auto& sep = states[static_cast<size_t>(i)].max_separation;
+        softening = std::min(1.0, std::max(sep[0], sep[1]) / dc);
+      }
+    }
+    f.softening.push_back(softening);
   }
   return f;
 }

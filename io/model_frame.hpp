@@ -15,7 +15,8 @@ ElementFrame element_frame(const coupling::Model& model);
 ParticleFrame particle_frame(const coupling::Model& model);
 
 /// Every broken link's facet as a line at its displaced position (seen from particle
-/// a's element), with the opening u_b − u_a at its ends, the failure mode and time.
-CrackFrame crack_frame(const coupling::Model& model);
+/// a's element), with the opening u_b − u_a at its ends, the failure mode and time, and
+/// its softening from the crack pieces' states (the stepper's interface_states()).
+CrackFrame crack_frame(const coupling::Model& model, const std::vector<nmm::InterfaceState>& states);
 
 }  // namespace nmmkit::io

@@ -281,7 +281,7 @@ RunSummary run(const RunOptions& options, const Logger& log) {
     vtk.write(sim.model->time, element_frame(*sim.model));
     if (!sim.model->pnmm.empty()) {
       vtk.write(sim.model->time, particle_frame(*sim.model));
-      vtk.write(sim.model->time, crack_frame(*sim.model));
+      vtk.write(sim.model->time, crack_frame(*sim.model, sim.stepper->interface_states()));
       coupling::refresh_blocks(*sim.model);
       for (const auto& f : coupling::fragments(*sim.model))
         fragments_csv += fmt::format("{:.17g},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n",

@@ -252,6 +252,7 @@ vtkNew<vtkPolyData> crack_lines(double time, const CrackFrame& f) {
   cd->AddArray(ids("mode", f.mode));
   cd->AddArray(scalars("time", f.time));
   cd->AddArray(ids("link_id", f.link_id));
+  cd->AddArray(scalars("softening", f.softening));
   add_time_value(*poly, time);
   return poly;
 }

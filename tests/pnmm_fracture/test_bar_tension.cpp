@@ -26,6 +26,7 @@
 #include "coupling/model.hpp"
 #include "coupling/stepper.hpp"
 #include "io/deck.hpp"
+#include "io/model_frame.hpp"
 
 namespace nmmkit::testing {
 namespace {
@@ -315,6 +316,7 @@ TEST(PnmmBarTension, FragmentingRunIsBitIdenticalWithOneAndTwoThreads) {
 struct Softening {
   double first_break_stress = 0, peak = 0, free_since = -1;
   double fracture_work = 0, crack_length = 0, error_change = 0;
+  long free_facets = 0;  // crack segments of the VTK frame whose softening is complete (1)
 };
 Softening run_softening(const std::string& deck, const Params& params, const std::string& stress,
                         const std::string& closing, double sigma_t) {
@@ -345,6 +347,12 @@ Softening run_softening(const std::string& deck, const Params& params, const std
   r.fracture_work = probe("fracture_work");
   r.error_change = probe(closing) - error_at_break;
   r.crack_length = model->pnmm.links.broken_length();
+  const io::CrackFrame cracks = io::crack_frame(*model, stepper.interface_states());
+  for (const double s : cracks.softening) {
+    EXPECT_GE(s, 0.0);
+    EXPECT_LE(s, 1.0);
+    r.free_facets += s == 1.0;
+  }
   return r;
 }
 
@@ -364,6 +372,8 @@ void expect_softening(const Softening& r, double sigma_t, double t_free, double 
   EXPECT_GE(r.fracture_work, gf * section);
   EXPECT_LE(r.fracture_work, gf * r.crack_length * t);
   EXPECT_LT(std::abs(r.error_change), 0.01 * r.fracture_work);
+  // The separated crack is drawn free: at least one facet per 5 cm of the section.
+  EXPECT_GE(r.free_facets, static_cast<long>(H / 0.05)) << "VTK cracks' softening";
   // Each facet holds at most σt along the jump, so the crack carries at most σt × the area
   // of its facets, and separating them takes G_f × that area: the peak's excess over σt
   // is bounded by the work's over G_f H t (measured 1.17 ≤ 1.19 and 1.25 ≤ 1.27; 5 % for
