@@ -93,10 +93,10 @@ void check_frame(const CrackFrame& f) {
   const std::size_t nc = np / 2;
   if (f.opening.size() != np)
     fail(fmt::format("{} points but {} openings", np, f.opening.size()));
-  if (f.mode.size() != nc || f.time.size() != nc || f.link_id.size() != nc)
+  if (f.mode.size() != nc || f.time.size() != nc || f.link_id.size() != nc || f.softening.size() != nc)
     fail(fmt::format("{} segments ({} points) but per-segment arrays of sizes mode {}, "
-                     "time {}, link_id {}",
-                     nc, np, f.mode.size(), f.time.size(), f.link_id.size()));
+                     "time {}, link_id {}, softening {}",
+                     nc, np, f.mode.size(), f.time.size(), f.link_id.size(), f.softening.size()));
 }
 
 // In-plane points at z = 0, in double precision.

@@ -59,6 +59,7 @@ CrackFrame three_cracks(double scale = 1.0) {
   f.mode = {1, 2, 1};
   f.time = {1e-4, 2.5e-4 * scale, 1.0 / 3.0};
   f.link_id = {5, 17, -1};
+  f.softening = {0.0, 0.25 * scale, 1.0};
   return f;
 }
 
@@ -221,10 +222,11 @@ void expect_cracks(const fs::path& file, double time, const CrackFrame& f) {
   EXPECT_EQ(p->GetPointData()->GetNumberOfArrays(), 1);
   expect_vectors(p->GetPointData(), "opening", f.opening);
   vtkCellData* cd = p->GetCellData();
-  EXPECT_EQ(cd->GetNumberOfArrays(), 3);
+  EXPECT_EQ(cd->GetNumberOfArrays(), 4);
   expect_ints(cd, "mode", f.mode);
   expect_doubles(cd, "time", f.time);
   expect_ints(cd, "link_id", f.link_id);
+  expect_doubles(cd, "softening", f.softening);
   expect_time_value(p, time);
 }
 
@@ -382,6 +384,7 @@ TEST_F(VtpTest, InconsistentCrackFrameThrowsAndWritesNothing) {
   expect_rejected(series, good, [](F& f) { f.mode.pop_back(); }, "mode");
   expect_rejected(series, good, [](F& f) { f.time.push_back(0); }, "time");
   expect_rejected(series, good, [](F& f) { f.link_id.clear(); }, "link_id");
+  expect_rejected(series, good, [](F& f) { f.softening.pop_back(); }, "softening");
   EXPECT_EQ(series.steps(), 0u);
   EXPECT_TRUE(fs::is_empty(dir()));
 }
