@@ -5,12 +5,11 @@
 # (bench/tunnel_tradeoff.py) and writes the Pareto plot.
 #   bash bench/tunnel_tradeoff.sh [BUILD_DIR] [OUT_DIR]       (default build/release, out/tradeoff)
 #   CASE=c bash bench/tunnel_tradeoff.sh                       (another in-situ case; default a)
-#   SWEEP=particles bash bench/tunnel_tradeoff.sh              (only the particle sizes, ring 2, far 0.125 m)
 #   THREADS=1 LIMIT=900 bash bench/tunnel_tradeoff.sh          (one thread per run; a run's time limit in s)
 #   NEWMARK=0 bash bench/tunnel_tradeoff.sh                    (without the Newmark point)
 #   SWEEP=sizes EXTRA="Gf=1000" bash bench/tunnel_tradeoff.sh  (the three particle sizes in the 3 a ring, each
 #                                                               run with the extra -D parameters EXTRA)
-# The runs are sequential; the whole sweep takes about 8 minutes here with one thread.
+# The runs are sequential; the whole sweep takes about 10 minutes here with one thread (6 of them Newmark).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$root/build/release}"
@@ -31,14 +30,6 @@ run() {  # run <name> <-D parameters...>
     -D "case=$case_" "${args[@]}" > "$out/$name.log" 2>&1 || true
   echo "$name $(grep -E '^[0-9]+$' "$out/$name.rss" | tail -n 1 || echo 0) $* ${EXTRA:-}" >> "$out/runs.txt"
 }
-
-if [ "${SWEEP:-all}" = particles ]; then
-  run finest        size=fine ring=2.0 h=0.125
-  run hp_0.05       size=default ring=2.0 h=0.125
-  run hp_0.1        size=small ring=2.0 h=0.125
-  /usr/bin/python3 "$root/bench/tunnel_tradeoff.py" "$out" "$out/pareto.png" | tee "$out/table.md"
-  exit 0
-fi
 
 if [ "${SWEEP:-all}" = sizes ]; then
   run finest        size=fine ring=3 h=0.125

@@ -54,21 +54,17 @@ std::vector<BoundaryPiece> select_pieces(const Model& m, const GroupResolver& gr
 /// where that is below the strength T (nmm/cohesive_law.hpp): the energy holds, the
 /// strength of the crack does not. Said once per material, with the cure.
 void warn_soft_cohesion(const PnmmState& z, double kn, const Logger& log) {
-  std::vector<const Material*> seen;
-  auto visit = [&](const Material* mat) {
-    if (!mat || !(mat->fracture_energy > 0) || std::find(seen.begin(), seen.end(), mat) != seen.end()) return;
-    seen.push_back(mat);
+  for (const Material* mat : particle_materials(z)) {
+    if (!(mat->fracture_energy > 0)) continue;
     const double T = mat->tensile.value_or(0), peak = std::sqrt(2 * mat->fracture_energy * kn);
-    if (!(peak < T)) return;
+    if (!(peak < T)) continue;
     log(LogLevel::Warn, "material '" + mat->name + "' (line " + std::to_string(mat->line) + "): the cracks' contact "
                         "stiffness kn = " + fmt_g(kn) + " Pa/m is too soft for fracture_energy " +
                         fmt_g(mat->fracture_energy) + " J/m^2 to reach the tensile strength: the cohesion peaks at "
                         "sqrt(2 G_f kn) = " + fmt_g(peak) + " Pa instead of " + fmt_g(T) + " Pa (the energy holds); "
                         "give contact.params{ kn = " + fmt_g(T * T / (2 * mat->fracture_energy)) +
                         " } or more, or a larger fracture_energy");
-  };
-  for (const Material* mat : z.material) visit(mat);
-  for (const Material* mat : z.adaptive.material) visit(mat);
+  }
 }
 
 void check_material(const Material& mat) {

@@ -38,10 +38,7 @@ pnmm::Strength mean(const pnmm::Strength& a, const pnmm::Strength& b) {
 /// characteristic length), and the damage converges with the particle size only where
 /// the particles are finer than about l_ch.
 void log_crack_length_scale(const PnmmState& z, double particle_size, const Logger& log) {
-  std::vector<const Material*> seen;
-  auto visit = [&](const Material* mat) {
-    if (!mat || std::find(seen.begin(), seen.end(), mat) != seen.end()) return;
-    seen.push_back(mat);
+  for (const Material* mat : particle_materials(z)) {
     char buf[400];
     if (!(mat->fracture_energy > 0)) {
       std::snprintf(buf, sizeof buf,
@@ -57,9 +54,7 @@ void log_crack_length_scale(const PnmmState& z, double particle_size, const Logg
                     lch < particle_size ? ": the damage converges only with particles finer than about l_ch" : "");
     }
     log(LogLevel::Info, buf);
-  };
-  for (const Material* mat : z.material) visit(mat);
-  for (const Material* mat : z.adaptive.material) visit(mat);
+  }
 }
 
 void require_strength(const Material& mat) {
@@ -311,6 +306,14 @@ void build_pnmm(Model& m, const GroupResolver& groups, const Logger& log) {
     log(LogLevel::Info, "PNMM links: " + std::to_string(z.links.size()) + ", blocks: " + std::to_string(z.n_blocks));
     log_crack_length_scale(z, size, log);
   }
+}
+
+std::vector<const Material*> particle_materials(const PnmmState& z) {
+  std::vector<const Material*> out;
+  for (const auto* list : {&z.material, &z.adaptive.material})
+    for (const Material* mat : *list)
+      if (mat && std::find(out.begin(), out.end(), mat) == out.end()) out.push_back(mat);
+  return out;
 }
 
 void refresh_link_strengths(Model& m) {

@@ -2,8 +2,11 @@
 // Builds the PNMM part of a model (coupling/pnmm_state.hpp) from the scene's
 // zone.method entries: which elements carry particles, the particle mesh, per-particle
 // material with Weibull heterogeneity, initial stress, links, topology and walls.
+#include <vector>
+
 #include "coupling/groups.hpp"
 #include "coupling/log.hpp"
+#include "coupling/pnmm_state.hpp"
 
 namespace nmmkit::coupling {
 
@@ -28,5 +31,9 @@ void refresh_link_strengths(Model& m);
 /// kn, else 10 E_max / particle size (Pa/m): a closed contact then overlaps about a tenth
 /// of a particle's elastic strain times its size.
 double particle_contact_kn(const Model& m);
+
+/// The distinct materials of the particles, those of PNMM elements and those waiting in
+/// zone.adaptive ranges, in the order first met.
+std::vector<const Material*> particle_materials(const PnmmState& z);
 
 }  // namespace nmmkit::coupling

@@ -4,6 +4,7 @@
 
 #include "common/format.hpp"
 #include "common/input_error.hpp"
+#include "coupling/pnmm_build.hpp"
 #include "coupling/stepper.hpp"
 
 namespace nmmkit::coupling {
@@ -21,12 +22,9 @@ void Stepper::check_stage(const Stage& deck_stage) {
   if (stage.scheme != "explicit") {
     // The cracks' softening (nmm/cohesive_law.hpp) is an explicit law: the open-close
     // iteration of the implicit scheme has no state for a softening branch.
-    // Any PNMM element, or one an adaptive zone may convert (its particles wait).
-    const auto& zone = m_.pnmm.adaptive.zone;
-    auto waiting = [&](Id e) { return e < static_cast<Id>(zone.size()) && zone[e] >= 0; };
-    for (Id e = 0; e < m_.n_elements(); ++e)
-      if (const Material* mat = m_.element_material[e];
-          mat->fracture_energy > 0 && (m_.element_method[e] == 1 || waiting(e)))
+    // The particles' materials, drawn or waiting in an adaptive zone.
+    for (const Material* mat : particle_materials(m_.pnmm))
+      if (mat->fracture_energy > 0)
         throw InputError("scheme = \"" + stage.scheme + "\" cannot carry the fracture_energy of material '" +
                              mat->name + "' (line " + std::to_string(mat->line) +
                              "): its cracks soften by an explicit law; use scheme = \"explicit\" or remove "

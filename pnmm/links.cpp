@@ -148,11 +148,7 @@ Id append_links(Links& links, const Particles& particles, const geometry::CutRes
 double damaged_area(const Links& links, const Particles& particles) {
   double sum = 0;
   for (Id i = 0; i < particles.size(); ++i)
-    for (Id k = links.link_start[i]; k < links.link_start[i + 1]; ++k)
-      if (!links.intact(links.link_ids[k])) {
-        sum += particles.area[i];
-        break;
-      }
+    if (damage(links, i) > 0) sum += particles.area[i];
   return sum;
 }
 
