@@ -129,24 +129,35 @@ std::vector<Id> wall_reached_elements(const Model& m, const Eigen::VectorXd& d_t
   // A cheap bound first: a vertex moves at most max|d| (the weights are a partition of
   // unity) and a wall at most |v| t, so an element that started farther than the margin
   // plus both cannot be near yet.
-  double d_max = 0;
+  double d2_max = 0;
   for (Eigen::Index i = 0; i + 1 < d_total.size(); i += 2)
-    d_max = std::max(d_max, std::hypot(d_total[i], d_total[i + 1]));
+    d2_max = std::max(d2_max, d_total[i] * d_total[i] + d_total[i + 1] * d_total[i + 1]);
   double wall_max = 0;
   for (const auto& w : z.walls) wall_max = std::max(wall_max, w.velocity.norm() * std::abs(t));
-  auto& start = z.adaptive.wall_distance;
-  if (start.size() < z.adaptive.zone.size()) {
-    start.assign(z.adaptive.zone.size(), 0.0);
-    for (Id e : z.adaptive.waiting) {
+  const AdaptiveZones& A = z.adaptive;
+  auto& start = A.wall_distance;
+  auto& order = A.wall_order;
+  if (start.size() < A.zone.size()) {
+    start.assign(A.zone.size(), 0.0);
+    for (Id e : A.waiting) {
       double d = 1e300;
       for (Id a : m.cut.elements[e].atoms)
         for (const Vec2& x : m.cut.atoms[a].ring)
           for (const auto& w : z.walls) d = std::min(d, (x - w.point).dot(w.normal));
       start[e] = d;
     }
+    // The waiting elements by their distance at the build: each step reads only those
+    // within reach, not every waiting element (that pass was 7 % of examples/brazilian_disc's
+    // adaptive run before the split).
+    order = A.waiting;
+    std::stable_sort(order.begin(), order.end(), [&](Id a, Id b) { return start[a] < start[b]; });
   }
-  for (Id e : z.adaptive.waiting) {
-    if (start[e] - d_max - wall_max >= margin) continue;
+  // 1.000001: the bound's own rounding (sqrt of the squares, the sums) never skips an
+  // element the exact check below would take.
+  const double reach = 1.000001 * (margin + std::sqrt(d2_max) + wall_max);
+  for (Id e : order) {
+    if (start[e] >= reach) break;
+    if (A.zone[e] < 0) continue;  // converted since
     bool near = false;
     for (Id a : m.cut.elements[e].atoms) {
       for (const Vec2& x : m.cut.atoms[a].ring) {
@@ -159,6 +170,7 @@ std::vector<Id> wall_reached_elements(const Model& m, const Eigen::VectorXd& d_t
     }
     if (near) out.push_back(e);
   }
+  std::sort(out.begin(), out.end());  // ascending, as the waiting list
   return out;
 }
 

@@ -61,6 +61,7 @@ struct AdaptiveZones {
   // Per element: its least distance from the walls at the build (m), for a cheap bound
   // in wall_reached_elements (filled at its first call).
   mutable std::vector<double> wall_distance;
+  mutable std::vector<Id> wall_order;  // the waiting elements of the build, nearest the walls first
   mutable std::vector<std::uint8_t> fires;  // triggered_elements' flags, kept to spare the allocation
 
   // Counts.

@@ -385,16 +385,26 @@ void ElementForces::internal_force(const Model& m, Eigen::VectorXd& f_int) {
 
 void ElementForces::internal_force_after_update(const Model& m, Eigen::VectorXd& f_int) {
   if (all_stale_ || f_int.size() != m.n_dofs()) return internal_force(m, f_int);
-  std::vector<Id>& dofs = stale_dofs_;
-  auto refresh = [&](Id e) {
-    refresh_element(m, e);
-    dofs.insert(dofs.end(), dofs_[e].begin(), dofs_[e].end());
-  };
-  for (Id e : stale_elements_) refresh(e);
-  for (Id e : damped_) refresh(e);
-  std::sort(dofs.begin(), dofs.end());
-  dofs.erase(std::unique(dofs.begin(), dofs.end()), dofs.end());
-  gather_dofs(dofs, f_int);
+  // The damped dofs are listed already (damped_dofs_); the rest of the updated elements'
+  // dofs and the old ones are few, deduplicated with a mark. (Sorting every damped
+  // element's dofs at each event was 9 % of tests/adaptive's converting bar.) Each dof's
+  // sum is made as in the gather, so the order of the lists does not matter.
+  for (Id e : stale_elements_) refresh_element(m, e);
+  for (Id e : damped_) refresh_element(m, e);
+  gather_dofs(damped_dofs_, f_int);
+  dof_mark_.resize(static_cast<size_t>(m.n_dofs()), 0);
+  std::vector<Id>& extra = stale_dofs_;  // the old dofs, then the updated elements' own
+  for (Id e : stale_elements_) extra.insert(extra.end(), dofs_[e].begin(), dofs_[e].end());
+  size_t kept = 0;
+  for (Id d : extra) {
+    const bool damped = static_cast<size_t>(d) < damped_dof_mark_.size() && damped_dof_mark_[d];
+    if (damped || dof_mark_[d]) continue;
+    dof_mark_[d] = 1;
+    extra[kept++] = d;
+  }
+  extra.resize(kept);
+  gather_dofs(extra, f_int);
+  for (Id d : extra) dof_mark_[d] = 0;
   stale_elements_.clear();
   stale_dofs_.clear();
 }

@@ -153,6 +153,7 @@ class ElementForces {
   std::vector<Id> damped_dofs_;
   std::vector<char> damped_dof_mark_;  // 1 for a dof in damped_dofs_
   std::vector<int> fill_;              // setup's scratch: the next slot of each dof
+  std::vector<char> dof_mark_;         // internal_force_after_update's scratch: all 0 between calls
 };
 
 }  // namespace nmmkit::coupling
