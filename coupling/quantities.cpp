@@ -84,12 +84,16 @@ double Stepper::probe(const HistoryProbe& p) const {
   if (q == "damping_work") return budget_.damping;
   if (q == "radiated_work") return budget_.radiated;
   if (q == "energy_error") return energy_error();
-  if (q == "broken_links_tension") return m_.pnmm.empty() ? 0.0 : static_cast<double>(m_.pnmm.links.count(pnmm::LinkState::Tension));
-  if (q == "broken_links_shear") return m_.pnmm.empty() ? 0.0 : static_cast<double>(m_.pnmm.links.count(pnmm::LinkState::Shear));
-  if (q == "broken_links")
-    return m_.pnmm.empty() ? 0.0 : static_cast<double>(m_.pnmm.links.size() - m_.pnmm.links.count(pnmm::LinkState::Intact));
-  if (q == "crack_length") return m_.pnmm.empty() ? 0.0 : m_.pnmm.links.broken_length();
-  if (q == "damaged_area") return m_.pnmm.empty() ? 0.0 : pnmm::damaged_area(m_.pnmm.links, m_.pnmm.particles);
+  if (q == "broken_links" || q == "broken_links_tension" || q == "broken_links_shear" || q == "crack_length" ||
+      q == "damaged_area") {
+    if (m_.pnmm.empty()) return 0.0;
+    const pnmm::LinkMeasures& c = link_measures_.of(m_.pnmm.links, m_.pnmm.particles);
+    if (q == "broken_links") return static_cast<double>(c.broken);
+    if (q == "broken_links_tension") return static_cast<double>(c.tension);
+    if (q == "broken_links_shear") return static_cast<double>(c.shear);
+    if (q == "crack_length") return c.crack_length;
+    return c.damaged_area;
+  }
   // zone.adaptive: the near field's extent.
   if (q == "pnmm_area") return pnmm_area(m_);
   if (q == "converted_elements") return static_cast<double>(m_.pnmm.adaptive.converted);

@@ -53,6 +53,7 @@
 #include "coupling/step_settings.hpp"
 #include "coupling/system_matrices.hpp"
 #include "nmm/linear_solver.hpp"
+#include "pnmm/link_measures.hpp"
 
 namespace nmmkit::coupling {
 
@@ -283,6 +284,7 @@ class Stepper {
   mutable Eigen::VectorXd dtot_;  // total displacement scratch
   std::vector<std::uint8_t> onset_scratch_;  // damping_onsets' flags
   mutable Eigen::VectorXd pull_;  // penalty pull P(t) scratch (spring_energy)
+  mutable pnmm::LinkMeasureCache link_measures_;  // probe's crack measures
 
   bool has_pnmm() const { return !m_.pnmm.empty(); }
   /// For the progress line: the elements a zone.adaptive converted (-1 without one).

@@ -23,6 +23,7 @@
 #include "io/json.hpp"
 #include "io/model_frame.hpp"
 #include "io/vtk_series.hpp"
+#include "pnmm/link_measures.hpp"
 #include "coupling/fracture.hpp"
 
 #ifndef NMMKIT_VERSION
@@ -69,6 +70,7 @@ class VtkSchedule {
 
 Json counts_json(const coupling::Model& m) {
   const auto& c = m.cut;
+  const pnmm::LinkMeasures cracks = m.pnmm.empty() ? pnmm::LinkMeasures{} : pnmm::measure_links(m.pnmm.links, m.pnmm.particles);
   return Json::object()
       .set("mesh_nodes", static_cast<long>(c.mesh.nodes.size()))
       .set("mesh_triangles", static_cast<long>(c.mesh.triangles.size()))
@@ -83,8 +85,8 @@ Json counts_json(const coupling::Model& m) {
       .set("links", static_cast<long>(m.pnmm.links.size()))
       .set("broken_links_tension", static_cast<long>(m.pnmm.empty() ? 0 : m.pnmm.n_broken(pnmm::LinkState::Tension)))
       .set("broken_links_shear", static_cast<long>(m.pnmm.empty() ? 0 : m.pnmm.n_broken(pnmm::LinkState::Shear)))
-      .set("crack_length_m", m.pnmm.empty() ? 0.0 : m.pnmm.links.broken_length())
-      .set("damaged_area_m2", m.pnmm.empty() ? 0.0 : pnmm::damaged_area(m.pnmm.links, m.pnmm.particles))
+      .set("crack_length_m", cracks.crack_length)
+      .set("damaged_area_m2", cracks.damaged_area)
       .set("pnmm_elements_split", m.pnmm.splits_elements)
       .set("pnmm_covers_split", m.pnmm.splits_covers)
       .set("pnmm_blocks", static_cast<long>(m.pnmm.n_blocks))

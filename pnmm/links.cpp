@@ -145,13 +145,6 @@ Id append_links(Links& links, const Particles& particles, const geometry::CutRes
   return links.size() - before;
 }
 
-double damaged_area(const Links& links, const Particles& particles) {
-  double sum = 0;
-  for (Id i = 0; i < particles.size(); ++i)
-    if (damage(links, i) > 0) sum += particles.area[i];
-  return sum;
-}
-
 double damage(const Links& links, Id i) {
   const Id begin = links.link_start[i], end = links.link_start[i + 1];
   if (end == begin) return 0.0;

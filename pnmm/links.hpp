@@ -57,10 +57,4 @@ Id append_links(Links& links, const Particles& particles, const geometry::CutRes
 /// of the particle output.
 double damage(const Links& links, Id i);
 
-/// The summed area of the particles with at least one broken link (m²; × thickness: the
-/// damaged volume). Where a strength criterion breaks every link of an overstressed
-/// zone, the broken facet length per unit area grows like 1 / particle size, but this
-/// area is the zone's.
-double damaged_area(const Links& links, const Particles& particles);
-
 }  // namespace nmmkit::pnmm

@@ -16,6 +16,7 @@
 #include "geometry/mesh.hpp"
 #include "geometry/particle_mesh.hpp"
 #include "geometry/polygon.hpp"
+#include "pnmm/link_measures.hpp"
 #include "pnmm/links.hpp"
 #include "pnmm/particles.hpp"
 #include "pnmm/strength.hpp"
@@ -214,10 +215,34 @@ TEST(Links, DamageIsTheBrokenFraction) {
   // The damaged area: that particle and its three neighbours (one broken link each).
   double area = p.area[i];
   for (Id k = links.link_start[i]; k < links.link_start[i + 1]; ++k) area += p.area[links.other(links.link_ids[k], i)];
-  EXPECT_NEAR(damaged_area(links, p), area, 1e-14 * area);
+  const LinkMeasures all = measure_links(links, p);
+  EXPECT_NEAR(all.damaged_area, area, 1e-14 * area);
+  EXPECT_EQ(all.broken, 3);
+  EXPECT_EQ(all.tension, 2);
+  EXPECT_EQ(all.shear, 1);
+  EXPECT_EQ(all.crack_length, links.broken_length());  // the same sum in the same order
   Links none;
   none.link_start = {0, 0};
   EXPECT_EQ(damage(none, 0), 0.0);
+}
+
+TEST(Links, TheMeasuresCacheFollowsEveryChangeOfState) {
+  // The history's per-step measures come from a cache keyed on the states themselves:
+  // a state written anywhere (fracture, a restart) shows, and nothing else recomputes.
+  const Particles p = particles_of(square_model());
+  Links links = make_links(p, square_model().cut);
+  LinkMeasureCache cache;
+  EXPECT_EQ(cache.of(links, p).broken, 0);
+  EXPECT_EQ(cache.of(links, p).damaged_area, 0.0);
+  links.state[7] = LinkState::Shear;
+  EXPECT_EQ(cache.of(links, p).shear, 1);
+  EXPECT_EQ(cache.of(links, p).crack_length, links.length[7]);
+  EXPECT_EQ(cache.of(links, p).damaged_area, p.area[links.a[7]] + p.area[links.b[7]]);
+  links.state[7] = LinkState::Tension;  // the same count of broken links, another mode
+  EXPECT_EQ(cache.of(links, p).shear, 0);
+  EXPECT_EQ(cache.of(links, p).tension, 1);
+  links.state[7] = LinkState::Intact;
+  EXPECT_EQ(cache.of(links, p).broken, 0);
 }
 
 // ---------------------------------------------------------------- strength
