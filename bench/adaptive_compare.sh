@@ -6,9 +6,11 @@
 # wall-time ratio (ratios only: both runs of a pair see the same machine).
 #   bash bench/adaptive_compare.sh [BUILD_DIR] [OUT_DIR]    (default build/release, out/adaptive)
 #   PAIRS="disc_peak" bash bench/adaptive_compare.sh         (some pairs only)
-# Pairs: disc_peak (examples/brazilian_disc to 1.5 ms, just past the peak load), disc
-# (to its end, 1.76 ms, the disc shattered), bar (examples/spalling_bar, explicit),
-# tunnel_a (examples/tunnel_rockburst case a, the default size). About 15 minutes here.
+# Pairs: disc_break (examples/brazilian_disc to the peak load, 1.46 ms, the first links
+# broken at 1.315 ms), disc_peak (to 1.5 ms, just past the peak load), disc (to its end,
+# 1.76 ms, the disc shattered), bar_break (examples/spalling_bar, explicit, to 0.245 ms,
+# just past its first broken link at 0.2417 ms), bar (to its end), tunnel_a
+# (examples/tunnel_rockburst case a, the default size). About 15 minutes here.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$root/build/release}"
@@ -27,8 +29,10 @@ pair() {  # pair <name> <deck> <-D parameters...>
   done
 }
 
-for p in ${PAIRS:-disc_peak disc bar tunnel_a}; do
+for p in ${PAIRS:-disc_break disc_peak disc bar_break bar tunnel_a}; do
   case "$p" in
+    disc_break) pair disc_break "$root/examples/brazilian_disc/deck.lua" scheme=explicit every=100000 time=1.46e-3 ;;
+    bar_break) pair bar_break "$root/examples/spalling_bar/deck.lua" scheme=explicit every=100000 time=2.45e-4 ;;
     disc_peak) pair disc_peak "$root/examples/brazilian_disc/deck.lua" scheme=explicit every=100000 time=1.5e-3 ;;
     disc) pair disc "$root/examples/brazilian_disc/deck.lua" scheme=explicit every=100000 ;;
     bar) pair bar "$root/examples/spalling_bar/deck.lua" scheme=explicit every=100000 ;;

@@ -310,18 +310,30 @@ Id body_labels(const Model& m, std::vector<Id>& label, std::vector<Id>& node_of_
   Id n = np;
   for (Id e = 0; e < static_cast<Id>(zone.size()); ++e)
     if (zone[e] >= 0) node_of_element[e] = n++;
+  const Id n_body_nodes = n;
+  // A node for each cover of a waiting element, joined to it and to every particle of the
+  // elements on that cover: the same bodies as joining each waiting element to the
+  // particles and waiting elements of its covers' elements directly, in a third of the
+  // visits (that pass, at each fracture event, was 5 % of the default tunnel's adaptive
+  // run). The cover nodes come last, so they never give a body its label.
+  std::vector<Id> node_of_cover(topo.cover_elements.size(), -1);
+  for (Id e = 0; e < static_cast<Id>(zone.size()); ++e)
+    if (node_of_element[e] >= 0)
+      for (Id c : topo.element_covers[e])
+        if (node_of_cover[c] < 0) node_of_cover[c] = n++;
   geometry::UnionFind uf(static_cast<size_t>(n));
   for (Id l = 0; l < L.size(); ++l)
     if (L.intact(l)) uf.unite(L.a[l], L.b[l]);
-  for (Id e = 0; e < static_cast<Id>(zone.size()); ++e) {
-    if (node_of_element[e] < 0) continue;
-    for (Id c : topo.element_covers[e])
-      for (Id k : topo.cover_elements[c]) {
-        if (node_of_element[k] >= 0) uf.unite(node_of_element[e], node_of_element[k]);
-        for (Id p : topo.element_particles[k]) uf.unite(node_of_element[e], p);
-      }
+  for (Id e = 0; e < static_cast<Id>(zone.size()); ++e)
+    if (node_of_element[e] >= 0)
+      for (Id c : topo.element_covers[e]) uf.unite(node_of_element[e], node_of_cover[c]);
+  for (Id c = 0; c < static_cast<Id>(node_of_cover.size()); ++c) {
+    if (node_of_cover[c] < 0) continue;
+    for (Id k : topo.cover_elements[c])
+      for (Id p : topo.element_particles[k]) uf.unite(node_of_cover[c], p);
   }
   uf.label(label);
+  label.resize(static_cast<size_t>(n_body_nodes));
   Id bodies = 0;
   for (Id p = 0; p < np; ++p) bodies = std::max(bodies, label[p] + 1);
   return bodies;

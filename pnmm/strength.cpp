@@ -84,26 +84,6 @@ LinkCheck check_link(const Eigen::Vector3d& sigma, const Eigen::Vector3d& strain
   return decide(utilisation(c.sigma_n, limit_t), utilisation(c.tau, limit_s), c);
 }
 
-bool may_fail(const Eigen::Vector3d& sigma, const Vec2& n, const Strength& s, double level) {
-  // The margin: 1e-9 of the limits and 1e-12 of the stress, so that the rounding of the
-  // squares and of the two ways to form σn, τ never decides.
-  const double keep = (1 - 1e-9) * level;
-  const double slack = 1e-12 * (std::abs(sigma[0]) + std::abs(sigma[1]) + std::abs(sigma[2]));
-  const double t = s.tan_friction;
-  if (s.criterion == Criterion::Principal) {
-    // σ1 = c + R < level σt and R < level cos φ (c_s − c tan φ), with R² = a² + b²,
-    // cos² φ = 1/(1 + t²).
-    const double centre = (sigma[0] + sigma[1]) / 2, a = (sigma[0] - sigma[1]) / 2, b = sigma[2];
-    const double r2 = a * a + b * b;
-    const double wt = keep * s.tensile - centre - slack, ws = keep * (s.cohesion - centre * t) - slack;
-    return !(wt > 0 && r2 < wt * wt && ws > 0 && r2 * (1 + t * t) < ws * ws);
-  }
-  // The facet: σn < level σt and τ < level (c_s − σn tan φ).
-  const double sn = sigma[0] * n.x() * n.x() + sigma[1] * n.y() * n.y() + 2 * sigma[2] * n.x() * n.y();
-  const double tau = std::abs((sigma[1] - sigma[0]) * n.x() * n.y() + sigma[2] * (n.x() * n.x() - n.y() * n.y()));
-  return !(sn < keep * s.tensile - slack && tau < keep * (s.cohesion - sn * t) - slack);
-}
-
 Strength weakest_strength(const std::vector<Strength>& s, Id begin, Id end) {
   Strength w = s[begin];
   for (Id p = begin + 1; p < end; ++p) {
