@@ -45,7 +45,8 @@ FrequencyBound gershgorin_bound(const SystemMatrices& sys, const Eigen::VectorXd
   const Eigen::Index n = sys.A.cols();
   MassPowers local;
   MassPowers& mp = cache ? *cache : local;
-  refresh_mass_powers(mp, m);
+  // The powers it refreshes are no longer those ElementRows::gershgorin's sums took.
+  if (!refresh_mass_powers(mp, m).empty()) mp.drop_ratios();
   // The five scalings in one pass over the pattern; each sums its row in the same order
   // as a pass of its own would.
   std::array<double, 5> worst{};

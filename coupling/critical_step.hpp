@@ -45,6 +45,9 @@ struct MassPowers {
   // and the version of the column they were summed from.
   Eigen::Matrix<double, Eigen::Dynamic, 5, Eigen::RowMajor> ratio;
   std::vector<std::uint64_t> stamp;
+  /// Forget the sums: their masses' powers changed behind them (gershgorin_bound through
+  /// the same cache, in a stage with a pattern), so each column is summed again.
+  void drop_ratios() { stamp.clear(); }
 };
 
 /// m_i^(−p) in `cache` for the masses m where they changed (dofs added at the end are

@@ -147,6 +147,20 @@ TEST(ElementRows, EqualTheAssembledBoundsThroughASplit) {
   // The plain lumped mass too (critical_time_step's bound), through the same cache.
   const Eigen::VectorXd plain = lumped_mass(m);
   EXPECT_EQ(rows.gershgorin(plain, cache).omega, assembled(m, plain).bound.omega);
+
+  // The same cache through the assembled bound in between (a stage with a pattern: an
+  // explicit stage with Rayleigh β) with other masses: its powers move on, so the
+  // columns' sums it kept must not be read as current. (Before drop_ratios the bound
+  // that followed read the column sums of the plain masses.)
+  coupling::SystemMatrices sys;
+  sys.set_pattern(m, {}, false);
+  sys.assemble_stiffness(m, [](nmm::SparseAssembler&) {});
+  Eigen::VectorXd heavy = plain;
+  for (Eigen::Index i = 0; i < heavy.size(); ++i) heavy[i] *= i % 5 == 0 ? 9.0 : 2.0;
+  EXPECT_EQ(coupling::gershgorin_bound(sys, sys.kel0, heavy, &cache).omega, assembled(m, heavy).bound.omega);
+  const coupling::FrequencyBound again = rows.gershgorin(heavy, cache);
+  EXPECT_EQ(again.omega, assembled(m, heavy).bound.omega);
+  EXPECT_EQ(again.dof, assembled(m, heavy).bound.dof);
 }
 
 // ElementForces::update (the fracture event's packing of the changed elements alone)
