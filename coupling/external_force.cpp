@@ -1,5 +1,7 @@
 #include "coupling/external_force.hpp"
 
+#include <algorithm>
+
 #include "nmm/boundary_integrals.hpp"
 #include "nmm/element_integrals.hpp"
 
@@ -37,8 +39,20 @@ ExternalForce::ExternalForce(const Model& model) : m_(model) {
   constant_ = Eigen::VectorXd::Zero(m_.n_dofs());
   for (Id e = 0; e < m_.n_elements(); ++e) {
     const Eigen::Vector3d& g = m_.element_body_force[e];
-    if (g.x() != 0 || g.y() != 0) nmm::scatter_add(constant_, space.dofs(e), nmm::body_force(space, e, Vec2(g.x(), g.y()), thick));
+    if (g.x() != 0 || g.y() != 0) {
+      nmm::scatter_add(constant_, space.dofs(e), nmm::body_force(space, e, Vec2(g.x(), g.y()), thick));
+      elements_.push_back(e);
+    }
   }
+  for (const auto& list : m_.body_force_elements) elements_.insert(elements_.end(), list.begin(), list.end());
+  for (const auto& load : m_.loads)
+    if (load.active)
+      for (const auto& piece : load.pieces) elements_.push_back(piece.element);
+  for (const auto& p : m_.penalties)
+    if (p.active)
+      for (const auto& piece : p.pieces) elements_.push_back(piece.element);
+  std::sort(elements_.begin(), elements_.end());
+  elements_.erase(std::unique(elements_.begin(), elements_.end()), elements_.end());
 
   // The unit vectors of one condition, element by element: g[c] is the force of value c = 1.
   auto push = [](TimeCondition& c, const std::array<Id, 6>& dofs, const std::array<nmm::Vector6d, 3>& g) {
@@ -197,6 +211,21 @@ double ExternalForce::pull_energy(double t) const {
       }
     }
   return e;
+}
+
+bool ExternalForce::follow_event(const std::vector<Id>& changed) {
+  // Both ascending: a merge.
+  auto a = elements_.begin();
+  for (Id e : changed) {
+    a = std::lower_bound(a, elements_.end(), e);
+    if (a == elements_.end()) break;
+    if (*a == e) return false;
+  }
+  const Eigen::Index old = constant_.size(), n = m_.n_dofs();
+  if (n < old) return false;
+  constant_.conservativeResize(n);
+  constant_.tail(n - old).setZero();
+  return true;
 }
 
 void ExternalForce::mark_time_dependent(std::vector<char>& mask) const {

@@ -38,6 +38,12 @@ class ExternalForce {
   /// mask[d] = 1 for the dofs whose force may change with time: those of load.body, the
   /// boundary loads and the pulls (gravity, constant, is left out).
   void mark_time_dependent(std::vector<char>& mask) const;
+  /// After a fracture or conversion event that changed the elements `changed` (ascending)
+  /// and appended dofs: true, and the force kept for the model's new dofs (zero on them),
+  /// when no condition integrates over a changed element; false when it must be made
+  /// again. (Made again at every event, the far field's loads were 1.6 % of the default
+  /// tunnel's dynamic stage.)
+  bool follow_event(const std::vector<Id>& changed);
 
  private:
   /// F[dof] += Σ_c coef[c] v_c(t).
@@ -56,6 +62,7 @@ class ExternalForce {
   std::vector<TimeCondition> time_conditions_, pulls_;
   std::vector<const LoadCondition*> position_loads_;        // integrated per call
   std::vector<const PenaltyCondition*> position_penalties_;  // integrated per call
+  std::vector<Id> elements_;  // every element a condition integrates over, ascending
 };
 
 /// F += P_p(t) = t ∫ k w ū ds of one bc.displacement (3-point Gauss along each piece): its

@@ -23,7 +23,7 @@ Stepper::~Stepper() = default;
 
 void Stepper::setup_system(const std::vector<Id>* changed_elements) {
   const Id n = m_.n_dofs();
-  force_ = std::make_unique<ExternalForce>(m_);
+  if (!(changed_elements && force_ && force_->follow_event(*changed_elements))) force_ = std::make_unique<ExternalForce>(m_);
   if (changed_elements)
     elements_.update(m_, *changed_elements);
   else

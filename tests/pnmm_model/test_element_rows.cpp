@@ -19,6 +19,7 @@
 #include "coupling/critical_step.hpp"
 #include "coupling/element_forces.hpp"
 #include "coupling/element_rows.hpp"
+#include "coupling/external_force.hpp"
 #include "coupling/fracture.hpp"
 #include "coupling/model.hpp"
 #include "coupling/system_matrices.hpp"
@@ -179,6 +180,11 @@ TEST(ElementForces, UpdatedThroughSplitsEqualsSetupAfresh) {
   afresh.track_changes(true);
   updated.setup(m);
   afresh.setup(m);
+  // The loads (the top's traction, the right's bc.stress, the fixities' pull) kept
+  // through the events: the splits lie inside the PNMM square, away from the loaded
+  // elements, so ExternalForce::follow_event keeps them, and they must equal loads made
+  // afresh on the split model.
+  coupling::ExternalForce loads(m);
   std::uint64_t state = 977;
   auto uniform = [&] {
     state = state * 6364136223846793005ULL + 1442695040888963407ULL;
@@ -212,6 +218,20 @@ TEST(ElementForces, UpdatedThroughSplitsEqualsSetupAfresh) {
     changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
     updated.update(m, changed);
     afresh.setup(m);
+    {
+      ASSERT_TRUE(loads.follow_event(changed)) << angle;
+      Eigen::VectorXd kept = Eigen::VectorXd::Zero(m.n_dofs()), fresh = kept;
+      loads.add(0.0, kept);
+      coupling::ExternalForce(m).add(0.0, fresh);
+      EXPECT_GT(fresh.norm(), 0);
+      expect_same(kept, fresh, "loads kept through the event");
+      // A change on a loaded element asks for loads made again.
+      std::vector<Id> with_loaded = changed;
+      with_loaded.push_back(m.loads.front().pieces.front().element);
+      std::sort(with_loaded.begin(), with_loaded.end());
+      coupling::ExternalForce probe(m);
+      EXPECT_FALSE(probe.follow_event(with_loaded)) << angle;
+    }
 
     const auto cu = updated.take_changes(), ca = afresh.take_changes();
     ASSERT_EQ(cu.size(), ca.size()) << angle;
