@@ -29,9 +29,9 @@ int FineRegion::select(const Model& m, const ElementForces& elements, const Cont
   if (!(key == raised_key_)) {
     raised_key_ = key;
     raised_.clear();
-    is_active_.assign(static_cast<size_t>(ne), 0);
+    std::vector<char> is_raised(static_cast<size_t>(ne), 0);
     auto raise = [&](Id e) {
-      if (!is_active_[e]) is_active_[e] = 1, raised_.push_back(e);
+      if (!is_raised[e]) is_raised[e] = 1, raised_.push_back(e);
     };
     for (const auto& c : contacts.points()) {
       raise(c.element_a);
@@ -64,7 +64,17 @@ int FineRegion::select(const Model& m, const ElementForces& elements, const Cont
     if (dof_level[i] > coarse) fine_.push_back(i);
 
   // The active elements: every element on a fine dof (found through its force slots).
-  is_active_.assign(static_cast<size_t>(ne), 0);
+  // The marks of the last selection are cleared through its lists, not over the whole
+  // model (those passes, at every step, were most of the selection's time).
+  if (static_cast<Id>(is_active_.size()) != ne || static_cast<Id>(in_drift_.size()) != n) {
+    is_active_.assign(static_cast<size_t>(ne), 0);
+    damped_mark_.assign(static_cast<size_t>(ne), 0);
+    in_drift_.assign(static_cast<size_t>(n), 0);
+  } else {
+    for (Id e : active_) is_active_[e] = 0;
+    for (Id e : damped_active_) damped_mark_[e] = 0;
+    for (Id d : drift_) in_drift_[d] = 0;
+  }
   active_.clear();
   for (Id d : fine_)
     for (const int* q = elements.slots_begin(d); q != elements.slots_end(d); ++q) {
@@ -73,10 +83,8 @@ int FineRegion::select(const Model& m, const ElementForces& elements, const Cont
     }
   std::sort(active_.begin(), active_.end());
   damped_active_.clear();
-  damped_mark_.assign(static_cast<size_t>(ne), 0);
   for (Id e : active_)
     if (elements.damped(e)) damped_active_.push_back(e), damped_mark_[e] = 1;
-  in_drift_.assign(static_cast<size_t>(n), 0);
   drift_.clear();
   for (Id e : active_)
     for (Id d : elements.dofs(e))
@@ -89,15 +97,25 @@ int FineRegion::select(const Model& m, const ElementForces& elements, const Cont
     halo_.push_back(d);
   }
   const double H = dt_grid / static_cast<double>(1L << coarse), h = dt_grid / static_cast<double>(1L << fine);
-  step_.setConstant(n, H);
-  for (Id d : fine_) step_[d] = h;
+  set_steps(n, H, h);
   return coarse;
+}
+
+void FineRegion::set_steps(Id n, double H, double h) {
+  // H off F, h on F. Where H is the last one's, only the last F and this F are written.
+  if (step_.size() == n && step_off_fine_ == H) {
+    for (Id d : stepped_fine_) step_[d] = H;
+  } else {
+    step_.setConstant(n, H);
+    step_off_fine_ = H;
+  }
+  for (Id d : fine_) step_[d] = h;
+  stepped_fine_ = fine_;
 }
 
 void FineRegion::set_coarse_step(double Hc) {
   const double h = fine_.empty() ? Hc : step_[fine_.front()];
-  step_.setConstant(step_.size(), Hc);
-  for (Id d : fine_) step_[d] = h;
+  set_steps(step_.size(), Hc, h);
 }
 
 }  // namespace nmmkit::coupling

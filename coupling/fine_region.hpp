@@ -84,8 +84,12 @@ class FineRegion {
   std::vector<Id> raised_;  // the elements of the contact points and pieces
   std::vector<Id> fine_, drift_, halo_, active_, damped_active_;
   std::vector<char> damped_mark_;
-  std::vector<char> is_active_, in_drift_;
+  std::vector<char> is_active_, in_drift_;  // 1 for the elements of active_, the dofs of drift_
   Eigen::VectorXd step_;
+  double step_off_fine_ = 0;        // s: the step of step_ off F
+  std::vector<Id> stepped_fine_;    // the dofs step_ holds the fine step on
+  /// step_ = H off F, h on F (n dofs).
+  void set_steps(Id n, double H, double h);
 };
 
 }  // namespace nmmkit::coupling
