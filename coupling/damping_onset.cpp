@@ -10,24 +10,34 @@ bool dampable(const Model& m, Id e) {
   return m.element_method[e] == 1 || (e < static_cast<Id>(waiting.size()) && waiting[e] >= 0);
 }
 
-std::vector<Id> damping_onsets(Model& m, double trigger, std::vector<std::uint8_t>& scratch) {
+std::vector<Id> DampingOnsets::check(Model& m, double trigger) {
   PnmmState& z = m.pnmm;
   std::vector<Id> now;
-  const auto n = static_cast<Id>(z.damped.size());
-  if (n == 0) return now;
-  // Checked in parallel into one flag per element, collected in element order after.
-  scratch.assign(static_cast<size_t>(n), 0);
   const auto& strength = z.element_strength;
-#pragma omp parallel for schedule(static) if (n >= parallel_min())
-  for (Id e = 0; e < n; ++e) {
-    if (z.damped[e] || !dampable(m, e)) continue;
-    // Elements of the build only: the split ones are on from their split.
-    scratch[static_cast<size_t>(e)] =
-        trigger <= 0 || (e < static_cast<Id>(strength.size()) &&
-                         pnmm::may_fail(m.stress[e], Vec2(1, 0), strength[e], trigger));
+  if (!listed_) {
+    candidates_.clear();
+    for (Id e = 0; e < static_cast<Id>(z.damped.size()); ++e)
+      if (!z.damped[e] && dampable(m, e) && (trigger <= 0 || e < static_cast<Id>(strength.size())))
+        candidates_.push_back(e);
+    listed_ = true;
   }
-  for (Id e = 0; e < n; ++e)
-    if (scratch[static_cast<size_t>(e)]) z.damped[e] = 1, now.push_back(e);
+  // Checked in parallel into one flag per candidate, collected in element order after.
+  const auto n = static_cast<Id>(candidates_.size());
+  fires_.assign(static_cast<size_t>(n), 0);
+#pragma omp parallel for schedule(static) if (n >= parallel_min())
+  for (Id i = 0; i < n; ++i) {
+    const Id e = candidates_[i];
+    if (z.damped[e] || !dampable(m, e)) continue;  // switched on since (a split, a fine region)
+    // Elements of the build only: the split ones are on from their split.
+    fires_[static_cast<size_t>(i)] = trigger <= 0 || pnmm::may_fail(m.stress[e], Vec2(1, 0), strength[e], trigger);
+  }
+  size_t kept = 0;
+  for (Id i = 0; i < n; ++i) {
+    const Id e = candidates_[i];
+    if (fires_[static_cast<size_t>(i)]) z.damped[e] = 1, now.push_back(e);
+    if (!z.damped[e] && dampable(m, e)) candidates_[kept++] = e;
+  }
+  candidates_.resize(kept);
   return now;
 }
 

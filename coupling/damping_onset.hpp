@@ -40,8 +40,24 @@ bool dampable(const Model& m, Id e);
 
 /// The PNMM and adaptive-waiting elements whose fracture damping comes on now, ascending,
 /// marked in PnmmState::damped: those not yet on whose stress reaches `trigger` (in
-/// [0, 1]; 0: every one) times their weakest strength. `scratch` spares the allocation.
-std::vector<Id> damping_onsets(Model& m, double trigger, std::vector<std::uint8_t>& scratch);
+/// [0, 1]; 0: every one) times their weakest strength. Checked at every step, so it keeps
+/// the elements that may still come on: within a model's life an element's damping only
+/// comes on and an NMM element outside every adaptive range never becomes dampable, so
+/// the list only shrinks (a pass over every element at each step was 4 % of the default
+/// tunnel's dynamic stage).
+class DampingOnsets {
+ public:
+  /// The elements whose damping comes on now; the first call after reset() reads every
+  /// element.
+  std::vector<Id> check(Model& m, double trigger);
+  /// Forget the list (a new stage: the model may be another one).
+  void reset() { listed_ = false; }
+
+ private:
+  bool listed_ = false;
+  std::vector<Id> candidates_;  // ascending: dampable, of the build, not yet on
+  std::vector<std::uint8_t> fires_;
+};
 
 /// Of `elements`, the PNMM and waiting ones not yet on, switched on now (ascending if
 /// `elements` is): a subcycled step needs its fine region damped (coupling/fine_region.hpp).

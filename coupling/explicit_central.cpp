@@ -213,8 +213,9 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   // With trigger 0 every element is on from the stage start (split ones from their split).
   auto damping_onsets_now = [&](bool start) {
     if (beta_f == 0 || (!start && stage.fracture_damping_trigger == 0)) return;
-    elements_.damp(damping_onsets(m_, stage.fracture_damping_trigger, onset_scratch_));
+    elements_.damp(onsets_.check(m_, stage.fracture_damping_trigger));
   };
+  onsets_.reset();  // a new stage, or a run resumed from its checkpoint
   if (!resume) damping_onsets_now(true);
   const double t0 = run_.t0;
   // The damping ratio of the highest mode ω (ω² ≤ w2): Rayleigh's β K gives at most

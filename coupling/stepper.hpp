@@ -41,6 +41,7 @@
 #include "common/archive.hpp"
 #include "coupling/contact_set.hpp"
 #include "coupling/critical_step.hpp"
+#include "coupling/damping_onset.hpp"
 #include "coupling/divergence_guard.hpp"
 #include "coupling/element_forces.hpp"
 #include "coupling/element_rows.hpp"
@@ -282,7 +283,7 @@ class Stepper {
   // Work vectors of the step loops, sized once per pattern.
   Eigen::VectorXd R_, w_, u_, dd_, tmp_, dtrial_, prev_dd_, v_half_;
   mutable Eigen::VectorXd dtot_;  // total displacement scratch
-  std::vector<std::uint8_t> onset_scratch_;  // damping_onsets' flags
+  DampingOnsets onsets_;  // the elements whose fracture damping may still come on
   mutable Eigen::VectorXd pull_;  // penalty pull P(t) scratch (spring_energy)
   mutable pnmm::LinkMeasureCache link_measures_;  // probe's crack measures
 
