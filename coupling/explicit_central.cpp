@@ -303,7 +303,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   // R += P(t + h) − P(t) − h K_pen v.
   auto forward_springs = [&](double t, const Eigen::VectorXd& v, Eigen::VectorXd& R) {
     if (!sys_.assembled || sys_.Kpen.nonZeros() == 0) return;
-    sparse_add(sys_.Kpen, v, R, -h);
+    sparse_add(sys_.Kpen, sys_.kpen_columns, v, R, -h);
     if (force_->has_pull()) {
       force_->add_pull(t + h, R);
       force_->add_pull(t, R, -1);
@@ -315,7 +315,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   if (!resume) {
     forward_springs(t0, d_v, R_);
     if (damped) damping_force(d_v, t0, t0 + h, R_);
-    if (sys_.has_cdash) sparse_add(sys_.Cdash, d_v, R_, -1);
+    if (sys_.has_cdash) sparse_add(sys_.Cdash, sys_.cdash_columns, d_v, R_, -1);
     explicit_.solve(R_, d_a);
     report.initial_acceleration = "solved";
     report.energy_start = total_energy();
@@ -366,7 +366,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
         E.damping += (tmp_ - R_).dot(v_lag) * h;  // C v½ · v½ h
       if (sys_.has_cdash) {  // the viscous boundaries: what they radiate out
         tmp_ = R_;
-        sparse_add(sys_.Cdash, v_lag, R_, -1);
+        sparse_add(sys_.Cdash, sys_.cdash_columns, v_lag, R_, -1);
         if (count) E.radiated += (tmp_ - R_).dot(v_lag) * h;
       }
     }
@@ -603,12 +603,12 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
       // of its work missing: the springs' β K_pen dragged through the start's ramp.)
       if (beta_r != 0 && sys_.Kpen.nonZeros() > 0) {
         tmp_.setZero();
-        sparse_add(sys_.Kpen, d_a, tmp_, beta_r * h / 2);
+        sparse_add(sys_.Kpen, sys_.kpen_columns, d_a, tmp_, beta_r * h / 2);
         E.damping += tmp_.dot(d_v) * h;
       }
       if (sys_.has_cdash) {
         tmp_.setZero();
-        sparse_add(sys_.Cdash, d_a, tmp_, h / 2);
+        sparse_add(sys_.Cdash, sys_.cdash_columns, d_a, tmp_, h / 2);
         E.radiated += tmp_.dot(d_v) * h;
       }
       if (sub) {
@@ -698,11 +698,12 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
 void Stepper::mark_coarse_only() {
   std::vector<char> mask(static_cast<size_t>(m_.n_dofs()), 0);
   // The boundary system's dofs (ExplicitSystem): fixity springs and viscous dashpots.
-  for (Eigen::Index j = 0; j < sys_.Kpen.outerSize(); ++j)
+  for (const Id j : sys_.kpen_columns)
     for (Eigen::SparseMatrix<double>::InnerIterator it(sys_.Kpen, j); it; ++it) mask[it.row()] = mask[it.col()] = 1;
   sys_.ensure_dashpots(m_);
-  for (Eigen::Index j = 0; sys_.has_cdash && j < sys_.Cdash.outerSize(); ++j)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(sys_.Cdash, j); it; ++it) mask[it.row()] = mask[it.col()] = 1;
+  if (sys_.has_cdash)
+    for (const Id j : sys_.cdash_columns)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(sys_.Cdash, j); it; ++it) mask[it.row()] = mask[it.col()] = 1;
   force_->mark_time_dependent(mask);
   hold_in_mask_ = m_.excavation_hold && m_.excavation_hold->factor(m_.time) > 0;
   if (hold_in_mask_) {

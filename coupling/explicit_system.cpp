@@ -42,13 +42,13 @@ bool ExplicitSystem::setup(const Model& m, const SystemMatrices& sys, const Eige
   const double dt = key.dt, alpha = key.alpha, beta_r = key.beta_r;
   std::vector<Eigen::Triplet<double>> trip;
   const double ck = dt * dt + dt / 2 * beta_r;
-  for (Eigen::Index j = 0; j < sys.Kpen.outerSize(); ++j)
+  for (const Id j : sys.kpen_columns)
     for (Eigen::SparseMatrix<double>::InnerIterator it(sys.Kpen, j); it; ++it)
       trip.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), ck * it.value());
   // The dashpots at v_{n+1}: C_dashpot as assembled (integrating the pieces again at
   // each check after a fracture event took 2.5 % of the default tunnel's run).
   if (sys.has_cdash) {
-    for (Eigen::Index j = 0; j < sys.Cdash.outerSize(); ++j)
+    for (const Id j : sys.cdash_columns)
       for (Eigen::SparseMatrix<double>::InnerIterator it(sys.Cdash, j); it; ++it)
         trip.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), dt / 2 * it.value());
   } else {
@@ -72,6 +72,22 @@ bool ExplicitSystem::setup(const Model& m, const SystemMatrices& sys, const Eige
     trip.emplace_back(static_cast<int>(l), static_cast<int>(l), (1 + alpha * dt / 2) * mass[d]);
   }
   const auto nb = static_cast<Eigen::Index>(coupled.size());
+  auto same_triplets = [&](const Entry& e) {
+    return e.coupled == coupled && e.triplets.size() == trip.size() &&
+           std::equal(trip.begin(), trip.end(), e.triplets.begin(), [](const auto& a, const auto& b) {
+             return a.row() == b.row() && a.col() == b.col() && a.value() == b.value();
+           });
+  };
+  if (found >= 0 && same_triplets(cache_[found])) {
+    // The same triplets sum to the same B: kept, with its factor (setFromTriplets at each
+    // fracture event was 3 % of the default tunnel's dynamic stage).
+    Entry& e = cache_[found];
+    current_ = found;
+    e.used = ++clock_;
+    e.stale = false;
+    if (alpha != 0) e.inv_diag = ((1 + alpha * dt / 2) * mass).cwiseInverse();
+    return false;
+  }
   Eigen::SparseMatrix<double> B(nb, nb);
   B.setFromTriplets(trip.begin(), trip.end());
   B.makeCompressed();
@@ -105,6 +121,7 @@ bool ExplicitSystem::setup(const Model& m, const SystemMatrices& sys, const Eige
   // 1 / ((1 + α dt/2) m): without α one vector for every step size (an n-vector per
   // cached step would cost 16 n doubles).
   if (alpha != 0) e->inv_diag = ((1 + alpha * dt / 2) * mass).cwiseInverse();
+  e->triplets = trip;
   if (same) return false;
   e->coupled = std::move(coupled);
   e->B = std::move(B);

@@ -59,6 +59,9 @@ class ExplicitSystem {
     Eigen::SparseMatrix<double> B;  // the boundary system factorised
     bool stale = false;             // made before the last invalidate()
     std::vector<Id> coupled;
+    // B's triplets as made, in the order made: an event that leaves them equal (the
+    // usual case: fracture is far from the boundaries) keeps B without summing them.
+    std::vector<Eigen::Triplet<double>> triplets;
     Eigen::VectorXd inv_diag;  // with Rayleigh α only (else inv_mass_)
     long used = 0;
   };

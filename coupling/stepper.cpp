@@ -99,7 +99,7 @@ void Stepper::damping_times_add(bool lumped, double alpha, double beta, const Ei
                                 Eigen::VectorXd& y, double s) const {
   if (alpha != 0) sys_.mass_times_add(lumped, x, y, s * alpha);
   if (beta != 0) sys_.multiply_add(sys_.kfull, x, y, s * beta);
-  if (sys_.has_cdash) sparse_add(sys_.Cdash, x, y, s);
+  if (sys_.has_cdash) sparse_add(sys_.Cdash, sys_.cdash_columns, x, y, s);
   if (contact_damping_ > 0) {  // β_c (K_interface) = β_c (kel − kel0)
     sys_.multiply_add(sys_.kel, x, y, s * contact_damping_);
     sys_.multiply_add(sys_.kel0, x, y, -s * contact_damping_);
@@ -135,7 +135,7 @@ void Stepper::residual(double t, Eigen::VectorXd& R, bool interfaces) const {
   m_.add_excavation_hold(t, R);
   // Penalty springs: −K_pen d (their pull toward ū is in force_).
   if (sys_.assembled) {
-    sparse_add(sys_.Kpen, m_.displacement, R, -1);
+    sparse_add(sys_.Kpen, sys_.kpen_columns, m_.displacement, R, -1);
   } else {
     for (const auto& p : m_.penalties)
       if (p.active) add_spring_force(p, m_.displacement, R);

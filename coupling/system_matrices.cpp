@@ -43,15 +43,23 @@ void add_dashpot_triplets(const Model& m, double scale, std::vector<Eigen::Tripl
     }
 }
 
-void sparse_add(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& x, Eigen::VectorXd& y, double s) {
+void sparse_add(const Eigen::SparseMatrix<double>& A, const std::vector<Id>& columns, const Eigen::VectorXd& x,
+                Eigen::VectorXd& y, double s) {
   const int* outer = A.outerIndexPtr();
   const int* inner = A.innerIndexPtr();
   const double* v = A.valuePtr();
-  for (Eigen::Index j = 0; j < A.outerSize(); ++j) {
-    if (outer[j] == outer[j + 1]) continue;
+  for (const Id j : columns) {
     const double xj = s * x[j];
     for (int p = outer[j]; p < outer[j + 1]; ++p) y[inner[p]] += v[p] * xj;
   }
+}
+
+std::vector<Id> nonzero_columns(const Eigen::SparseMatrix<double>& A) {
+  std::vector<Id> out;
+  const int* outer = A.outerIndexPtr();
+  for (Eigen::Index j = 0; j < A.outerSize(); ++j)
+    if (outer[j] != outer[j + 1]) out.push_back(static_cast<Id>(j));
+  return out;
 }
 
 void SystemMatrices::set_pattern(const Model& m, const std::vector<pnmm::ContactPoint>& contacts, bool interfaces) {
@@ -72,6 +80,7 @@ void SystemMatrices::set_pattern(const Model& m, const std::vector<pnmm::Contact
     diagonal[j] = static_cast<int>(std::lower_bound(first, last, j) - A.innerIndexPtr());
   }
   assembled = has_mcons = has_mlump = has_cdash = false;
+  cdash_columns.clear();
   has_pattern = true;
 }
 
@@ -89,6 +98,7 @@ void SystemMatrices::drop_pattern(const Model* keep_dashpots_of) {
   for (Eigen::VectorXd* v : {&kel0, &kel, &kfull0, &kfull, &mcons, &cdash}) v->resize(0);
   assembled = has_mcons = has_mlump = false;
   has_cdash = keep;
+  if (!keep) cdash_columns.clear();  // kept: new dofs add empty columns only
   has_pattern = false;
 }
 
@@ -121,6 +131,7 @@ void SystemMatrices::assemble_stiffness(const Model& m, const InterfaceAssembly&
   Kpen.resize(m.n_dofs(), m.n_dofs());
   Kpen.setFromTriplets(pen.begin(), pen.end());
   Kpen.makeCompressed();
+  kpen_columns = nonzero_columns(Kpen);
   assembled = true;
   assemble_s += seconds_since(t0);
 }
@@ -197,6 +208,7 @@ void SystemMatrices::ensure_dashpots(const Model& m) {
     Cdash.resize(m.n_dofs(), m.n_dofs());
     Cdash.setFromTriplets(t.begin(), t.end());
     Cdash.makeCompressed();
+    cdash_columns = nonzero_columns(Cdash);
     has_cdash = true;
     assemble_s += seconds_since(t0);
     return;
@@ -210,6 +222,7 @@ void SystemMatrices::ensure_dashpots(const Model& m) {
     }
   cdash = values_of(K);
   Cdash = pruned(K.matrix(), cdash);
+  cdash_columns = nonzero_columns(Cdash);
   has_cdash = true;
   assemble_s += seconds_since(t0);
 }
@@ -265,7 +278,7 @@ double SystemMatrices::kinetic_energy(bool lumped, const Eigen::VectorXd& v) con
 double SystemMatrices::spring_energy(const Eigen::VectorXd& d) const {
   if (!assembled) return 0;
   double e = 0;
-  for (Eigen::Index j = 0; j < Kpen.outerSize(); ++j)
+  for (const Id j : kpen_columns)
     for (int p = Kpen.outerIndexPtr()[j]; p < Kpen.outerIndexPtr()[j + 1]; ++p)
       e += d[Kpen.innerIndexPtr()[p]] * Kpen.valuePtr()[p] * d[j];
   return 0.5 * e;

@@ -34,6 +34,11 @@ struct SystemMatrices {
   Eigen::VectorXd kel0, kel, kfull0, kfull, mcons, cdash;  // value arrays over the pattern
   Eigen::VectorXd mlump;                                   // lumped mass per dof, kg
   Eigen::SparseMatrix<double> Kpen, Cdash, Mcover;
+  // The columns of Kpen and Cdash that hold entries, ascending: the boundary's few dofs,
+  // so the products and the explicit boundary system read those, not every column of
+  // the model (the passes over every column, several per step, were 3 % of the default
+  // tunnel's dynamic stage). Made wherever Kpen or Cdash is.
+  std::vector<Id> kpen_columns, cdash_columns;
   bool assembled = false, has_mcons = false, has_mlump = false, has_cdash = false;
   // No global pattern (drop_pattern): the explicit scheme's boundary terms (Kpen, Cdash)
   // and lumped mass only; kel0 and the rest, the consistent mass and products with them
@@ -82,7 +87,13 @@ struct SystemMatrices {
 /// nonzero entries of every piece, in piece order).
 void add_dashpot_triplets(const Model& m, double scale, std::vector<Eigen::Triplet<double>>& out);
 
-/// y += s · A x for a compressed column matrix A.
-void sparse_add(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& x, Eigen::VectorXd& y, double s);
+/// y += s · A x for a compressed column matrix A whose entries lie in the columns
+/// `columns` (ascending; SystemMatrices::kpen_columns, cdash_columns): the same sums in
+/// the same order as over every column.
+void sparse_add(const Eigen::SparseMatrix<double>& A, const std::vector<Id>& columns, const Eigen::VectorXd& x,
+                Eigen::VectorXd& y, double s);
+
+/// The columns of a compressed column matrix that hold entries, ascending.
+std::vector<Id> nonzero_columns(const Eigen::SparseMatrix<double>& A);
 
 }  // namespace nmmkit::coupling
