@@ -35,7 +35,7 @@ std::vector<Id> DampingOnsets::check(Model& m, double trigger) {
   for (Id i = 0; i < n; ++i) {
     const Id e = candidates_[i];
     if (fires_[static_cast<size_t>(i)]) z.damped[e] = 1, now.push_back(e);
-    if (!z.damped[e] && dampable(m, e)) candidates_[kept++] = e;
+    if (!z.damped[e]) candidates_[kept++] = e;  // a candidate stays dampable (it only converts)
   }
   candidates_.resize(kept);
   return now;
