@@ -105,16 +105,15 @@ std::vector<Id> triggered_elements(const Model& m, const Eigen::VectorXd* veloci
   // Checked in parallel into one flag per waiting element, collected in order after.
   auto& fires = A.fires;
   fires.assign(static_cast<size_t>(n), 0);
-#pragma omp parallel for schedule(static) if (n >= parallel_min())
-  for (Id i = 0; i < n; ++i) {
+  parallel_for(n, [&](Id i) {
     const Id e = A.waiting[i];
     const double trigger = m.scene->zone_methods[A.zone[e]].trigger;
     // Most waiting elements are far from their trigger: no strain rate needed there.
-    if (!pnmm::may_fail(m.stress[e], Vec2(1, 0), m.pnmm.element_strength[e], trigger)) continue;
+    if (!pnmm::may_fail(m.stress[e], Vec2(1, 0), m.pnmm.element_strength[e], trigger)) return;
     const Eigen::Vector3d rate = velocity ? m.space->strain(e, *velocity) : Eigen::Vector3d::Zero();
     const double ratio = pnmm::check_link(m.stress[e], rate, Vec2(1, 0), m.pnmm.element_strength[e]).ratio;
     fires[static_cast<size_t>(i)] = ratio >= trigger;
-  }
+  });
   std::vector<Id> out;
   for (Id i = 0; i < n; ++i)
     if (fires[static_cast<size_t>(i)]) out.push_back(A.waiting[i]);

@@ -221,8 +221,7 @@ double ContactSet::omega(const Model& m, size_t i) const {
 void ContactSet::make_explicit_cache(const Model& m, double damping, const Eigen::VectorXd& mass) {
   const long np = static_cast<long>(points_.size());
   cache_.resize(static_cast<size_t>(np));
-#pragma omp parallel for schedule(static) if (np >= parallel_min())
-  for (long i = 0; i < np; ++i) {
+  parallel_for(np, [&](long i) {
     const auto& c = points_[i];
     PointCache& w = cache_[i];
     w.geometry = pnmm::contact_geometry(*m.space, c);
@@ -232,7 +231,7 @@ void ContactSet::make_explicit_cache(const Model& m, double damping, const Eigen
       if (c.element_b >= 0) mp = std::min(mp, particle_mass(m, c.particle_b));
       w.dashpot_unit = 2 * damping * std::sqrt(mp / c.area);
     }
-  }
+  });
   cache_spread_ = 1;
   for (long i = 0; i < np; ++i) {
     const auto& g = cache_[i].geometry;
@@ -291,23 +290,22 @@ long ContactSet::explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen
   //    least one call before it can close, and its shear spring restarts then). A point
   //    tested at gap g when the jumps had moved by moved_ in all is farther than the skin
   //    until they have moved by g − skin more: its wake, moved_ + g, spares the test.
-#pragma omp parallel for schedule(static) if (np >= parallel_min())
-  for (long i = 0; i < np; ++i) {
+  parallel_for(np, [&](long i) {
     if (committed_[i].mode != nmm::InterfaceState::Open) {
       reach_[i] = Reach::Near;
       wake_[i] = moved_;  // tested again at the next call if it opens in this one
-      continue;
+      return;
     }
     if (!test_all_ && moved_ + skin < wake_[i]) {
       reach_[i] = Reach::Skipped;
       // The wake's promise (checked where asserts are on: the sanitizer builds).
       assert(pnmm::contact_gap(cache_[i].geometry, points_[i], d, z.walls, t) >= skin * (1 - 1e-9));
-      continue;
+      return;
     }
     const double gap = pnmm::contact_gap(cache_[i].geometry, points_[i], d, z.walls, t);
     wake_[i] = moved_ + gap;
     reach_[i] = gap < near_gap ? Reach::Near : gap < skin ? Reach::Tested : Reach::Skipped;
-  }
+  });
   evaluated_.clear();
   for (long i = 0; i < np; ++i)
     if (reach_[i] != Reach::Skipped) evaluated_.push_back(i);
@@ -325,8 +323,7 @@ long ContactSet::explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen
   //    state). An open near point takes the penalty factor that keeps the near points'
   //    rows on each of its dofs within the cap; a closed one keeps the factor it closed
   //    with, so no spring changes stiffness while it carries a force.
-#pragma omp parallel for schedule(static) if (ne >= parallel_min())
-  for (long e = 0; e < ne; ++e) {
+  parallel_for(ne, [&](long e) {
     const long i = evaluated_[e];
     const auto& c = points_[i];
     const PointCache& w = cache_[i];
@@ -342,7 +339,7 @@ long ContactSet::explicit_forces(Model& m, const Eigen::VectorXd& d, const Eigen
     work_[i].point = pnmm::explicit_contact_force(w.geometry, c, law, state, d, v, z.walls, t,
                                                   w.dashpot_unit * std::sqrt(law.kn), work_[i].force);
     if (state.mode != nmm::InterfaceState::Open) reach_[i] = Reach::Near;
-  }
+  });
   // 4. In point order: the forces, energies and wall forces of the closed points, and the
   //    rows of the near ones for the step (the others cannot close before the next call,
   //    which tests them again).

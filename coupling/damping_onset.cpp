@@ -24,13 +24,12 @@ std::vector<Id> DampingOnsets::check(Model& m, double trigger) {
   // Checked in parallel into one flag per candidate, collected in element order after.
   const auto n = static_cast<Id>(candidates_.size());
   fires_.assign(static_cast<size_t>(n), 0);
-#pragma omp parallel for schedule(static) if (n >= parallel_min())
-  for (Id i = 0; i < n; ++i) {
+  parallel_for(n, [&](Id i) {
     const Id e = candidates_[i];
-    if (z.damped[e] || !dampable(m, e)) continue;  // switched on since (a split, a fine region)
+    if (z.damped[e] || !dampable(m, e)) return;  // switched on since (a split, a fine region)
     // Elements of the build only: the split ones are on from their split.
     fires_[static_cast<size_t>(i)] = trigger <= 0 || pnmm::may_fail(m.stress[e], Vec2(1, 0), strength[e], trigger);
-  }
+  });
   size_t kept = 0;
   for (Id i = 0; i < n; ++i) {
     const Id e = candidates_[i];

@@ -212,6 +212,13 @@ void ElementForces::damp(const std::vector<Id>& elements) {
   merge_in(damped_dofs_, fresh_dofs);
 }
 
+double ElementForces::damped_sum(Id d, const double* slots) const {
+  double sum = 0;
+  for (int q = dof_begin_[d]; q < dof_end_[d]; ++q)
+    if (damped_mark_[static_cast<unsigned>(dof_slots_[q]) / 6u]) sum += slots[q];
+  return sum;
+}
+
 void ElementForces::index_damped(const Model& m) {
   const Id ne = m.n_elements(), n = m.n_dofs();
   damped_.clear();
@@ -257,8 +264,7 @@ void ElementForces::apply_increment(Model& m, const Eigen::VectorXd& dd, Eigen::
   m.displacement += dd;
   const double* x = dd.data();
   const auto ne = static_cast<Id>(pack_.size());
-#pragma omp parallel for schedule(static) if (ne >= parallel_min())
-  for (Id e = 0; e < ne; ++e) element_pass(m, e, x);
+  parallel_for(ne, [&](Id e) { element_pass(m, e, x); });
   gather(1, f_int, false);
 }
 
@@ -268,16 +274,14 @@ void ElementForces::apply_split_increment(Model& m, const Eigen::VectorXd& dd, c
   const double* x = dd.data();
   const double* x_rest = dd_rest.data();
   const auto ne = static_cast<Id>(pack_.size());
-#pragma omp parallel for schedule(static) if (ne >= parallel_min())
-  for (Id e = 0; e < ne; ++e) element_pass(m, e, active[e] ? x : x_rest);
+  parallel_for(ne, [&](Id e) { element_pass(m, e, active[e] ? x : x_rest); });
   gather(1, f_int, false);
 }
 
 void ElementForces::update_elements(Model& m, const Eigen::VectorXd& dd, const std::vector<Id>& elements) const {
   const double* x = dd.data();
   const auto ne = static_cast<long>(elements.size());
-#pragma omp parallel for schedule(static) if (ne >= parallel_min())
-  for (long i = 0; i < ne; ++i) element_pass(m, elements[i], x);
+  parallel_for(ne, [&](long i) { element_pass(m, elements[i], x); });
 }
 
 void ElementForces::refresh_elements(const Model& m, const std::vector<Id>& elements) const {
@@ -290,7 +294,7 @@ void ElementForces::gather_active(const std::vector<Id>& dofs, const std::vector
   for (Id d : dofs) {
     double sum = 0;
     for (int q = dof_begin_[d]; q < dof_end_[d]; ++q)
-      if (active[dof_slots_[q] / 6]) sum += slots[q];
+      if (active[static_cast<unsigned>(dof_slots_[q]) / 6u]) sum += slots[q];
     out[d] = sum;
   }
 }
@@ -308,12 +312,11 @@ void ElementForces::gather(double scale, Eigen::VectorXd& out_vec, bool add) con
   const double* slots = slot_force_.data();
   const auto n = static_cast<Id>(out_vec.size());
   double* out = out_vec.data();
-#pragma omp parallel for schedule(static) if (n >= parallel_min())
-  for (Id d = 0; d < n; ++d) {
+  parallel_for(n, [&](Id d) {
     double sum = 0;
     for (int q = dof_begin_[d]; q < dof_end_[d]; ++q) sum += slots[q];
     out[d] = add ? out[d] + scale * sum : scale * sum;
-  }
+  });
 }
 
 inline void ElementForces::viscous_pass(Id e, const double* x, double beta) const {
@@ -340,20 +343,15 @@ void ElementForces::subtract_pnmm_viscous_force(const Eigen::VectorXd& v, double
   const double* x = v.data();
   const double* slots = slot_force_.data();
   const auto nd = static_cast<Id>(damped_.size());
-#pragma omp parallel for schedule(static) if (nd >= parallel_min())
-  for (Id i = 0; i < nd; ++i) viscous_pass(damped_[i], x, beta);
+  parallel_for(nd, [&](Id i) { viscous_pass(damped_[i], x, beta); });
   // R_d −= Σ of d's damped slots, in element order (as gather: the same bits for any
   // thread count; the undamped elements' slots, left out, would add exact zeros).
   double* out = R.data();
   const auto n = static_cast<Id>(damped_dofs_.size());
-#pragma omp parallel for schedule(static) if (n >= parallel_min())
-  for (Id i = 0; i < n; ++i) {
+  parallel_for(n, [&](Id i) {
     const Id d = damped_dofs_[i];
-    double sum = 0;
-    for (int q = dof_begin_[d]; q < dof_end_[d]; ++q)
-      if (damped_mark_[dof_slots_[q] / 6]) sum += slots[q];
-    out[d] -= sum;
-  }
+    out[d] -= damped_sum(d, slots);
+  });
 }
 
 void ElementForces::subtract_pnmm_viscous_force_on(const Eigen::VectorXd& v, double beta,
@@ -362,12 +360,7 @@ void ElementForces::subtract_pnmm_viscous_force_on(const Eigen::VectorXd& v, dou
   const double* x = v.data();
   const double* slots = slot_force_.data();
   for (Id e : elements) viscous_pass(e, x, beta);
-  for (Id d : dofs) {
-    double sum = 0;
-    for (int q = dof_begin_[d]; q < dof_end_[d]; ++q)
-      if (damped_mark_[dof_slots_[q] / 6]) sum += slots[q];
-    R[d] -= sum;
-  }
+  for (Id d : dofs) R[d] -= damped_sum(d, slots);
 }
 
 void ElementForces::internal_force(const Model& m, Eigen::VectorXd& f_int) {
@@ -375,8 +368,7 @@ void ElementForces::internal_force(const Model& m, Eigen::VectorXd& f_int) {
   // element pass gives, in a fraction of the generic integration's time (it took 4 % of
   // the default tunnel's run, once per fracture event).
   const auto ne = static_cast<Id>(pack_.size());
-#pragma omp parallel for schedule(static) if (ne >= parallel_min())
-  for (Id e = 0; e < ne; ++e) refresh_element(m, e);
+  parallel_for(ne, [&](Id e) { refresh_element(m, e); });
   gather(1, f_int, false);
   all_stale_ = false;
   stale_elements_.clear();

@@ -125,8 +125,12 @@ void Stepper::refresh_spring_dofs() {
   nonzeros(contact_rows_, contact_dofs_);
   element_ratio_ = -1;
   if (static_cast<Id>(element_rows_.size()) == n && static_cast<Id>(mexp_.size()) == n) {
-    element_ratio_ = 0;
-    for (Id i = 0; i < n; ++i) element_ratio_ = std::max(element_ratio_, element_rows_[i] / mexp_[i]);
+    double ratio = 0;
+    for (Id i = 0; i < n; ++i) {
+      const double r = element_rows_[i] / mexp_[i];
+      if (r > ratio) ratio = r;
+    }
+    element_ratio_ = ratio;
   }
 }
 

@@ -53,10 +53,9 @@ void update_particles(Model& m, const Eigen::VectorXd& d_total, double dt_all, c
   PnmmState& z = m.pnmm;
   const auto& topo = z.topology;
   // Each element updates its own particles: no two iterations share an entry.
-#pragma omp parallel for schedule(static) if (topo.n_elements() >= parallel_min())
-  for (Id e = 0; e < topo.n_elements(); ++e) {
+  parallel_for(topo.n_elements(), [&](Id e) {
     const auto& ids = topo.element_particles[e];
-    if (ids.empty()) continue;
+    if (ids.empty()) return;
     const Eigen::Vector3d eps = m.space->strain(e, d_total);
     const double dt = fine && (*fine)[e] ? fine_dt : dt_all;
     for (Id p : ids) {
@@ -65,7 +64,7 @@ void update_particles(Model& m, const Eigen::VectorXd& d_total, double dt_all, c
       z.strain_rate[p] = dt > 0 ? Eigen::Vector3d(de / dt) : Eigen::Vector3d::Zero();
       z.strain[p] = eps;
     }
-  }
+  });
 }
 
 std::vector<Id> fail_links(Model& m, double time) {
@@ -74,16 +73,15 @@ std::vector<Id> fail_links(Model& m, double time) {
   // Checked in parallel into one flag per link, collected in link order after.
   auto& mode = z.link_check_scratch;
   mode.assign(static_cast<size_t>(L.size()), static_cast<std::uint8_t>(pnmm::LinkState::Intact));
-#pragma omp parallel for schedule(static) if (L.size() >= parallel_min())
-  for (Id l = 0; l < L.size(); ++l) {
-    if (!L.intact(l)) continue;
+  parallel_for(L.size(), [&](Id l) {
+    if (!L.intact(l)) return;
     const Id a = L.a[l], b = L.b[l];
     const Eigen::Vector3d sigma = 0.5 * (z.stress[a] + z.stress[b]);
-    if (!pnmm::may_fail(sigma, L.normal[l], z.link_strength[l])) continue;  // most links: no rates needed
+    if (!pnmm::may_fail(sigma, L.normal[l], z.link_strength[l])) return;  // most links: no rates needed
     const Eigen::Vector3d rate = 0.5 * (z.strain_rate[a] + z.strain_rate[b]);
     const pnmm::LinkCheck c = pnmm::check_link(sigma, rate, L.normal[l], z.link_strength[l]);
     mode[static_cast<size_t>(l)] = static_cast<std::uint8_t>(c.mode);
-  }
+  });
   std::vector<Id> broken;
   for (Id l = 0; l < L.size(); ++l) {
     const auto state = static_cast<pnmm::LinkState>(mode[static_cast<size_t>(l)]);
