@@ -120,6 +120,20 @@ std::vector<Id> triggered_elements(const Model& m, const Eigen::VectorXd* veloci
   return out;
 }
 
+namespace {
+
+/// max over covers of |d|² (m²). Not inlined: in the caller the maximum lives across
+/// calls, so GCC keeps it in a stack slot, and each cover's store and reload chained the
+/// loop (3 % of examples/brazilian_disc's adaptive run).
+[[gnu::noinline]] double largest_move2(const Eigen::VectorXd& d) {
+  double d2_max = 0;
+  for (Eigen::Index i = 0; i + 1 < d.size(); i += 2)
+    d2_max = std::max(d2_max, d[i] * d[i] + d[i + 1] * d[i + 1]);
+  return d2_max;
+}
+
+}  // namespace
+
 std::vector<Id> wall_reached_elements(const Model& m, const Eigen::VectorXd& d_total, double t) {
   const auto& z = m.pnmm;
   std::vector<Id> out;
@@ -128,9 +142,7 @@ std::vector<Id> wall_reached_elements(const Model& m, const Eigen::VectorXd& d_t
   // A cheap bound first: a vertex moves at most max|d| (the weights are a partition of
   // unity) and a wall at most |v| t, so an element that started farther than the margin
   // plus both cannot be near yet.
-  double d2_max = 0;
-  for (Eigen::Index i = 0; i + 1 < d_total.size(); i += 2)
-    d2_max = std::max(d2_max, d_total[i] * d_total[i] + d_total[i + 1] * d_total[i + 1]);
+  const double d2_max = largest_move2(d_total);
   double wall_max = 0;
   for (const auto& w : z.walls) wall_max = std::max(wall_max, w.velocity.norm() * std::abs(t));
   const AdaptiveZones& A = z.adaptive;

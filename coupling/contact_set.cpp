@@ -1,6 +1,7 @@
 #include "coupling/contact_set.hpp"
 
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -93,10 +94,14 @@ ContactSet::Found ContactSet::find(Model& m, const Eigen::VectorXd& d_total, dou
   }
   // Walls, behind the pairs: found every step (they move); a point found again (the same
   // particle, wall and vertex) keeps its state.
-  using Key = std::tuple<Id, Id, double, double>;
-  auto wall_key = [](const pnmm::ContactPoint& c) -> Key { return {c.particle_a, c.wall, c.xa.x(), c.xa.y()}; };
-  std::map<Key, pnmm::ContactState> old_walls;
-  for (size_t i = n_old_pairs; i < points_.size(); ++i) old_walls[wall_key(points_[i])] = committed_[i];
+  // (A sorted list in a kept buffer: a std::map's node per point, made at every step, was
+  // a third of the wall search's time.)
+  auto wall_key = [](const pnmm::ContactPoint& c) -> WallKey { return {c.particle_a, c.wall, c.xa.x(), c.xa.y()}; };
+  auto& old_walls = old_walls_;
+  old_walls.clear();
+  for (size_t i = n_old_pairs; i < points_.size(); ++i) old_walls.emplace_back(wall_key(points_[i]), committed_[i]);
+  auto by_key = [](const auto& a, const auto& b) { return a.first < b.first; };
+  std::sort(old_walls.begin(), old_walls.end(), by_key);  // each key once: a particle's vertex on a wall
   std::vector<pnmm::ContactPoint> walls;
   if (!z.walls.empty()) {
     if (!free_valid_) {
@@ -117,9 +122,12 @@ ContactSet::Found ContactSet::find(Model& m, const Eigen::VectorXd& d_total, dou
   }
   bool same = !found.pattern_changed && walls.size() == old_walls.size();
   for (const auto& c : walls) {
-    const auto it = old_walls.find(wall_key(c));
-    same = same && it != old_walls.end();
-    committed_.push_back(it != old_walls.end() ? it->second : pnmm::new_contact_state(*m.space, c, d_total, z.walls, t));
+    const WallKey key = wall_key(c);
+    const auto it = std::lower_bound(old_walls.begin(), old_walls.end(), key,
+                                     [](const auto& a, const WallKey& k) { return a.first < k; });
+    const bool found_again = it != old_walls.end() && it->first == key;
+    same = same && found_again;
+    committed_.push_back(found_again ? it->second : pnmm::new_contact_state(*m.space, c, d_total, z.walls, t));
     points_.push_back(c);
   }
   trial_ = committed_;

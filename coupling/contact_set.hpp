@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -132,6 +133,9 @@ class ContactSet {
  private:
   std::vector<pnmm::ContactPoint> points_;
   std::vector<pnmm::ContactState> committed_, trial_;
+  // find's scratch: the last wall points' states by (particle, wall, vertex).
+  using WallKey = std::tuple<Id, Id, double, double>;
+  std::vector<std::pair<WallKey, pnmm::ContactState>> old_walls_;
   nmm::InterfaceLaw law_;
   size_t n_pairs_ = 0;                              // points_[0, n_pairs_) are particle pairs
   std::vector<std::pair<Id, Id>> candidates_;       // the Verlet list of the last pair search

@@ -422,6 +422,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
         // are all fine, their springs' rows aside).
         const Id nd = m_.n_dofs();
         if (static_cast<Id>(element_level_.size()) != nd) {
+          ++element_level_builds_;
           element_level_.resize(static_cast<size_t>(nd));
           // Most dofs (the far field) are at level 0: below w0, the largest ω² found at
           // level 0 by bisection (the level rises with ω²), less a margin far above the
@@ -439,9 +440,14 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
             element_level_[i] = w2 < w0 ? 0 : level_for(critical_of(w2));
           }
         }
-        dof_level_.resize(static_cast<size_t>(nd));
-        for (Id i = 0; i < nd; ++i) dof_level_[i] = std::min(level, element_level_[i]);
-        coarse = fine_region_.select(m_, elements_, contacts_, dof_level_, level, dt);
+        const SelectionKey key{level, element_level_builds_, coarse_only_builds_, contacts_.version(),
+                               m_.interfaces.size(), m_.n_elements(), nd};
+        if (!(key == no_gain_key_)) {
+          dof_level_.resize(static_cast<size_t>(nd));
+          for (Id i = 0; i < nd; ++i) dof_level_[i] = std::min(level, element_level_[i]);
+          coarse = fine_region_.select(m_, elements_, contacts_, dof_level_, level, dt);
+          no_gain_key_ = coarse == level ? key : SelectionKey{};
+        }
         // Only a damped fine region subcycles: the halo's linear drift is weakly unstable
         // without damping (tests/pnmm_contact: an undamped collision's energy grew 1.5 % in
         // the 4 ms after the blocks parted, and the run diverged at 36 ms; with the
@@ -716,6 +722,7 @@ void Stepper::mark_coarse_only() {
       if (hold[d] != 0) mask[d] = 1;
   }
   fine_region_.set_coarse_only(std::move(mask));
+  ++coarse_only_builds_;
 }
 
 void Stepper::fine_drift(double h) {

@@ -66,6 +66,7 @@ void Stepper::setup_system(const std::vector<Id>* changed_elements) {
   explicit_.invalidate();
   frequency_.reset();
   fine_region_.clear();  // the coarse-only dofs are found again for the new system
+  ++coarse_only_builds_;
 }
 
 // ---------------------------------------------------------------------------------------

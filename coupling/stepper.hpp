@@ -396,6 +396,24 @@ class Stepper {
   Eigen::VectorXd element_rows_;  // the elements' Gershgorin rows (N/m) of the last explicit_masses
   std::vector<int> element_level_;  // the sub-step level each dof's elements' row asks for
   std::vector<int> dof_level_;      // ... clamped to the step's, contact and piece dofs raised
+  // FineRegion::select's inputs where it last found no subcycling worth its cost: the
+  // step's level, element_level_ and the coarse-only dofs (by the count of their
+  // rebuilds), and the contact and piece elements (the contacts' version, the pieces, the
+  // model's size). With the same inputs it finds none again, so it is not asked (its
+  // passes over every dof at each step were 3 % of examples/brazilian_disc's run).
+  struct SelectionKey {
+    int level = -1;
+    long element_levels = 0, coarse_only = 0;
+    std::uint64_t contacts = 0;
+    size_t interfaces = 0;
+    Id elements = 0, dofs = 0;
+    bool operator==(const SelectionKey& o) const {
+      return level == o.level && element_levels == o.element_levels && coarse_only == o.coarse_only &&
+             contacts == o.contacts && interfaces == o.interfaces && elements == o.elements && dofs == o.dofs;
+    }
+  };
+  SelectionKey no_gain_key_;
+  long element_level_builds_ = 0, coarse_only_builds_ = 0;
   /// The coarse-only dofs (fine_region.hpp) for the current system.
   void mark_coarse_only();
   /// A fine sub-step of length h on the fine region: the drift of the active elements'
