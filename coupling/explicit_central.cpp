@@ -29,6 +29,7 @@ constexpr double kAutoFraction = 0.9;     // dt omitted: Δ = 0.9 Δt_crit at th
 constexpr double kSubstepFraction = 0.95;  // sub-steps: h ≤ 0.95 Δt_crit of the last evaluation
 constexpr int kMaxSubstepLevels = 20;     // h ≥ Δ / 2^20
 constexpr int kRescaleLevel = 3;          // contacts needing h < Δ / 4 trigger mass scaling
+constexpr long kMaxDivisions = 1L << 12;  // Δ in at most 4096 base sub-steps (the rest in levels)
 // The contacts' Gershgorin rows may add at most kContactCap ω_el² to a dof's ω² (the
 // points' penalties are scaled down where they would, ContactSet::explicit_forces):
 // light fragments (slivers split off by fracture) asked for sub-steps 100 times below
@@ -246,9 +247,67 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
     run_.dt = stage.time / static_cast<double>(run_.n);
     report.steps = run_.n;
     report.dt = run_.dt;
+    run_.divisions = 1;
   }
   const long n = run_.n;
   const double dt = run_.dt, crit0 = report.critical_dt;
+  long& divisions = run_.divisions;  // set below at the stage's start
+  double unit = dt / static_cast<double>(divisions);  // the base sub-step (= Δ for one division)
+  // Subcycling needs the fine dofs' A* to be their mass alone: no Rayleigh damping.
+  const bool subcycling = stage.subcycle && alpha == 0 && beta_r == 0;
+  auto level_for = [&](double crit) {
+    int k = 0;
+    while (k < kMaxSubstepLevels && unit / static_cast<double>(1L << k) > kSubstepFraction * crit) ++k;
+    return k;
+  };
+  // Each dof's own level: its elements' Gershgorin row over its mass (kept from one step
+  // to the next while the masses and rows are; the dofs of contacts and pieces are all
+  // fine, their springs' rows aside).
+  auto build_element_levels = [&] {
+    const Id nd = m_.n_dofs();
+    ++element_level_builds_;
+    element_level_.resize(static_cast<size_t>(nd));
+    // Most dofs (the far field) are at level 0: below w0, the largest ω² found at level 0
+    // by bisection (the level rises with ω²), less a margin far above the rounding of
+    // critical_of, they are 0 without their two square roots (those were 6 % of the
+    // production tunnel's burst, at each fracture event).
+    double lo = 0, hi = 4 / (unit * unit);
+    while (level_for(critical_of(hi)) == 0 && hi < 1e300) hi *= 4;
+    for (int it = 0; it < 200 && hi - lo > 1e-12 * hi; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (level_for(critical_of(mid)) == 0 ? lo : hi) = mid;
+    }
+    const double w0 = lo * (1 - 1e-9);
+    for (Id i = 0; i < nd; ++i) {
+      const double w2 = element_rows_[i] / mexp_[i];
+      element_level_[i] = w2 < w0 ? 0 : level_for(critical_of(w2));
+    }
+  };
+  // A grid step above the critical one: its sub-steps are Δ / 2^k, the finest level the
+  // bound asks for, where a fine region of a few dofs can take them alone (subcycling,
+  // below, at the first step); else Δ is cut into N equal base sub-steps, the fewest
+  // within 0.95 Δt_crit, each halved again as contacts ask. (Halvings alone stepped
+  // examples/brazilian_disc, which never subcycles, at 0.53 of its critical step, Δ / 64
+  // for Δ / 34: twice the steps the bound allows.)
+  if (!resume && level_for(crit0) > 0) {
+    const int fine = level_for(crit0);
+    bool subcycles = false;
+    if (subcycling && beta_f != 0) {  // an undamped fine region is taken as one step for all
+      mark_coarse_only();
+      build_element_levels();
+      dof_level_.resize(element_level_.size());
+      for (size_t i = 0; i < dof_level_.size(); ++i) dof_level_[i] = std::min(fine, element_level_[i]);
+      subcycles = fine_region_.select(m_, elements_, contacts_, dof_level_, fine, unit) < fine &&
+                  fine_region_.damped_active().size() == fine_region_.active_elements().size();
+    }
+    if (!subcycles) {
+      const double ratio = dt / (kSubstepFraction * crit0);
+      divisions = static_cast<long>(std::min<double>(std::ceil(ratio), kMaxDivisions));
+      unit = dt / static_cast<double>(divisions);
+      element_level_.clear();  // levels of the new base step
+    }
+  }
+  if (!resume) report.base_substeps = divisions;
   // A step far below the mesh's own, with mass scaling at its bound: stiff interface
   // springs (a bonded joint, a crack, a contact) on small pieces set it. Runs, but slowly:
   // say what sets it and the cures (tests/extremes: a bonded joint cutting a 1 cm corner
@@ -274,27 +333,24 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
                fmt_g(stage.max_added_mass) + ")";
     log_(LogLevel::Info, "explicit stage (line " + std::to_string(stage.line) + "): dt = " + fmt_g(dt) + " s" +
                              (stage.dt_auto ? " (auto, " + fmt_g(kAutoFraction) + " of the critical step)" : "") +
-                             ", critical " + fmt_g(crit0) + " s" + scaled +
+                             ", critical " + fmt_g(crit0) + " s" +
+                             (divisions > 1 ? " (each step in " + std::to_string(divisions) + " sub-steps of " +
+                                                  fmt_g(unit) + " s)"
+                                            : "") +
+                             scaled +
                              (beta_f > 0 ? "; PNMM elements damped (fracture_damping = " + fmt_g(stage.fracture_damping) +
                                                ", beta = " + fmt_g(beta_f) + " s)"
                                          : ""));
   }
   long& rescaled_at = run_.rescaled_at;  // the grid step of the last mass scaling for contacts
-  auto level_for = [&](double crit) {
-    int k = 0;
-    while (k < kMaxSubstepLevels && dt / static_cast<double>(1L << k) > kSubstepFraction * crit) ++k;
-    return k;
-  };
   int& level = run_.level;  // sub-steps of Δ / 2^level
   double& h = run_.h;
   if (!resume) {
     level = level_for(crit0);
-    h = dt / static_cast<double>(1L << level);
+    h = unit / static_cast<double>(1L << level);
   }
   setup_dynamic(stage, h, &report);
   const bool damped = alpha != 0 || beta_r != 0 || beta_f != 0 || sys_.has_cdash;
-  // Subcycling needs the fine dofs' A* to be their mass alone: no Rayleigh damping.
-  const bool subcycling = stage.subcycle && alpha == 0 && beta_r == 0;
   // R −= C v with C = α M + β (K_el + K_pen) + β_f K_pnmm (the viscous boundaries'
   // C_dashpot apart; the contact dashpots are in the contact forces); β K_pen on the
   // springs' stretch rate v − ū̇, ū̇ over [ta, tb] (add_support_rate_damping).
@@ -390,8 +446,9 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   ProgressMeter meter(log_, "explicit", n, run_.step);
   for (long s = run_.step + 1; s <= n; ++s) {
     const double t_end = t0 + static_cast<double>(s) * dt;
-    // Sub-steps in ticks of Δ / 2^kMaxSubstepLevels, so the grid is met exactly.
-    const long ticks = 1L << kMaxSubstepLevels;
+    // Sub-steps in ticks of Δ / (N 2^kMaxSubstepLevels), so the grid is met exactly: a
+    // base sub-step is `base` ticks, one of level k base >> k.
+    const long base = 1L << kMaxSubstepLevels, ticks = divisions * base;
     for (long pos = 0; pos < ticks;) {
       auto tc = Clock::now();
       // The finest level the last bound asks for; coarser again only where it fits the grid.
@@ -407,7 +464,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
       if (want > level) {
         level = want;
       } else {
-        while (level > want && pos % (ticks >> (level - 1)) == 0) --level;
+        while (level > want && pos % (base >> (level - 1)) == 0) --level;
       }
       // Subcycling (fine_region.hpp): the coarse level of least cost for the dofs' own
       // levels, the finest one (`level`, the contacts') on the fine region alone.
@@ -417,35 +474,14 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
         if (!fine_region_.has_coarse_only() ||
             (hold_in_mask_ && m_.excavation_hold && m_.excavation_hold->factor(m_.time) == 0))
           mark_coarse_only();
-        // Each dof's own level: its elements' Gershgorin row over its mass (kept from one
-        // step to the next while the masses and rows are; the dofs of contacts and pieces
-        // are all fine, their springs' rows aside).
         const Id nd = m_.n_dofs();
-        if (static_cast<Id>(element_level_.size()) != nd) {
-          ++element_level_builds_;
-          element_level_.resize(static_cast<size_t>(nd));
-          // Most dofs (the far field) are at level 0: below w0, the largest ω² found at
-          // level 0 by bisection (the level rises with ω²), less a margin far above the
-          // rounding of critical_of, they are 0 without their two square roots (those
-          // were 6 % of the production tunnel's burst, at each fracture event).
-          double lo = 0, hi = 4 / (dt * dt);
-          while (level_for(critical_of(hi)) == 0 && hi < 1e300) hi *= 4;
-          for (int it = 0; it < 200 && hi - lo > 1e-12 * hi; ++it) {
-            const double mid = 0.5 * (lo + hi);
-            (level_for(critical_of(mid)) == 0 ? lo : hi) = mid;
-          }
-          const double w0 = lo * (1 - 1e-9);
-          for (Id i = 0; i < nd; ++i) {
-            const double w2 = element_rows_[i] / mexp_[i];
-            element_level_[i] = w2 < w0 ? 0 : level_for(critical_of(w2));
-          }
-        }
+        if (static_cast<Id>(element_level_.size()) != nd) build_element_levels();
         const SelectionKey key{level, element_level_builds_, coarse_only_builds_, contacts_.version(),
                                m_.interfaces.size(), m_.n_elements(), nd};
         if (!(key == no_gain_key_)) {
           dof_level_.resize(static_cast<size_t>(nd));
           for (Id i = 0; i < nd; ++i) dof_level_[i] = std::min(level, element_level_[i]);
-          coarse = fine_region_.select(m_, elements_, contacts_, dof_level_, level, dt);
+          coarse = fine_region_.select(m_, elements_, contacts_, dof_level_, level, unit);
           no_gain_key_ = coarse == level ? key : SelectionKey{};
         }
         // Only a damped fine region subcycles: the halo's linear drift is weakly unstable
@@ -465,23 +501,23 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
         // A whole coarse step, or (after one that ended early) what is left of it: the
         // coarse dofs take Hc = n_fine h_f, and the next step is on the coarse grid again.
         if (coarse < level) {
-          const long coarse_len = ticks >> coarse, fine_len = ticks >> level;
+          const long coarse_len = base >> coarse, fine_len = base >> level;
           n_fine = (coarse_len - pos % coarse_len) / fine_len;
           if (n_fine > 1 && n_fine < (1L << (level - coarse)))
-            fine_region_.set_coarse_step(dt / static_cast<double>(1L << level) * static_cast<double>(n_fine));
+            fine_region_.set_coarse_step(unit / static_cast<double>(1L << level) * static_cast<double>(n_fine));
         }
         if (n_fine < 2) coarse = level, n_fine = 1;
       }
       const bool sub = n_fine > 1;
-      long len = sub ? n_fine * (ticks >> level) : ticks >> coarse;
-      const double step = sub ? dt / static_cast<double>(1L << level) * static_cast<double>(n_fine)
-                              : dt / static_cast<double>(1L << coarse);
+      long len = sub ? n_fine * (base >> level) : base >> coarse;
+      const double step = sub ? unit / static_cast<double>(1L << level) * static_cast<double>(n_fine)
+                              : unit / static_cast<double>(1L << coarse);
       if (step != h) {
         h = step;
         setup_dynamic(stage, h, &report);
       }
-      const double hf = dt / static_cast<double>(1L << level);  // = h unless subcycled
-      const long fine_len = ticks >> level;
+      const double hf = unit / static_cast<double>(1L << level);  // = h unless subcycled
+      const long fine_len = base >> level;
       auto time_at = [&](long p) {
         return p == ticks ? t_end : t0 + (static_cast<double>(s - 1) + static_cast<double>(p) / ticks) * dt;
       };
@@ -657,7 +693,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
           if (sub)  // the fine dofs' half kick was h_f / 2 (new covers, appended, take their parents' h / 2)
             for (Id d : fine_region_.fine_dofs()) v_half_[d] = d_v[d] - (hf / 2) * d_a[d];
           const int finer = level_for(critical());
-          if (finer > level) level = finer, h = dt / static_cast<double>(1L << level);
+          if (finer > level) level = finer, h = unit / static_cast<double>(1L << level);
           setup_dynamic(stage, h, &report);
           find_contacts(t1);
           forces_at(t1, v_half_, false);

@@ -77,7 +77,8 @@ struct StageReport {
   // Explicit: the step of the output grid (the deck's dt, or the chosen one), the smallest
   // sub-step contacts needed, and the mass scaling of small covers.
   bool dt_auto = false;
-  long explicit_substeps = 0;      // sub-steps taken in all (= steps when none was cut)
+  long explicit_substeps = 0;      // sub-steps taken in all (= steps × base_substeps when none was cut)
+  long base_substeps = 1;          // each grid step's sub-steps at the stage's start bound
   double min_explicit_substep = 0;  // s
   double added_mass = 0;            // added / model mass
   long scaled_dofs = 0;
@@ -262,6 +263,7 @@ class Stepper {
     // the PNMM elements' damping, and the budget's loads, fixity pull and wall forces
     // at the last step.
     int level = 0;
+    long divisions = 1;  // the grid step's base sub-steps: h = Δ / (divisions 2^level)
     long rescaled_at = -1;
     double beta_f = 0;
     Eigen::VectorXd f_ext, pull;

@@ -17,7 +17,7 @@ void put_report(ArchiveWriter& out, const StageReport& r) {
     out.put(x);
   for (long x : {r.steps, r.explicit_substeps, r.scaled_dofs, r.capped_contacts, r.total_open_close, r.step_cuts,
                  r.substeps, r.coarse_steps, r.subcycled_steps, r.max_fine_dofs, r.max_active_elements,
-                 r.subcycle_early_ends, r.subcycle_undamped})
+                 r.subcycle_early_ends, r.subcycle_undamped, r.base_substeps})
     out.put(x);
   for (int x : {r.factorizations, r.solves, r.max_open_close}) out.put(x);
   out.put(r.factor_reused), out.put(r.dt_auto);
@@ -33,7 +33,7 @@ void get_report(ArchiveReader& in, StageReport& r) {
     in.get(*x);
   for (long* x : {&r.steps, &r.explicit_substeps, &r.scaled_dofs, &r.capped_contacts, &r.total_open_close,
                   &r.step_cuts, &r.substeps, &r.coarse_steps, &r.subcycled_steps, &r.max_fine_dofs,
-                  &r.max_active_elements, &r.subcycle_early_ends, &r.subcycle_undamped})
+                  &r.max_active_elements, &r.subcycle_early_ends, &r.subcycle_undamped, &r.base_substeps})
     in.get(*x);
   for (int* x : {&r.factorizations, &r.solves, &r.max_open_close}) in.get(*x);
   in.get(r.factor_reused), in.get(r.dt_auto);
@@ -87,7 +87,7 @@ void Stepper::save_state(ArchiveWriter& out) const {
   out.put(r.active), out.put(r.step);
   put_report(out, r.report);
   out.put(r.t0), out.put(r.dt), out.put(r.h), out.put(r.n);
-  out.put(r.level), out.put(r.rescaled_at), out.put(r.beta_f);
+  out.put(r.level), out.put(r.divisions), out.put(r.rescaled_at), out.put(r.beta_f);
   out.put(r.f_ext), out.put(r.pull), out.put(r.pull_energy), out.put(r.wall_prev);
   out.put(r.cut), out.put(r.settled_run);
 }
@@ -138,7 +138,7 @@ void Stepper::load_state(ArchiveReader& in) {
   in.get(r.active), in.get(r.step);
   get_report(in, r.report);
   in.get(r.t0), in.get(r.dt), in.get(r.h), in.get(r.n);
-  in.get(r.level), in.get(r.rescaled_at), in.get(r.beta_f);
+  in.get(r.level), in.get(r.divisions), in.get(r.rescaled_at), in.get(r.beta_f);
   in.get(r.f_ext), in.get(r.pull), in.get(r.pull_energy), in.get(r.wall_prev);
   in.get(r.cut), in.get(r.settled_run);
   r.resume = r.active;

@@ -25,7 +25,7 @@
 namespace nmmkit::io {
 
 /// Bump when anything written changes; a file of another version is refused.
-constexpr std::uint32_t kCheckpointFormat = 6;
+constexpr std::uint32_t kCheckpointFormat = 7;
 
 /// Where the run stood and what it had written.
 struct DriverState {

@@ -500,10 +500,12 @@ RunSummary run(const RunOptions& options, const Logger& log) {
                      r.factor_reused ? " (factor reused)" : "", r.solves, r.rhs_s * per_step_ms,
                      r.solve_s * per_step_ms, r.update_s * per_step_ms, r.observe_s * per_step_ms, r.energy_start,
                      r.energy_end));
-    if (r.scheme == "explicit" && r.explicit_substeps > r.steps)
-      info(fmt::format("dynamic stage (line {}): contacts needed sub-steps: {} in all for {} steps, the smallest "
+    if (r.scheme == "explicit" && r.explicit_substeps > r.steps * r.base_substeps)
+      info(fmt::format("dynamic stage (line {}): contacts needed sub-steps: {} in all for {} steps{}, the smallest "
                        "{:.3g} s",
-                       stage.line, r.explicit_substeps, r.steps, r.min_explicit_substep));
+                       stage.line, r.explicit_substeps, r.steps,
+                       r.base_substeps > 1 ? fmt::format(" of {} sub-steps each", r.base_substeps) : "",
+                       r.min_explicit_substep));
     if (r.scheme == "explicit" && r.subcycled_steps > 0)
       info(fmt::format("dynamic stage (line {}): subcycled: {} of {} steps took their fine sub-steps on the light "
                        "pieces' dofs alone (at most {} dofs, {} elements), {} of them ended early where a link failed "
@@ -552,6 +554,7 @@ RunSummary run(const RunOptions& options, const Logger& log) {
       st.set("critical_dt", r.critical_dt)
           .set("dt_auto", r.dt_auto)
           .set("explicit_substeps", r.explicit_substeps)
+          .set("base_substeps", r.base_substeps)
           .set("min_explicit_substep", r.min_explicit_substep)
           .set("added_mass_fraction", r.added_mass)
           .set("mass_scaled_dofs", r.scaled_dofs)

@@ -219,7 +219,8 @@ TEST(ExplicitContact, EnergyBudgetHistoriesCloseEveryStep) {
 //   impulse of the active elements, their elastic and their damping forces): bound
 //   1e-12 P0, measured 1.4e-14 (as one step for all; before the halo took the damping's
 //   share, 4e-4 P0);
-// - it is the collision of one step for all: each block's momentum after it within 1 %
+// - it is the collision of one step for all (subcycle = false: each grid step in equal
+//   base sub-steps within the bound, explicit_central.cpp): each block's momentum after it within 1 %
 //   of the incoming momentum (measured 0.22 %), and the kinetic and strain energy after
 //   it within 1 % of the initial one of that run's (measured 0.33 %; both keep about
 //   92 %: the fracture damping takes the collision's ringing).
@@ -287,13 +288,17 @@ TEST(ExplicitContact, SubcycledCollisionConservesMomentumAndMatchesOneStepForAll
   EXPECT_LT((sub.right - one.right).norm(), 0.01 * P0);
   EXPECT_GT(sub.right.x(), 0.5 * P0);  // the collision happened: the right block took most of it
 
-  // Undamped: every step that would subcycle is taken as one step for all.
+  // Undamped: no step subcycles. The stage sees at its start that no fine region can take
+  // the fine steps alone, so it cuts the grid step into equal base sub-steps within the
+  // bound (StageReport::base_substeps; a step that would subcycle later is taken as one
+  // step for all, subcycle_undamped): the same bits as subcycle = false.
   const Result plain = run("1", "0"), plain_one = run("0", "0");
   std::printf("undamped: %ld subcycled, %ld taken as one step for all; energy %+.4f %% (one step for all %+.4f %%)\n",
               plain.report.subcycled_steps, plain.report.subcycle_undamped, 100 * (plain.e1 / plain.e0 - 1),
               100 * (plain_one.e1 / plain_one.e0 - 1));
   EXPECT_EQ(plain.report.subcycled_steps, 0);
-  EXPECT_GT(plain.report.subcycle_undamped, plain.report.coarse_steps / 4);
+  EXPECT_GT(plain.report.base_substeps, 1);
+  EXPECT_EQ(sub.report.base_substeps, 1);  // the damped run subcycles its halvings instead
   EXPECT_EQ(plain.e1, plain_one.e1);
   EXPECT_EQ(plain.right.x(), plain_one.right.x());
 }
