@@ -81,7 +81,8 @@ output.vtk{ every = param.every or 10 }
 
 -- Newmark with numerical damping (gamma = 0.6): see docs/deck.md, zone.method. With
 -- -D scheme=explicit the library's explicit scheme runs instead (histories every dt,
--- sub-steps as the contacts need); it is correct but not yet fast here (README).
+-- each dt in sub-steps within the critical step, finer as the contacts need): a tenth of
+-- Newmark's time here, peak 1.132 against 1.107 x pi D t st / 2 (README).
 if explicit then
   model.solve{ time = param.time or 1.76e-3, dt = param.dt or 5e-6,  -- no scheme: explicit, dt the grid
                subcycle = (param.subcycle or 1) == 1 }
