@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -203,6 +204,51 @@ TEST(ExplicitContact, EnergyBudgetHistoriesCloseEveryStep) {
   EXPECT_GT(damping, 0.0);
   EXPECT_EQ(last_error, r.reports[0].budget.closing);
   EXPECT_EQ(probe("external_work"), r.reports[0].budget.external);
+}
+
+// Step control (explicit_central.cpp): a grid step above the critical one, where no fine
+// region subcycles, is taken in N equal base sub-steps within 0.95 Δt_crit. The spalling
+// bar (examples/spalling_bar, all PNMM, critical 5.38e-7 s) with Δ = 2.1e-6 s takes each
+// step in N = 5 sub-steps of 4.2e-7 s (halvings would take 8 of 2.6e-7 s), and that is
+// the run with dt = 4.2e-7 s itself: to 0.189 ms (the pulse past mid-bar and at the
+// spall zone, the bar elastic until 0.24 ms) the histories at the common times agree to
+// 1e-9 of their peaks (only the sub-steps' times are formed differently,
+// t0 + (s − 1 + p/ticks) Δ against t0 + s Δ/5, a few ulps; measured 6e-15).
+TEST(ExplicitContact, GridStepAboveTheBoundIsTakenInEqualSubSteps) {
+  struct Run {
+    std::vector<std::array<double, 3>> rows;  // sxx_mid, sxx_spall, Ek after each grid step
+    coupling::StageReport report;
+  };
+  auto run = [&](const char* dt) {
+    DeckRun r = build("examples/spalling_bar/deck.lua",
+                      {{"scheme", "explicit"}, {"dt", dt}, {"time", "1.89e-4"}, {"every", "100000"}});
+    Run out;
+    for (const auto& stage : r.scene->stages)
+      out.report = r.stepper->dynamic_stage(stage, [&](const coupling::StepInfo&) {
+        out.rows.push_back({probe(r, "sxx_mid"), probe(r, "sxx_spall"), probe(r, "Ek")});
+      });
+    return out;
+  };
+  const Run coarse = run("2.1e-6"), fine = run("4.2e-7");
+  ASSERT_EQ(coarse.report.steps, 90);
+  ASSERT_EQ(fine.report.steps, 450);
+  EXPECT_EQ(coarse.report.base_substeps, 5);
+  EXPECT_EQ(coarse.report.explicit_substeps, 450);
+  EXPECT_EQ(fine.report.base_substeps, 1);
+  EXPECT_EQ(fine.report.explicit_substeps, 450);
+  std::array<double, 3> peak{0, 0, 0}, worst{0, 0, 0};
+  for (const auto& row : fine.rows)
+    for (int q = 0; q < 3; ++q) peak[q] = std::max(peak[q], std::abs(row[q]));
+  for (size_t k = 0; k < coarse.rows.size(); ++k)
+    for (int q = 0; q < 3; ++q)
+      worst[q] = std::max(worst[q], std::abs(coarse.rows[k][q] - fine.rows[5 * k + 4][q]));
+  std::printf("5 base sub-steps against dt / 5: largest difference / peak: sxx_mid %.3g (peak %.4g Pa), sxx_spall "
+              "%.3g (peak %.4g Pa), Ek %.3g (peak %.4g J)\n",
+              worst[0] / peak[0], peak[0], worst[1] / peak[1], peak[1], worst[2] / peak[2], peak[2]);
+  for (int q = 0; q < 3; ++q) {
+    EXPECT_GT(peak[q], 0.0);
+    EXPECT_LT(worst[q], 1e-9 * peak[q]);
+  }
 }
 
 // Subcycling (coupling/fine_region.hpp): the blocks 0.06 m apart, beyond the contact
