@@ -81,7 +81,14 @@ void CellGrid::for_each_pair(const std::function<bool(Id, Id)>& accept,
         const Id k = static_cast<Id>(y) * nx_ + x;
         for (Id m = cell_start_[k]; m < cell_start_[k + 1]; ++m) {
           const Id j = items_[m];
-          if (j > i && (c_[i] - c_[j]).norm() < r_[i] + r_[j] + margin_) candidates.push_back(j);
+          if (j <= i) continue;
+          // |c_i − c_j| < reach, decided on the squares outside a band of 1e-12 around
+          // reach² (no square root for most of the neighbourhood) and by the norm inside
+          // it: the norm's own decision either way (its square root is correctly
+          // rounded).
+          const double reach = r_[i] + r_[j] + margin_, d2 = (c_[i] - c_[j]).squaredNorm(), r2 = reach * reach;
+          if (d2 > r2 * (1 + 1e-12)) continue;
+          if (d2 < r2 * (1 - 1e-12) || std::sqrt(d2) < reach) candidates.push_back(j);
         }
       }
     // Visit in ascending j: the order is by i, then j, whatever the cell layout. (Only
