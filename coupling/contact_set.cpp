@@ -106,7 +106,7 @@ ContactSet::Found ContactSet::find(Model& m, const Eigen::VectorXd& d_total, dou
   if (!z.walls.empty()) {
     if (!free_valid_) {
       // The edges' partners change only when particles are added (zone.adaptive).
-      if (static_cast<Id>(partners_.partner.size()) != z.particles.size()) partners_ = pnmm::edge_partners(z.particles);
+      if (static_cast<Id>(partners_.partner.size()) != z.particles.size()) pnmm::extend_edge_partners(z.particles, partners_);
       free_ = pnmm::free_edges(z.particles, z.links, partners_);
       free_valid_ = true;
     }
@@ -409,7 +409,7 @@ void ContactSet::load(ArchiveReader& in) {
   // Made again from what was restored: the same bits as the ones kept (they are functions
   // of the points, the topology and the masses alone).
   free_valid_ = false;
-  partners_.partner.clear();
+  partners_ = {};
   cache_valid_ = false;
   skin_known_ = false;
   ++version_;

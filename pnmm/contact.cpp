@@ -273,22 +273,32 @@ Id link_between(const Links& links, Id i, Id j) {
 }  // namespace
 
 EdgePartners edge_partners(const Particles& particles) {
+  EdgePartners out;
+  extend_edge_partners(particles, out);
+  return out;
+}
+
+void extend_edge_partners(const Particles& particles, EdgePartners& out) {
+  using Edge = EdgePartners::Edge;
   const Id n = particles.size();
-  struct Edge {
-    Id lo, hi, particle;
-    int k;
-  };
-  std::vector<Edge> edges;
-  edges.reserve(3 * static_cast<std::size_t>(n));
-  for (Id i = 0; i < n; ++i)
+  auto first = static_cast<Id>(out.partner.size());
+  if (first > n || out.edges.size() != 3 * static_cast<std::size_t>(first))
+    out.edges.clear(), first = 0;  // not an extension: made anew
+  const auto old = static_cast<std::ptrdiff_t>(out.edges.size());
+  out.edges.reserve(3 * static_cast<std::size_t>(n));
+  for (Id i = first; i < n; ++i)
     for (int k = 0; k < 3; ++k) {
       const Id a = particles.nodes[i][k], b = particles.nodes[i][(k + 1) % 3];
-      edges.push_back({std::min(a, b), std::max(a, b), i, k});
+      out.edges.push_back({std::min(a, b), std::max(a, b), i, k});
     }
-  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
+  // (lo, hi, particle) is unique (a particle's three edges differ), so the merged list is
+  // the one sort of all edges gives.
+  auto before = [](const Edge& x, const Edge& y) {
     return x.lo != y.lo ? x.lo < y.lo : x.hi != y.hi ? x.hi < y.hi : x.particle < y.particle;
-  });
-  EdgePartners out;
+  };
+  std::sort(out.edges.begin() + old, out.edges.end(), before);
+  std::inplace_merge(out.edges.begin(), out.edges.begin() + old, out.edges.end(), before);
+  const auto& edges = out.edges;
   out.partner.assign(static_cast<std::size_t>(n), {-1, -1, -1});
   for (std::size_t e = 0; e + 1 < edges.size(); ++e) {
     const Edge &x = edges[e], &y = edges[e + 1];
@@ -296,7 +306,6 @@ EdgePartners edge_partners(const Particles& particles) {
     out.partner[x.particle][x.k] = y.particle;
     out.partner[y.particle][y.k] = x.particle;
   }
-  return out;
 }
 
 FreeEdges free_edges(const Particles& particles, const Links& links, const EdgePartners& partners) {

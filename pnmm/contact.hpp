@@ -171,8 +171,19 @@ FreeEdges free_edges(const Particles& particles, const Links& links);
 /// particles' geometry alone (a sort of their edges), which fracture never changes.
 struct EdgePartners {
   std::vector<std::array<Id, 3>> partner;
+  /// Every particle's edges (vertex ids lo < hi), sorted by (lo, hi, particle).
+  struct Edge {
+    Id lo, hi, particle;
+    int k;
+  };
+  std::vector<Edge> edges;
 };
 EdgePartners edge_partners(const Particles& particles);
+/// The same for particles appended since `partners` was made (zone.adaptive adds them at
+/// a conversion): their edges are sorted and merged in, the same list as a sort of all,
+/// and the partners read off it again. (The sort of every edge at each conversion was 3 %
+/// of examples/brazilian_disc's adaptive run.)
+void extend_edge_partners(const Particles& particles, EdgePartners& partners);
 /// free_edges with the partners given: O(particles), no sort (a stepper keeps the
 /// partners and remakes this after each fracture event).
 FreeEdges free_edges(const Particles& particles, const Links& links, const EdgePartners& partners);

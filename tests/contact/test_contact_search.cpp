@@ -149,6 +149,26 @@ TEST_F(BlockOnWall, FreeEdgesFromTheKeptPartnersMatchABruteForceSearch) {
   const FreeEdges again = free_edges(particles, some);
   EXPECT_EQ(again.free, free.free);
   EXPECT_EQ(again.surface, free.surface);
+  // Partners extended as particles are appended (a zone.adaptive conversion): the first
+  // third, then two thirds, then all give the partners of all, and the same sorted edges.
+  auto first = [&](Id count) {
+    Particles p = particles;
+    p.centroid.resize(count), p.area.resize(count), p.radius.resize(count), p.element.resize(count);
+    p.material.resize(count), p.block.resize(count), p.nodes.resize(count);
+    return p;
+  };
+  EdgePartners grown = edge_partners(first(n / 3));
+  extend_edge_partners(first(2 * n / 3), grown);
+  extend_edge_partners(particles, grown);
+  EXPECT_EQ(grown.partner, partners.partner);
+  ASSERT_EQ(grown.edges.size(), partners.edges.size());
+  for (std::size_t e = 0; e < grown.edges.size(); ++e) {
+    EXPECT_EQ(grown.edges[e].particle, partners.edges[e].particle);
+    EXPECT_EQ(grown.edges[e].k, partners.edges[e].k);
+  }
+  // Fewer particles than the partners know: made anew, not extended.
+  extend_edge_partners(first(n / 2), grown);
+  EXPECT_EQ(grown.partner, edge_partners(first(n / 2)).partner);
 }
 
 TEST_F(BlockOnWall, MakeLinksGivesTheSameCandidatesAsHandLinks) {
