@@ -9,9 +9,11 @@
 //
 // Step control. The stage's step Δ (the deck's dt, or 0.9 of the critical step when dt
 // is omitted or "auto") is the grid of histories and VTK frames. Each grid step is taken
-// in 2^k sub-steps h = Δ / 2^k, the smallest k with h ≤ 0.95 Δt_crit for the current
-// contacts (the bound of the last evaluation; contacts found within the search margin
-// count before they close). Sub-steps grow back when contacts let them.
+// in N 2^k sub-steps h = Δ / (N 2^k): N base sub-steps, fixed at the stage start (the
+// fewest within 0.95 Δt_crit, or 1 where a fine region subcycles), and the smallest k
+// with h ≤ 0.95 Δt_crit for the current contacts (the bound of the last evaluation;
+// contacts found within the search margin count before they close). Sub-steps grow back
+// when contacts let them.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -288,7 +290,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
   // below, at the first step); else Δ is cut into N equal base sub-steps, the fewest
   // within 0.95 Δt_crit, each halved again as contacts ask. (Halvings alone stepped
   // examples/brazilian_disc, which never subcycles, at 0.53 of its critical step, Δ / 64
-  // for Δ / 34: twice the steps the bound allows.)
+  // where Δ / 36 is within it: twice the steps the bound allows.)
   if (!resume && level_for(crit0) > 0) {
     const int fine = level_for(crit0);
     bool subcycles = false;
@@ -343,7 +345,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
                                          : ""));
   }
   long& rescaled_at = run_.rescaled_at;  // the grid step of the last mass scaling for contacts
-  int& level = run_.level;  // sub-steps of Δ / 2^level
+  int& level = run_.level;  // sub-steps of Δ / (N 2^level)
   double& h = run_.h;
   if (!resume) {
     level = level_for(crit0);
