@@ -12,9 +12,9 @@ namespace detail {
 inline long parallel_min = 2048;
 }  // namespace detail
 
-/// Loops shorter than this run on one thread (parallel_for below): starting and joining a parallel region costs
-/// microseconds, and tens of microseconds to milliseconds while another process holds a
-/// core, more than a short loop's work. Measured: a 256-element bar, 52k explicit steps,
+/// Loops shorter than this run on one thread (parallel_for below): starting and joining
+/// a parallel region costs microseconds, and tens of microseconds to milliseconds while
+/// another process holds a core, more than a short loop's work. Measured: a 256-element bar, 52k explicit steps,
 /// 0.79 s on one thread and 20.7 s on two next to a busy process, 0.76 s with this
 /// threshold. The results do not depend on it.
 inline long parallel_min() { return detail::parallel_min; }

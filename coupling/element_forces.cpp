@@ -212,7 +212,8 @@ void ElementForces::damp(const std::vector<Id>& elements) {
   merge_in(damped_dofs_, fresh_dofs);
 }
 
-double ElementForces::damped_sum(Id d, const double* slots) const {
+double ElementForces::damped_sum(Id d) const {
+  const double* slots = slot_force_.data();
   double sum = 0;
   for (int q = dof_begin_[d]; q < dof_end_[d]; ++q)
     if (damped_mark_[static_cast<unsigned>(dof_slots_[q]) / 6u]) sum += slots[q];
@@ -341,7 +342,6 @@ inline void ElementForces::viscous_pass(Id e, const double* x, double beta) cons
 
 void ElementForces::subtract_pnmm_viscous_force(const Eigen::VectorXd& v, double beta, Eigen::VectorXd& R) const {
   const double* x = v.data();
-  const double* slots = slot_force_.data();
   const auto nd = static_cast<Id>(damped_.size());
   parallel_for(nd, [&](Id i) { viscous_pass(damped_[i], x, beta); });
   // R_d −= Σ of d's damped slots, in element order (as gather: the same bits for any
@@ -350,7 +350,7 @@ void ElementForces::subtract_pnmm_viscous_force(const Eigen::VectorXd& v, double
   const auto n = static_cast<Id>(damped_dofs_.size());
   parallel_for(n, [&](Id i) {
     const Id d = damped_dofs_[i];
-    out[d] -= damped_sum(d, slots);
+    out[d] -= damped_sum(d);
   });
 }
 
@@ -358,9 +358,8 @@ void ElementForces::subtract_pnmm_viscous_force_on(const Eigen::VectorXd& v, dou
                                                    const std::vector<Id>& elements, const std::vector<Id>& dofs,
                                                    Eigen::VectorXd& R) const {
   const double* x = v.data();
-  const double* slots = slot_force_.data();
   for (Id e : elements) viscous_pass(e, x, beta);
-  for (Id d : dofs) R[d] -= damped_sum(d, slots);
+  for (Id d : dofs) R[d] -= damped_sum(d);
 }
 
 void ElementForces::internal_force(const Model& m, Eigen::VectorXd& f_int) {

@@ -114,10 +114,10 @@ class ElementForces {
   bool reindex_slots(const Model& m, const std::vector<Id>& changed, const std::vector<std::array<Id, 6>>& dofs_before);
   /// The damped lists from damped_mark_ and the slots.
   void index_damped(const Model& m);
-  /// Σ of d's damped slots, in element order (slots: slot_force_'s data; the slot's
-  /// element by an unsigned division: the signed one's sign fix-up was 8 % of
+  /// Σ of d's damped elements' slots, in element order (the slot's element by an
+  /// unsigned division: the signed one's sign fix-up was 8 % of
   /// examples/brazilian_disc's adaptive run).
-  double damped_sum(Id d, const double* slots) const;
+  double damped_sum(Id d) const;
   /// out[d] = Σ of dof d's slots, in element order (the same bits for any thread count).
   void gather(double scale, Eigen::VectorXd& out, bool add) const;
   /// σ_e += D_e B_e x_e and e's force slots (N).

@@ -285,6 +285,13 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
       element_level_[i] = w2 < w0 ? 0 : level_for(critical_of(w2));
     }
   };
+  // The subcycling's coarse level for sub-steps of level `fine` (fine_region.hpp): each
+  // dof at its own level, clamped to `fine`.
+  auto select_coarse = [&](int fine) {
+    dof_level_.resize(element_level_.size());
+    for (size_t i = 0; i < dof_level_.size(); ++i) dof_level_[i] = std::min(fine, element_level_[i]);
+    return fine_region_.select(m_, elements_, contacts_, dof_level_, fine, unit);
+  };
   // A grid step above the critical one: its sub-steps are Δ / 2^k, the finest level the
   // bound asks for, where a fine region of a few dofs can take them alone (subcycling,
   // below, at the first step); else Δ is cut into N equal base sub-steps, the fewest
@@ -297,9 +304,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
     if (subcycling && beta_f != 0) {  // an undamped fine region is taken as one step for all
       mark_coarse_only();
       build_element_levels();
-      dof_level_.resize(element_level_.size());
-      for (size_t i = 0; i < dof_level_.size(); ++i) dof_level_[i] = std::min(fine, element_level_[i]);
-      subcycles = fine_region_.select(m_, elements_, contacts_, dof_level_, fine, unit) < fine &&
+      subcycles = select_coarse(fine) < fine &&
                   fine_region_.damped_active().size() == fine_region_.active_elements().size();
     }
     if (!subcycles) {
@@ -481,9 +486,7 @@ StageReport Stepper::explicit_central(const Stage& stage, const StepObserver& ob
         const SelectionKey key{level, element_level_builds_, coarse_only_builds_, contacts_.version(),
                                m_.interfaces.size(), m_.n_elements(), nd};
         if (!(key == no_gain_key_)) {
-          dof_level_.resize(static_cast<size_t>(nd));
-          for (Id i = 0; i < nd; ++i) dof_level_[i] = std::min(level, element_level_[i]);
-          coarse = fine_region_.select(m_, elements_, contacts_, dof_level_, level, unit);
+          coarse = select_coarse(level);
           no_gain_key_ = coarse == level ? key : SelectionKey{};
         }
         // Only a damped fine region subcycles: the halo's linear drift is weakly unstable
